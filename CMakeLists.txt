@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.22)
+project(qjulia VERSION 0.1.0 DESCRIPTION "Quaternion Julia fractal renderer" LANGUAGES CXX)
+
+# ---- Language and warnings -------------------------------------------------------------------
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# No global -march: Highway compiles every target itself and picks one at run time.
+add_compile_options(-Wall -Wextra)
+# Binaries at the top of the build folder: build/<preset>/qjulia, qjulia-bench, qjulia_tests.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+set(QJULIA_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list (e.g. address,undefined)")
+if(QJULIA_SANITIZE)
+    add_compile_options(-fsanitize=${QJULIA_SANITIZE} -fno-omit-frame-pointer
+                        -fno-sanitize-recover=all)
+    add_link_options(-fsanitize=${QJULIA_SANITIZE})
+endif()
+
+# ---- Dependencies (Debian 12 packages, through their find_package targets) -------------------
+find_package(embree 3 REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(TBB REQUIRED)
+find_package(hwy REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+# Debian's OpenImageIO::OpenImageIO lists /usr/include/opencv4, which the package does not ship.
+# Keep only the include directories that exist.
+get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+if(_oiio_includes)
+    list(FILTER _oiio_includes EXCLUDE REGEX "opencv4")
+    set_target_properties(OpenImageIO::OpenImageIO PROPERTIES
+                          INTERFACE_INCLUDE_DIRECTORIES "${_oiio_includes}")
+endif()
+
+# ---- Libraries -------------------------------------------------------------------------------
+# Header-only maths: quaternion algebra, rotations, interpolation, small vectors.
+add_library(qjulia_math INTERFACE)
+target_include_directories(qjulia_math INTERFACE ${PROJECT_SOURCE_DIR}/include)
+target_compile_features(qjulia_math INTERFACE cxx_std_20)
+
+add_subdirectory(src)
+
+# ---- Tests and benchmarks --------------------------------------------------------------------
+include(CTest)
+if(BUILD_TESTING)
+    add_subdirectory(tests)
+endif()
+add_subdirectory(bench)

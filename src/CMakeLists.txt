@@ -1,0 +1,30 @@
+# ---- Kernels: scalar reference and Highway SIMD kernels --------------------------------------
+# The four distance_*.cpp files each compile every Highway target (foreach_target.h); they are
+# split by formula and precision so the build runs them in parallel.
+add_library(qjulia_kernels STATIC
+    kernels/kernels.cpp
+    kernels/distance_julia_f32.cpp
+    kernels/distance_julia_f64.cpp
+    kernels/distance_mandelbrot_f32.cpp
+    kernels/distance_mandelbrot_f64.cpp)
+target_include_directories(qjulia_kernels PUBLIC ${PROJECT_SOURCE_DIR}/include
+                                          PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(qjulia_kernels PUBLIC qjulia_math PRIVATE hwy::hwy)
+# Every x86 target Highway 1.0.3 offers, AVX3_DL (AVX-512 VNNI/VBMI2, Ice Lake and Zen 4 on)
+# included. The lane groups hold vectors in structs, which SVE's sizeless types forbid, so the
+# SVE family stays off; NEON is the Arm target.
+target_compile_definitions(qjulia_kernels PRIVATE
+    HWY_WANT_AVX3_DL
+    "HWY_DISABLED_TARGETS=(HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128)")
+
+# ---- Embree room -----------------------------------------------------------------------------
+add_library(qjulia_embree STATIC embree/device.cpp)
+target_include_directories(qjulia_embree PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(qjulia_embree PUBLIC embree PRIVATE fmt::fmt)
+
+# ---- Command line ----------------------------------------------------------------------------
+add_executable(qjulia cmd/main.cpp cmd/info.cpp)
+target_include_directories(qjulia PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(qjulia PRIVATE QJULIA_VERSION="${PROJECT_VERSION}")
+target_link_libraries(qjulia PRIVATE qjulia_kernels qjulia_embree OpenImageIO::OpenImageIO
+                                     TBB::tbb hwy::hwy CLI11::CLI11 fmt::fmt)

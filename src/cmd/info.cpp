@@ -1,0 +1,50 @@
+// src/cmd/info.cpp: `qjulia info`: what this build and this machine offer.
+#include <OpenImageIO/oiioversion.h>
+#include <fmt/format.h>
+#include <oneapi/tbb/info.h>
+#include <oneapi/tbb/version.h>
+#include <qjulia/kernels.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include "hwy/highway.h"
+#include "src/cmd/commands.h"
+#include "src/embree/device.h"
+
+namespace qjulia::cmd {
+
+namespace {
+
+std::string join(const std::vector<std::string>& items) {
+    std::string out;
+    for (const std::string& item : items) out += (out.empty() ? "" : " ") + item;
+    return out;
+}
+
+}  // namespace
+
+int runInfo() {
+    fmt::print("qjulia {}\n", QJULIA_VERSION);
+
+    std::vector<std::string> simd;
+    for (Kernel k : availableSimdKernels()) simd.push_back(kernelName(k));
+    fmt::print("SIMD targets compiled in and supported by this CPU (Highway {}.{}.{}): {}\n",
+               HWY_MAJOR, HWY_MINOR, HWY_PATCH, join(simd));
+    fmt::print("Kernels: {} (auto = {})\n", join(availableKernelNames()),
+               kernelName(bestSimdKernel()));
+    fmt::print("Formulas: julia and mandelbrot, powers 2, 3 and any real >= 2; float and double\n");
+
+    try {
+        embree::Device device;
+        fmt::print("Embree {}\n", device.version());
+    } catch (const embree::EmbreeError& e) {
+        fmt::print("Embree: unavailable ({})\n", e.what());
+    }
+    const int oiio = OIIO::openimageio_version();
+    fmt::print("OpenImageIO {}.{}.{}\n", oiio / 10000, oiio / 100 % 100, oiio % 100);
+    fmt::print("oneTBB {} (interface {}), {} hardware threads\n", TBB_runtime_version(),
+               TBB_runtime_interface_version(), tbb::info::default_concurrency());
+    return kOk;
+}
+
+}  // namespace qjulia::cmd

@@ -1,0 +1,485 @@
+// src/kernels/distance-inl.h: the Highway distance-estimate kernel, compiled once per target.
+//
+// Computes exactly what reference.h computes (see there for the maths: seed eqs. 4 and 10-12 for
+// the powers, Hart, Sandin & Kauffman 1989 for DE = 0.5 |z| ln|z| / |z'|), for a stream of
+// points, with two techniques that keep the lanes busy:
+//
+// - Lane refill. Points escape after very different iteration counts, and in a plain loop a
+//   lane whose point has escaped idles until the slowest lane of its vector is done. Here a lane
+//   that finishes is recorded (its |z|^2, |z'|^2, n and traps are kept aside), and once half the
+//   lanes of a vector have finished, the live lanes are compacted to the front (Compress) and the
+//   free lanes are refilled with the next points of the input stream. The useful-lane fraction
+//   is counted and reported.
+// - Two vectors in flight. Each step of the iteration is a short dependent chain (norm, compare,
+//   product); two independent lane groups advanced in the same loop hide its latency.
+//
+// Included by the per-precision translation units through foreach_target.h, so it has the
+// per-target include guard of Highway's skeleton-inl.h.
+#if defined(QJULIA_KERNELS_DISTANCE_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef QJULIA_KERNELS_DISTANCE_INL_H_
+#undef QJULIA_KERNELS_DISTANCE_INL_H_
+#else
+#define QJULIA_KERNELS_DISTANCE_INL_H_
+#endif
+
+#include <qjulia/kernels.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include "hwy/contrib/math/math-inl.h"
+#include "hwy/highway.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace qjulia::kernels::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// ---- Compile-time configuration --------------------------------------------------------------
+
+// kPower: 2 or 3 for the exact products, 0 for the general polar form.
+template <bool kMandelbrot_, int kPower_, bool kQuaternionDerivative_, bool kTraps_>
+struct Config {
+    static constexpr bool kMandelbrot = kMandelbrot_;
+    static constexpr int kPower = kPower_;
+    static constexpr bool kQuaternionDerivative = kQuaternionDerivative_;
+    static constexpr bool kTraps = kTraps_;
+};
+
+// ---- Uniform constants, broadcast once -------------------------------------------------------
+
+template <class D>
+struct Constants {
+    using T = hn::TFromD<D>;
+    using V = hn::Vec<D>;
+    using VI = hn::Vec<hn::RebindToSigned<D>>;
+    V origin[4], basis[3][4];
+    V c[4];   // Julia constant
+    V z0[4];  // Mandelbrot start
+    V bailoutSquared, power, powerMinusOne, halfPower, halfPowerMinusOne, powerSquared;
+    V maxIterations, insideIterations, logBailoutHalfInverse, inverseLog2Power;
+    V zero, one, two, three, four, nine, quarter, infinity;
+    VI maxIterationsI;
+
+    Constants(D d, const PreparedFractal<T>& f) {
+        const Slice<T>& s = f.slice;
+        for (int i = 0; i < 4; ++i) {
+            origin[i] = hn::Set(d, s.origin[i]);
+            for (int b = 0; b < 3; ++b) basis[b][i] = hn::Set(d, s.basis[b][i]);
+            c[i] = hn::Set(d, f.params.c[i]);
+            z0[i] = hn::Set(d, f.params.z0[i]);
+        }
+        const T p = f.params.power;
+        bailoutSquared = hn::Set(d, f.bailoutSquared);
+        power = hn::Set(d, p);
+        powerMinusOne = hn::Set(d, p - T(1));
+        halfPower = hn::Set(d, p * T(0.5));
+        halfPowerMinusOne = hn::Set(d, (p - T(1)) * T(0.5));
+        powerSquared = hn::Set(d, p * p);
+        maxIterations = hn::Set(d, T(f.params.maxIterations));
+        insideIterations = hn::Set(d, T(f.params.maxIterations + 1));
+        logBailoutHalfInverse = hn::Set(d, T(0.5) / f.logBailout);
+        inverseLog2Power = hn::Set(d, f.inverseLog2Power);
+        zero = hn::Zero(d);
+        one = hn::Set(d, T(1));
+        two = hn::Set(d, T(2));
+        three = hn::Set(d, T(3));
+        four = hn::Set(d, T(4));
+        nine = hn::Set(d, T(9));
+        quarter = hn::Set(d, T(0.25));
+        infinity = hn::Set(d, std::numeric_limits<T>::infinity());
+        maxIterationsI = hn::Set(hn::RebindToSigned<D>(), f.params.maxIterations);
+    }
+};
+
+// ---- One vector of lanes ---------------------------------------------------------------------
+
+template <class D>
+struct LaneGroup {
+    using V = hn::Vec<D>;
+    using VI = hn::Vec<hn::RebindToSigned<D>>;
+    V z[4];
+    V c[4];       // per-lane c (Mandelbrot only)
+    V dz[4];      // z' (quaternion mode); dz[0] alone is |z'| or |z'|^2 in scalar mode
+    V trap[5];    // min |z|^2, min |w|, |x|, |y|, |z|
+    VI deadline;  // the step at which the lane reaches maxIterations
+    VI index;     // the point in the lane, or -1 for an empty lane
+    // What finished lanes left behind, until they are written out.
+    V recordR2, recordDerivative2, recordIterations;
+    V recordTrap[5];
+    hn::Mask<D> finished;
+    size_t finishedCount;
+};
+
+// |z'|^2 in each mode.
+template <class C, class D>
+HWY_INLINE hn::Vec<D> DerivativeSquared(const LaneGroup<D>& g) {
+    if constexpr (C::kQuaternionDerivative) {
+        return hn::MulAdd(g.dz[3], g.dz[3],
+                          hn::MulAdd(g.dz[2], g.dz[2],
+                                     hn::MulAdd(g.dz[1], g.dz[1], hn::Mul(g.dz[0], g.dz[0]))));
+    } else if constexpr (C::kMandelbrot) {
+        return hn::Mul(g.dz[0], g.dz[0]);
+    } else {
+        return g.dz[0];
+    }
+}
+
+// Hamilton product (seed eq. 4) of vectors of quaternions.
+template <class V>
+HWY_INLINE void Multiply(const V a[4], const V b[4], V out[4]) {
+    const V w = hn::NegMulAdd(a[3], b[3], hn::NegMulAdd(a[2], b[2], hn::MulSub(a[0], b[0],
+                                                                               hn::Mul(a[1], b[1]))));
+    const V x = hn::NegMulAdd(a[3], b[2], hn::MulAdd(a[2], b[3], hn::MulAdd(a[0], b[1],
+                                                                            hn::Mul(a[1], b[0]))));
+    const V y = hn::MulAdd(a[3], b[1], hn::MulAdd(a[2], b[0], hn::NegMulAdd(a[1], b[3],
+                                                                            hn::Mul(a[0], b[2]))));
+    const V z = hn::MulAdd(a[3], b[0], hn::NegMulAdd(a[2], b[1], hn::MulAdd(a[1], b[2],
+                                                                            hn::Mul(a[0], b[3]))));
+    out[0] = w;
+    out[1] = x;
+    out[2] = y;
+    out[3] = z;
+}
+
+// z^e in polar form (reference.h's polarPower); writes |z|^e.
+template <class D>
+HWY_INLINE void PolarPower(D d, const Constants<D>& k, const hn::Vec<D> z[4], hn::Vec<D> r2,
+                           hn::Vec<D> v2, hn::Vec<D> exponent, hn::Vec<D> halfExponent,
+                           hn::Vec<D> out[4], hn::Vec<D>& normPower) {
+    using V = hn::Vec<D>;
+    const auto nonZero = hn::Gt(r2, k.zero);
+    const V r = hn::Sqrt(r2);
+    const V safeR = hn::IfThenElse(nonZero, r, k.one);
+    const V cosTheta = hn::Min(hn::Max(hn::Div(z[0], safeR), hn::Neg(k.one)), k.one);
+    const V angle = hn::Mul(hn::Acos(d, cosTheta), exponent);
+    const V safeR2 = hn::IfThenElse(nonZero, r2, k.one);
+    normPower = hn::IfThenElseZero(nonZero, hn::Exp(d, hn::Mul(hn::Log(d, safeR2), halfExponent)));
+    const V s = hn::Sqrt(v2);
+    const auto vectorNonZero = hn::Gt(s, k.zero);
+    const V vectorScale = hn::IfThenElseZero(
+        vectorNonZero,
+        hn::Div(hn::Mul(normPower, hn::Sin(d, angle)), hn::IfThenElse(vectorNonZero, s, k.one)));
+    out[0] = hn::Mul(normPower, hn::Cos(d, angle));
+    out[1] = hn::Mul(z[1], vectorScale);
+    out[2] = hn::Mul(z[2], vectorScale);
+    out[3] = hn::Mul(z[3], vectorScale);
+}
+
+// One step of every lane of g: the escape test (recording lanes that finish now), then
+// z <- z^p + c and the derivative. Finished lanes keep iterating harmlessly; their results are
+// already recorded.
+template <class C, class D>
+HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g, hn::Vec<hn::RebindToSigned<D>> step) {
+    using V = hn::Vec<D>;
+    const V v2 = hn::MulAdd(g.z[3], g.z[3], hn::MulAdd(g.z[2], g.z[2], hn::Mul(g.z[1], g.z[1])));
+    const V r2 = hn::MulAdd(g.z[0], g.z[0], v2);
+    if constexpr (C::kTraps) {
+        g.trap[0] = hn::Min(g.trap[0], r2);
+        for (int i = 0; i < 4; ++i) g.trap[i + 1] = hn::Min(g.trap[i + 1], hn::Abs(g.z[i]));
+    }
+    const auto escaped = hn::Gt(r2, k.bailoutSquared);
+    const auto done = hn::Or(escaped, hn::RebindMask(d, hn::Eq(step, g.deadline)));
+    const auto newlyDone = hn::AndNot(g.finished, done);
+    if (HWY_UNLIKELY(!hn::AllFalse(d, newlyDone))) {
+        const hn::RebindToSigned<D> di;
+        const V n = hn::ConvertTo(d, hn::Sub(hn::Add(step, k.maxIterationsI), g.deadline));
+        g.recordR2 = hn::IfThenElse(newlyDone, r2, g.recordR2);
+        g.recordDerivative2 = hn::IfThenElse(newlyDone, DerivativeSquared<C>(g), g.recordDerivative2);
+        g.recordIterations = hn::IfThenElse(newlyDone, hn::IfThenElse(escaped, n, k.insideIterations),
+                                            g.recordIterations);
+        if constexpr (C::kTraps) {
+            for (int i = 0; i < 5; ++i)
+                g.recordTrap[i] = hn::IfThenElse(newlyDone, g.trap[i], g.recordTrap[i]);
+        }
+        g.finished = hn::Or(g.finished, newlyDone);
+        g.finishedCount = hn::CountTrue(d, g.finished);
+        (void)di;
+    }
+
+    const V* c = C::kMandelbrot ? g.c : k.c;
+    V zp[4];
+    if constexpr (C::kPower == 2) {
+        const V twoW = hn::Add(g.z[0], g.z[0]);
+        if constexpr (C::kQuaternionDerivative) {
+            V product[4];
+            Multiply(g.z, g.dz, product);
+            for (int i = 0; i < 4; ++i) g.dz[i] = hn::Mul(product[i], k.two);
+        } else if constexpr (C::kMandelbrot) {
+            g.dz[0] = hn::Mul(hn::Mul(k.two, hn::Sqrt(r2)), g.dz[0]);
+        } else {
+            g.dz[0] = hn::Mul(g.dz[0], hn::Mul(k.four, r2));
+        }
+        zp[0] = hn::MulAdd(g.z[0], g.z[0], hn::Sub(c[0], v2));
+        for (int i = 1; i < 4; ++i) zp[i] = hn::MulAdd(twoW, g.z[i], c[i]);
+        for (int i = 0; i < 4; ++i) g.z[i] = zp[i];
+    } else {
+        if constexpr (C::kPower == 3) {
+            const V twoW = hn::Add(g.z[0], g.z[0]);
+            const V z2[4] = {hn::MulSub(g.z[0], g.z[0], v2), hn::Mul(twoW, g.z[1]),
+                             hn::Mul(twoW, g.z[2]), hn::Mul(twoW, g.z[3])};
+            Multiply(z2, g.z, zp);
+            if constexpr (C::kQuaternionDerivative) {
+                V product[4];
+                Multiply(z2, g.dz, product);
+                for (int i = 0; i < 4; ++i) g.dz[i] = hn::Mul(product[i], k.three);
+            } else if constexpr (C::kMandelbrot) {
+                g.dz[0] = hn::Mul(hn::Mul(k.three, r2), g.dz[0]);
+            } else {
+                g.dz[0] = hn::Mul(g.dz[0], hn::Mul(hn::Mul(k.nine, r2), r2));
+            }
+        } else if constexpr (C::kQuaternionDerivative) {
+            V zpm1[4];
+            V normPower;
+            PolarPower(d, k, g.z, r2, v2, k.powerMinusOne, k.halfPowerMinusOne, zpm1, normPower);
+            Multiply(zpm1, g.z, zp);
+            V product[4];
+            Multiply(zpm1, g.dz, product);
+            for (int i = 0; i < 4; ++i) g.dz[i] = hn::Mul(product[i], k.power);
+        } else {
+            V normPower;
+            PolarPower(d, k, g.z, r2, v2, k.power, k.halfPower, zp, normPower);
+            const auto nonZero = hn::Gt(r2, k.zero);
+            if constexpr (C::kMandelbrot) {
+                const V ratio = hn::IfThenElseZero(
+                    nonZero, hn::Div(normPower, hn::Sqrt(hn::IfThenElse(nonZero, r2, k.one))));
+                g.dz[0] = hn::Mul(hn::Mul(k.power, ratio), g.dz[0]);
+            } else {
+                const V ratio2 = hn::IfThenElseZero(
+                    nonZero,
+                    hn::Div(hn::Mul(normPower, normPower), hn::IfThenElse(nonZero, r2, k.one)));
+                g.dz[0] = hn::Mul(g.dz[0], hn::Mul(k.powerSquared, ratio2));
+            }
+        }
+        for (int i = 0; i < 4; ++i) g.z[i] = hn::Add(zp[i], c[i]);
+    }
+    if constexpr (C::kMandelbrot) g.dz[0] = hn::Add(g.dz[0], k.one);
+}
+
+// ---- Stream bookkeeping ----------------------------------------------------------------------
+
+template <class D>
+struct Stream {
+    using T = hn::TFromD<D>;
+    const T* x;
+    const T* y;
+    const T* z;
+    size_t count;
+    size_t next = 0;  // first point not yet handed to a lane
+    const DistanceOutputs<T>* out;
+    uint64_t useful = 0;
+};
+
+// Writes the results of g's finished, non-empty lanes.
+template <class C, class D>
+HWY_NOINLINE void Flush(D d, const Constants<D>& k, const LaneGroup<D>& g, Stream<D>& stream) {
+    using T = hn::TFromD<D>;
+    using V = hn::Vec<D>;
+    const hn::RebindToSigned<D> di;
+    using TI = hn::TFromD<decltype(di)>;
+    constexpr size_t kMax = HWY_MAX_BYTES / sizeof(T);
+    const size_t lanes = hn::Lanes(d);
+    HWY_ALIGN T distance[kMax], smooth[kMax], iterations[kMax], trap[5][kMax];
+    HWY_ALIGN TI index[kMax];
+
+    const auto escaped = hn::Le(g.recordIterations, k.maxIterations);
+    const V logR2 = hn::Log(d, hn::IfThenElse(escaped, g.recordR2, k.one));
+    const auto finite = hn::Lt(g.recordDerivative2, k.infinity);
+    const V estimate = hn::Mul(
+        hn::Mul(k.quarter, hn::Sqrt(hn::Div(g.recordR2, g.recordDerivative2))), logR2);
+    hn::Store(hn::IfThenElseZero(hn::And(escaped, finite), estimate), d, distance);
+    const V smoothEscaped = hn::NegMulAdd(
+        k.inverseLog2Power, hn::Log2(d, hn::Mul(logR2, k.logBailoutHalfInverse)),
+        hn::Add(g.recordIterations, k.one));
+    hn::Store(hn::IfThenElse(escaped, smoothEscaped, k.insideIterations), d, smooth);
+    hn::Store(g.recordIterations, d, iterations);
+    if constexpr (C::kTraps) {
+        hn::Store(hn::Sqrt(g.recordTrap[0]), d, trap[0]);
+        for (int i = 1; i < 5; ++i) hn::Store(g.recordTrap[i], d, trap[i]);
+    }
+    const auto finishedI = hn::RebindMask(di, g.finished);
+    hn::Store(hn::IfThenElse(finishedI, g.index, hn::Set(di, TI(-1))), di, index);
+
+    const DistanceOutputs<T>& out = *stream.out;
+    const int maxIterations = static_cast<int>(hn::GetLane(k.maxIterations));
+    for (size_t lane = 0; lane < lanes; ++lane) {
+        if (index[lane] < 0) continue;
+        const size_t i = static_cast<size_t>(index[lane]);
+        const int32_t n = static_cast<int32_t>(iterations[lane]);
+        stream.useful += static_cast<uint64_t>(n > maxIterations ? maxIterations : n);
+        out.distance[i] = distance[lane];
+        if (out.iterations) out.iterations[i] = n;
+        if (out.smoothIterations) out.smoothIterations[i] = smooth[lane];
+        if constexpr (C::kTraps) {
+            if (out.trapMinNorm) out.trapMinNorm[i] = trap[0][lane];
+            for (int t = 0; t < 4; ++t)
+                if (out.trapMinPlane[t]) out.trapMinPlane[t][i] = trap[t + 1][lane];
+        }
+    }
+}
+
+// Moves g's live lanes to the front, starts the next points of the stream in the free lanes, and
+// marks lanes left without a point empty.
+template <class C, class D>
+HWY_NOINLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>& stream,
+                         hn::Vec<hn::RebindToSigned<D>> step) {
+    using T = hn::TFromD<D>;
+    using V = hn::Vec<D>;
+    const hn::RebindToSigned<D> di;
+    using TI = hn::TFromD<decltype(di)>;
+    using VI = hn::Vec<decltype(di)>;
+    constexpr size_t kMax = HWY_MAX_BYTES / sizeof(T);
+    const size_t lanes = hn::Lanes(d);
+
+    Flush<C>(d, k, g, stream);
+
+    const auto live = hn::Not(g.finished);
+    const size_t liveCount = lanes - g.finishedCount;
+    const size_t freshCount = HWY_MIN(lanes - liveCount, stream.count - stream.next);
+
+    // The next points; past the end of the input, zeros from a padded copy.
+    HWY_ALIGN T padded[3][kMax] = {};
+    const T* px = stream.x + stream.next;
+    const T* py = stream.y + stream.next;
+    const T* pz = stream.z + stream.next;
+    if (stream.next + lanes > stream.count) {
+        for (size_t j = 0; j < freshCount; ++j) {
+            padded[0][j] = px[j];
+            padded[1][j] = py[j];
+            padded[2][j] = pz[j];
+        }
+        px = padded[0];
+        py = padded[1];
+        pz = padded[2];
+    }
+    const V x = hn::LoadU(d, px), y = hn::LoadU(d, py), z = hn::LoadU(d, pz);
+    V q[4];
+    for (int i = 0; i < 4; ++i)
+        q[i] = hn::MulAdd(z, k.basis[2][i],
+                          hn::MulAdd(y, k.basis[1][i], hn::MulAdd(x, k.basis[0][i], k.origin[i])));
+
+    // live lanes compacted to [0, liveCount), fresh ones from liveCount on.
+    HWY_ALIGN T buffer[2 * kMax];
+    HWY_ALIGN TI bufferI[2 * kMax];
+    auto merge = [&](V& state, V fresh) {
+        hn::StoreU(hn::Compress(state, live), d, buffer);
+        hn::StoreU(fresh, d, buffer + liveCount);
+        state = hn::LoadU(d, buffer);
+    };
+    const auto liveI = hn::RebindMask(di, live);
+    auto mergeI = [&](VI& state, VI fresh) {
+        hn::StoreU(hn::Compress(state, liveI), di, bufferI);
+        hn::StoreU(fresh, di, bufferI + liveCount);
+        state = hn::LoadU(di, bufferI);
+    };
+
+    for (int i = 0; i < 4; ++i) {
+        merge(g.z[i], C::kMandelbrot ? k.z0[i] : q[i]);
+        if constexpr (C::kMandelbrot) merge(g.c[i], q[i]);
+    }
+    if constexpr (C::kQuaternionDerivative) {
+        merge(g.dz[0], C::kMandelbrot ? k.zero : k.one);
+        for (int i = 1; i < 4; ++i) merge(g.dz[i], k.zero);
+    } else {
+        merge(g.dz[0], C::kMandelbrot ? k.zero : k.one);
+    }
+    if constexpr (C::kTraps) {
+        for (int i = 0; i < 5; ++i) merge(g.trap[i], k.infinity);
+    }
+    mergeI(g.deadline, hn::Add(step, k.maxIterationsI));
+    const VI lane = hn::Iota(di, TI(0));
+    const VI freshIndex = hn::IfThenElse(hn::Lt(lane, hn::Set(di, TI(freshCount))),
+                                         hn::Iota(di, TI(stream.next)), hn::Set(di, TI(-1)));
+    mergeI(g.index, freshIndex);
+    stream.next += freshCount;
+
+    g.finished = hn::RebindMask(d, hn::Lt(g.index, hn::Zero(di)));
+    g.finishedCount = hn::CountTrue(d, g.finished);
+}
+
+// ---- The loop --------------------------------------------------------------------------------
+
+template <class C, class D>
+HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, Stream<D>& stream,
+                      KernelStats* stats) {
+    using T = hn::TFromD<D>;
+    const hn::RebindToSigned<D> di;
+    using TI = hn::TFromD<decltype(di)>;
+    const Constants<D> k(d, fractal);
+    const size_t lanes = hn::Lanes(d);
+    const size_t refillThreshold = lanes / 2;
+
+    constexpr int kGroups = 2;
+    LaneGroup<D> groups[kGroups];
+    for (LaneGroup<D>& g : groups) {
+        for (int i = 0; i < 4; ++i) g.z[i] = g.c[i] = g.dz[i] = k.zero;
+        for (int i = 0; i < 5; ++i) g.trap[i] = g.recordTrap[i] = k.infinity;
+        g.recordR2 = g.recordDerivative2 = g.recordIterations = k.zero;
+        g.deadline = hn::Zero(di);
+        g.index = hn::Set(di, TI(-1));
+        g.finished = hn::RebindMask(d, hn::Lt(g.index, hn::Zero(di)));
+        g.finishedCount = lanes;
+    }
+
+    TI step = 0;
+    uint64_t loops = 0;
+    for (;;) {
+        const auto stepVector = hn::Set(di, step);
+        bool anyLive = false;
+        for (LaneGroup<D>& g : groups) {
+            if (g.finishedCount >= refillThreshold && stream.next < stream.count)
+                Refill<C>(d, k, g, stream, stepVector);
+            anyLive |= g.finishedCount < lanes;
+        }
+        if (!anyLive) break;
+        Step<C>(d, k, groups[0], stepVector);
+        Step<C>(d, k, groups[1], stepVector);
+        ++loops;
+        ++step;
+        // Keep the step counter far from overflow: deadlines are relative to it.
+        if (HWY_UNLIKELY(step > (TI(1) << 30))) {
+            const auto shift = hn::Set(di, step);
+            for (LaneGroup<D>& g : groups) g.deadline = hn::Sub(g.deadline, shift);
+            step = 0;
+        }
+    }
+    for (LaneGroup<D>& g : groups) Flush<C>(d, k, g, stream);
+
+    if (stats) {
+        stats->points += stream.count;
+        stats->usefulLaneIterations += stream.useful;
+        stats->issuedLaneIterations += loops * kGroups * lanes;
+    }
+    (void)sizeof(T);
+}
+
+// Picks the compile-time configuration that matches the parameters.
+template <class D, bool kMandelbrot>
+HWY_INLINE void RunFormula(D d, const PreparedFractal<hn::TFromD<D>>& fractal, Stream<D>& stream,
+                           KernelStats* stats) {
+    const FractalParams<hn::TFromD<D>>& p = fractal.params;
+    const bool quaternion = p.derivative == DerivativeMode::Quaternion;
+    const DistanceOutputs<hn::TFromD<D>>& out = *stream.out;
+    const bool traps = out.trapMinNorm || out.trapMinPlane[0] || out.trapMinPlane[1] ||
+                       out.trapMinPlane[2] || out.trapMinPlane[3];
+    const int power = p.power == 2 ? 2 : (p.power == 3 ? 3 : 0);
+    auto go = [&](auto config) { Run<decltype(config)>(d, fractal, stream, stats); };
+#define QJULIA_POWER_CASE(P)                                                       \
+    if (power == P) {                                                              \
+        if (quaternion) {                                                          \
+            if (traps) return go(Config<kMandelbrot, P, true, true>{});            \
+            return go(Config<kMandelbrot, P, true, false>{});                      \
+        }                                                                          \
+        if (traps) return go(Config<kMandelbrot, P, false, true>{});               \
+        return go(Config<kMandelbrot, P, false, false>{});                         \
+    }
+    QJULIA_POWER_CASE(2)
+    QJULIA_POWER_CASE(3)
+    QJULIA_POWER_CASE(0)
+#undef QJULIA_POWER_CASE
+}
+
+}  // namespace qjulia::kernels::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#endif  // include guard
