@@ -1,1 +1,181 @@
+// bench/kernels_bench.cpp: distance-estimate kernels, one case per formula, precision, kernel
+// and thread count, named julia/<formula>/<f32|f64>/<kernel>. The rate counter iters/s counts
+// useful lane-iterations (f applications some point needed), not issued lane slots.
+//
+// Points fill the bounding sphere on a regular grid, ordered in 4x2x2 bricks of neighbours as a
+// renderer's packets of rays would be.
+#include <benchmark/benchmark.h>
+#include <fmt/format.h>
+#include <oneapi/tbb/info.h>
+#include <qjulia/kernels.h>
 
+#include <chrono>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "bench/bench_support.h"
+
+namespace qjulia::bench {
+namespace {
+
+int gridSize = 64;
+
+template <typename T>
+struct Points {
+    std::vector<T> x, y, z;
+};
+
+template <typename T>
+Points<T> brickOrderedPoints(const PreparedFractal<T>& f, int n) {
+    Points<T> p;
+    const BoundingSphere<T>& b = f.bounds;
+    auto coordinate = [&](int i, T center) {
+        return center + b.radius * (T(2) * (T(i) + T(0.5)) / T(n) - T(1));
+    };
+    for (int bk = 0; bk < n; bk += 2)
+        for (int bj = 0; bj < n; bj += 2)
+            for (int bi = 0; bi < n; bi += 4)
+                for (int k = bk; k < bk + 2 && k < n; ++k)
+                    for (int j = bj; j < bj + 2 && j < n; ++j)
+                        for (int i = bi; i < bi + 4 && i < n; ++i) {
+                            const Vec3<T> q{coordinate(i, b.center.x), coordinate(j, b.center.y),
+                                            coordinate(k, b.center.z)};
+                            if (lengthSquared(q - b.center) > b.radius * b.radius) continue;
+                            p.x.push_back(q.x);
+                            p.y.push_back(q.y);
+                            p.z.push_back(q.z);
+                        }
+    return p;
+}
+
+// ---- The formulas ----------------------------------------------------------------------------
+
+template <typename T>
+FractalParams<T> formulaParams(const std::string& formula) {
+    FractalParams<T> p;  // c = (-0.2, 0.8, 0, 0), bailout 2: the standard case
+    p.maxIterations = 32;
+    if (formula == "quadratic-quaternion") p.derivative = DerivativeMode::Quaternion;
+    if (formula == "cubic") {
+        p.power = 3;
+        p.c = {-0.1, 0.6, 0.2, 0};
+    }
+    if (formula == "power2.5") {
+        p.power = T(2.5);
+        p.c = {-0.3, 0.5, 0.1, 0.05};
+    }
+    if (formula == "mandelbrot") {
+        p.formula = FractalFormula::Mandelbrot;
+        p.slice.basis[0] = Quaternion<T>::one();
+        p.slice.basis[1] = Quaternion<T>::i();
+        p.slice.basis[2] = Quaternion<T>::j();
+    }
+    return p;
+}
+
+const char* kFormulas[] = {"quadratic", "quadratic-quaternion", "cubic", "power2.5", "mandelbrot"};
+
+// ---- Results shared with the summary ---------------------------------------------------------
+
+struct Measured {
+    double rate = 0;  // useful lane-iterations per second
+    double usefulFraction = 0;
+};
+std::mutex resultsMutex;
+std::map<std::string, Measured> results;  // key: case name without the thread suffix + threads
+
+std::string resultKey(const std::string& name, int threads) {
+    return name + (threads == 1 ? "" : fmt::format(" ({} threads)", threads));
+}
+
+// ---- The benchmark ---------------------------------------------------------------------------
+
+template <typename T>
+void kernelCase(benchmark::State& state, std::string formula, Kernel kernel, std::string name) {
+    static std::mutex setupMutex;
+    const PreparedFractal<T> f = prepareFractal(formulaParams<T>(formula));
+    Points<T> points;
+    {
+        std::lock_guard<std::mutex> lock(setupMutex);
+        points = brickOrderedPoints(f, gridSize);
+    }
+    const std::size_t n = points.x.size();
+    std::vector<T> distance(n);
+    std::vector<int32_t> iterations(n);
+    DistanceOutputs<T> out;
+    out.distance = distance.data();
+    out.iterations = iterations.data();
+
+    KernelStats stats;
+    const auto start = std::chrono::steady_clock::now();
+    for (auto _ : state) {
+        evaluateDistance(f, points.x.data(), points.y.data(), points.z.data(), n, out, kernel,
+                         &stats);
+        benchmark::DoNotOptimize(distance.data());
+    }
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    state.counters["iters/s"] = benchmark::Counter(double(stats.usefulLaneIterations),
+                                                   benchmark::Counter::kIsRate);
+    state.counters["useful_lanes"] =
+        benchmark::Counter(stats.usefulLaneFraction(), benchmark::Counter::kAvgThreads);
+    state.SetItemsProcessed(int64_t(stats.points));
+
+    std::lock_guard<std::mutex> lock(resultsMutex);
+    Measured& m = results[resultKey(name, state.threads())];
+    // Threads run the same work side by side: the case's rate is their sum.
+    m.rate += double(stats.usefulLaneIterations) / seconds;
+    m.usefulFraction = stats.usefulLaneFraction();
+}
+
+template <typename T>
+void registerPrecision(const char* precision) {
+    const int allThreads = tbb::info::default_concurrency();
+    std::vector<Kernel> kernels{Kernel::scalar()};
+    for (Kernel k : availableSimdKernels()) kernels.push_back(k);
+    for (const char* formula : kFormulas) {
+        for (Kernel kernel : kernels) {
+            const std::string name =
+                fmt::format("julia/{}/{}/{}", formula, precision, kernelName(kernel));
+            auto* b = benchmark::RegisterBenchmark(name.c_str(), kernelCase<T>, std::string(formula),
+                                                   kernel, name);
+            b->UseRealTime()->Unit(benchmark::kMillisecond)->Threads(1);
+            if (allThreads > 1) b->Threads(allThreads);
+        }
+    }
+}
+
+}  // namespace
+
+void setGridSize(int n) {
+    if (n >= 4) gridSize = n;
+}
+
+void registerKernelBenchmarks() {
+    registerPrecision<float>("f32");
+    registerPrecision<double>("f64");
+}
+
+void printKernelSummary() {
+    if (results.empty()) return;
+    fmt::print("\nqjulia-bench kernel summary (grid {}^3, useful lane-iterations):\n", gridSize);
+    fmt::print("{:<46} {:>10} {:>8} {:>10}\n", "case", "Giter/s", "useful", "vs scalar");
+    for (const auto& [key, m] : results) {
+        // The scalar case of the same formula, precision and thread count.
+        std::string scalarKey = key;
+        const std::size_t kernelStart = key.rfind('/') + 1;
+        const std::size_t kernelEnd = key.find(' ', kernelStart);
+        scalarKey.replace(kernelStart, (kernelEnd == std::string::npos ? key.size() : kernelEnd) - kernelStart,
+                          "scalar");
+        const auto scalar = results.find(scalarKey);
+        const std::string speedup = scalar != results.end() && scalar->second.rate > 0
+                                        ? fmt::format("{:.1f}x", m.rate / scalar->second.rate)
+                                        : "-";
+        fmt::print("{:<46} {:>10.3f} {:>8.3f} {:>10}\n", key, m.rate * 1e-9, m.usefulFraction,
+                   speedup);
+    }
+}
+
+}  // namespace qjulia::bench

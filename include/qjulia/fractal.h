@@ -82,20 +82,37 @@ Slice<T> worldSlice(const FractalParams<T>& params) {
     return s;
 }
 
+// The escape radius of z <- z^p + c: the root R >= 1 of R^p = R + |c|. For |z| > R,
+// |z^p + c| >= |z|^p - |c| > |z|, and the gap |z|^p - |c| - |z| grows with |z|, so the orbit
+// escapes. (The classic bound max(2, |c|) for p = 2 is looser: 2 against 1.54 at |c| = 0.82.)
+// Newton's method from above converges monotonically because R^p - R - |c| is convex.
+template <typename T>
+T escapeRadius(T power, T cNorm) {
+    T r = std::max(T(2), cNorm + T(1));
+    for (int step = 0; step < 64; ++step) {
+        const T value = std::pow(r, power) - r - cNorm;
+        const T slope = power * std::pow(r, power - T(1)) - T(1);
+        const T next = r - value / slope;
+        if (!(next < r)) break;
+        r = next;
+    }
+    return r;
+}
+
 // Radius of a 4D ball that holds every point the iteration calls inside.
-// - Julia: for |z| > R = max(|c|, 2^(1/(p-1))), |z^p + c| >= |z|^p - |c| > |z| (|z|^(p-1) - 1)
-//   >= |z|, so the orbit grows without bound. z_0 = q itself is tested against the bailout, so
-//   nothing outside min(R, bailout) is inside.
-// - Mandelbrot, z0 = 0: the same bound with c = q gives R = 2^(1/(p-1)).
+// - Julia: outside R = escapeRadius(p, |c|) every orbit escapes; and z_0 = q itself is tested
+//   against the bailout, so nothing outside min(R, bailout) is inside.
+// - Mandelbrot, z0 = 0: for |q| > R = 2^(1/(p-1)), z_1 = q and |z^p + q| >= |z|^p - |z| > |z|
+//   from there on, so the orbit escapes.
 // - Mandelbrot, z0 != 0, M = max(|z0|, 2^(1/(p-1))): for |q| > max(2 M^p, 2 * 4^(1/(p-1))),
 //   |z_1| > |q|/2 and |z_2| > |q|, after which the Julia argument applies. And |z_1| <= bailout
 //   needs |q| <= bailout + |z0|^p.
 template <typename T>
 T boundingRadius4(const FractalParams<T>& params) {
     const T p = params.power;
-    const T unitEscape = std::pow(T(2), T(1) / (p - T(1)));
     if (params.formula == FractalFormula::Julia)
-        return std::min(std::max(norm(params.c), unitEscape), params.bailout);
+        return std::min(escapeRadius(p, norm(params.c)), params.bailout);
+    const T unitEscape = std::pow(T(2), T(1) / (p - T(1)));
     const T startNorm = norm(params.z0);
     if (startNorm == 0) return unitEscape;
     const T m = std::max(startNorm, unitEscape);

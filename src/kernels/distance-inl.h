@@ -56,7 +56,8 @@ struct Constants {
     V origin[4], basis[3][4];
     V c[4];   // Julia constant
     V z0[4];  // Mandelbrot start
-    V bailoutSquared, power, powerMinusOne, halfPower, halfPowerMinusOne, powerSquared;
+    T exponent, exponentMinusOne;
+    V bailoutSquared, power, powerSquared;
     V maxIterations, insideIterations, logBailoutHalfInverse, inverseLog2Power;
     V zero, one, two, three, four, nine, quarter, infinity;
     VI maxIterationsI;
@@ -71,10 +72,9 @@ struct Constants {
         }
         const T p = f.params.power;
         bailoutSquared = hn::Set(d, f.bailoutSquared);
+        exponent = p;
+        exponentMinusOne = p - T(1);
         power = hn::Set(d, p);
-        powerMinusOne = hn::Set(d, p - T(1));
-        halfPower = hn::Set(d, p * T(0.5));
-        halfPowerMinusOne = hn::Set(d, (p - T(1)) * T(0.5));
         powerSquared = hn::Set(d, p * p);
         maxIterations = hn::Set(d, T(f.params.maxIterations));
         insideIterations = hn::Set(d, T(f.params.maxIterations + 1));
@@ -94,6 +94,11 @@ struct Constants {
 
 // ---- One vector of lanes ---------------------------------------------------------------------
 
+constexpr size_t kNoBlock = ~size_t(0);
+// Compaction pays for itself only when orbits are long: below this many maximum iterations,
+// whole blocks of neighbouring points are iterated together instead (measured in README).
+constexpr int kCompactionMinIterations = 64;
+
 template <class D>
 struct LaneGroup {
     using V = hn::Vec<D>;
@@ -109,6 +114,7 @@ struct LaneGroup {
     V recordTrap[5];
     hn::Mask<D> finished;
     size_t finishedCount;
+    size_t blockStart;  // first point when the lanes hold points blockStart + lane; else kNoBlock
 };
 
 // |z'|^2 in each mode.
@@ -144,26 +150,71 @@ HWY_INLINE void Multiply(const V a[4], const V b[4], V out[4]) {
 
 // z^e in polar form (reference.h's polarPower); writes |z|^e.
 template <class D>
-HWY_INLINE void PolarPower(D d, const Constants<D>& k, const hn::Vec<D> z[4], hn::Vec<D> r2,
-                           hn::Vec<D> v2, hn::Vec<D> exponent, hn::Vec<D> halfExponent,
-                           hn::Vec<D> out[4], hn::Vec<D>& normPower) {
+HWY_INLINE void PolarPowerCore(D d, const hn::Vec<D> z[4], hn::Vec<D> r2, hn::Vec<D> v2,
+                               hn::TFromD<D> exponent, hn::Vec<D> out[4],
+                               hn::Vec<D>& normPower) {
+    using T = hn::TFromD<D>;
     using V = hn::Vec<D>;
-    const auto nonZero = hn::Gt(r2, k.zero);
+    const V zero = hn::Zero(d), one = hn::Set(d, T(1));
+    const auto nonZero = hn::Gt(r2, zero);
     const V r = hn::Sqrt(r2);
-    const V safeR = hn::IfThenElse(nonZero, r, k.one);
-    const V cosTheta = hn::Min(hn::Max(hn::Div(z[0], safeR), hn::Neg(k.one)), k.one);
-    const V angle = hn::Mul(hn::Acos(d, cosTheta), exponent);
-    const V safeR2 = hn::IfThenElse(nonZero, r2, k.one);
-    normPower = hn::IfThenElseZero(nonZero, hn::Exp(d, hn::Mul(hn::Log(d, safeR2), halfExponent)));
+    const V safeR = hn::IfThenElse(nonZero, r, one);
+    const V cosTheta = hn::Min(hn::Max(hn::Div(z[0], safeR), hn::Neg(one)), one);
+    const V angle = hn::Mul(hn::Acos(d, cosTheta), hn::Set(d, exponent));
+    const V safeR2 = hn::IfThenElse(nonZero, r2, one);
+    normPower = hn::IfThenElseZero(
+        nonZero, hn::Exp(d, hn::Mul(hn::Log(d, safeR2), hn::Set(d, exponent * T(0.5)))));
     const V s = hn::Sqrt(v2);
-    const auto vectorNonZero = hn::Gt(s, k.zero);
+    const auto vectorNonZero = hn::Gt(s, zero);
     const V vectorScale = hn::IfThenElseZero(
         vectorNonZero,
-        hn::Div(hn::Mul(normPower, hn::Sin(d, angle)), hn::IfThenElse(vectorNonZero, s, k.one)));
+        hn::Div(hn::Mul(normPower, hn::Sin(d, angle)), hn::IfThenElse(vectorNonZero, s, one)));
     out[0] = hn::Mul(normPower, hn::Cos(d, angle));
     out[1] = hn::Mul(z[1], vectorScale);
     out[2] = hn::Mul(z[2], vectorScale);
     out[3] = hn::Mul(z[3], vectorScale);
+}
+
+// The polar power, with the transcendental part in double for float lanes. Near the surface an
+// orbit amplifies every rounding error by |z'|; a few ulps from float exp/log/acos would leave
+// the distance estimate 1e-3 off there, while double keeps it within float rounding. The scalar
+// reference does the same (reference.h), so both are as exact as float arithmetic allows.
+template <class D>
+HWY_INLINE void PolarPower(D d, const hn::Vec<D> z[4], hn::Vec<D> r2, hn::Vec<D> v2,
+                           hn::TFromD<D> exponent, hn::Vec<D> out[4], hn::Vec<D>& normPower) {
+    using T = hn::TFromD<D>;
+    if constexpr (sizeof(T) == 8) {
+        PolarPowerCore(d, z, r2, v2, exponent, out, normPower);
+    } else {
+#if HWY_TARGET == HWY_SCALAR
+        // One lane: promote it whole (there are no halves).
+        const hn::Rebind<double, D> dd;
+        using VD = hn::Vec<decltype(dd)>;
+        const VD zd[4] = {hn::PromoteTo(dd, z[0]), hn::PromoteTo(dd, z[1]),
+                          hn::PromoteTo(dd, z[2]), hn::PromoteTo(dd, z[3])};
+        VD outd[4], normd;
+        PolarPowerCore(dd, zd, hn::PromoteTo(dd, r2), hn::PromoteTo(dd, v2), double(exponent),
+                       outd, normd);
+        for (int i = 0; i < 4; ++i) out[i] = hn::DemoteTo(d, outd[i]);
+        normPower = hn::DemoteTo(d, normd);
+#else
+        const hn::Half<D> dh;
+        const hn::Rebind<double, decltype(dh)> dd;
+        using VD = hn::Vec<decltype(dd)>;
+        auto half = [&](bool upper, hn::Vec<D> v) {
+            return hn::PromoteTo(dd, upper ? hn::UpperHalf(dh, v) : hn::LowerHalf(dh, v));
+        };
+        VD result[2][4], norms[2];
+        for (int h = 0; h < 2; ++h) {
+            const VD zd[4] = {half(h, z[0]), half(h, z[1]), half(h, z[2]), half(h, z[3])};
+            PolarPowerCore(dd, zd, half(h, r2), half(h, v2), double(exponent), result[h],
+                           norms[h]);
+        }
+        for (int i = 0; i < 4; ++i)
+            out[i] = hn::Combine(d, hn::DemoteTo(dh, result[1][i]), hn::DemoteTo(dh, result[0][i]));
+        normPower = hn::Combine(d, hn::DemoteTo(dh, norms[1]), hn::DemoteTo(dh, norms[0]));
+#endif
+    }
 }
 
 // One step of every lane of g: the escape test (recording lanes that finish now), then
@@ -231,14 +282,14 @@ HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g, hn::Vec<hn::Re
         } else if constexpr (C::kQuaternionDerivative) {
             V zpm1[4];
             V normPower;
-            PolarPower(d, k, g.z, r2, v2, k.powerMinusOne, k.halfPowerMinusOne, zpm1, normPower);
+            PolarPower(d, g.z, r2, v2, k.exponentMinusOne, zpm1, normPower);
             Multiply(zpm1, g.z, zp);
             V product[4];
             Multiply(zpm1, g.dz, product);
             for (int i = 0; i < 4; ++i) g.dz[i] = hn::Mul(product[i], k.power);
         } else {
             V normPower;
-            PolarPower(d, k, g.z, r2, v2, k.power, k.halfPower, zp, normPower);
+            PolarPower(d, g.z, r2, v2, k.exponent, zp, normPower);
             const auto nonZero = hn::Gt(r2, k.zero);
             if constexpr (C::kMandelbrot) {
                 const V ratio = hn::IfThenElseZero(
@@ -270,7 +321,8 @@ struct Stream {
     uint64_t useful = 0;
 };
 
-// Writes the results of g's finished, non-empty lanes.
+// Writes the results of g's finished, non-empty lanes. When the group holds one contiguous block
+// of points, all finished, the results go out as whole vectors; otherwise lane by lane.
 template <class C, class D>
 HWY_NOINLINE void Flush(D d, const Constants<D>& k, const LaneGroup<D>& g, Stream<D>& stream) {
     using T = hn::TFromD<D>;
@@ -279,37 +331,67 @@ HWY_NOINLINE void Flush(D d, const Constants<D>& k, const LaneGroup<D>& g, Strea
     using TI = hn::TFromD<decltype(di)>;
     constexpr size_t kMax = HWY_MAX_BYTES / sizeof(T);
     const size_t lanes = hn::Lanes(d);
-    HWY_ALIGN T distance[kMax], smooth[kMax], iterations[kMax], trap[5][kMax];
-    HWY_ALIGN TI index[kMax];
+    const DistanceOutputs<T>& out = *stream.out;
 
     const auto escaped = hn::Le(g.recordIterations, k.maxIterations);
     const V logR2 = hn::Log(d, hn::IfThenElse(escaped, g.recordR2, k.one));
     const auto finite = hn::Lt(g.recordDerivative2, k.infinity);
     const V estimate = hn::Mul(
         hn::Mul(k.quarter, hn::Sqrt(hn::Div(g.recordR2, g.recordDerivative2))), logR2);
-    hn::Store(hn::IfThenElseZero(hn::And(escaped, finite), estimate), d, distance);
-    const V smoothEscaped = hn::NegMulAdd(
-        k.inverseLog2Power, hn::Log2(d, hn::Mul(logR2, k.logBailoutHalfInverse)),
-        hn::Add(g.recordIterations, k.one));
-    hn::Store(hn::IfThenElse(escaped, smoothEscaped, k.insideIterations), d, smooth);
+    const V distance = hn::IfThenElseZero(hn::And(escaped, finite), estimate);
+    V smooth = k.zero;
+    if (out.smoothIterations) {
+        const V smoothEscaped = hn::NegMulAdd(
+            k.inverseLog2Power, hn::Log2(d, hn::Mul(logR2, k.logBailoutHalfInverse)),
+            hn::Add(g.recordIterations, k.one));
+        smooth = hn::IfThenElse(escaped, smoothEscaped, k.insideIterations);
+    }
+    // Useful work: n applications of f for an escape at n, maxIterations inside.
+    const V work = hn::Min(g.recordIterations, k.maxIterations);
+
+    if (g.blockStart != kNoBlock && g.finishedCount == lanes) {
+        const size_t base = g.blockStart;
+        hn::StoreU(distance, d, out.distance + base);
+        if (out.smoothIterations) hn::StoreU(smooth, d, out.smoothIterations + base);
+        if (out.iterations) {
+            if constexpr (sizeof(T) == 4) {
+                hn::StoreU(hn::ConvertTo(di, g.recordIterations), di, out.iterations + base);
+            } else {
+                HWY_ALIGN T iterations[kMax];
+                hn::Store(g.recordIterations, d, iterations);
+                for (size_t lane = 0; lane < lanes; ++lane)
+                    out.iterations[base + lane] = static_cast<int32_t>(iterations[lane]);
+            }
+        }
+        if constexpr (C::kTraps) {
+            if (out.trapMinNorm) hn::StoreU(hn::Sqrt(g.recordTrap[0]), d, out.trapMinNorm + base);
+            for (int t = 0; t < 4; ++t)
+                if (out.trapMinPlane[t]) hn::StoreU(g.recordTrap[t + 1], d, out.trapMinPlane[t] + base);
+        }
+        stream.useful += static_cast<uint64_t>(hn::GetLane(hn::SumOfLanes(d, work)));
+        return;
+    }
+
+    HWY_ALIGN T distanceLanes[kMax], smoothLanes[kMax], iterations[kMax], workLanes[kMax];
+    HWY_ALIGN T trap[5][kMax];
+    HWY_ALIGN TI index[kMax];
+    hn::Store(distance, d, distanceLanes);
+    hn::Store(smooth, d, smoothLanes);
     hn::Store(g.recordIterations, d, iterations);
+    hn::Store(work, d, workLanes);
     if constexpr (C::kTraps) {
         hn::Store(hn::Sqrt(g.recordTrap[0]), d, trap[0]);
         for (int i = 1; i < 5; ++i) hn::Store(g.recordTrap[i], d, trap[i]);
     }
     const auto finishedI = hn::RebindMask(di, g.finished);
     hn::Store(hn::IfThenElse(finishedI, g.index, hn::Set(di, TI(-1))), di, index);
-
-    const DistanceOutputs<T>& out = *stream.out;
-    const int maxIterations = static_cast<int>(hn::GetLane(k.maxIterations));
     for (size_t lane = 0; lane < lanes; ++lane) {
         if (index[lane] < 0) continue;
         const size_t i = static_cast<size_t>(index[lane]);
-        const int32_t n = static_cast<int32_t>(iterations[lane]);
-        stream.useful += static_cast<uint64_t>(n > maxIterations ? maxIterations : n);
-        out.distance[i] = distance[lane];
-        if (out.iterations) out.iterations[i] = n;
-        if (out.smoothIterations) out.smoothIterations[i] = smooth[lane];
+        stream.useful += static_cast<uint64_t>(workLanes[lane]);
+        out.distance[i] = distanceLanes[lane];
+        if (out.iterations) out.iterations[i] = static_cast<int32_t>(iterations[lane]);
+        if (out.smoothIterations) out.smoothIterations[i] = smoothLanes[lane];
         if constexpr (C::kTraps) {
             if (out.trapMinNorm) out.trapMinNorm[i] = trap[0][lane];
             for (int t = 0; t < 4; ++t)
@@ -318,8 +400,46 @@ HWY_NOINLINE void Flush(D d, const Constants<D>& k, const LaneGroup<D>& g, Strea
     }
 }
 
-// Moves g's live lanes to the front, starts the next points of the stream in the free lanes, and
-// marks lanes left without a point empty.
+// The start state of the next `lanes` points of the stream (zeros past its end).
+template <class C, class D>
+struct FreshLanes {
+    hn::Vec<D> q[4];
+    size_t count;  // lanes that received a point
+};
+
+template <class C, class D>
+HWY_INLINE FreshLanes<C, D> NextPoints(D d, const Constants<D>& k, const Stream<D>& stream,
+                                       size_t wanted) {
+    using T = hn::TFromD<D>;
+    constexpr size_t kMax = HWY_MAX_BYTES / sizeof(T);
+    const size_t lanes = hn::Lanes(d);
+    FreshLanes<C, D> fresh;
+    fresh.count = HWY_MIN(wanted, stream.count - stream.next);
+    const T* px = stream.x + stream.next;
+    const T* py = stream.y + stream.next;
+    const T* pz = stream.z + stream.next;
+    HWY_ALIGN T padded[3][kMax];
+    if (stream.next + lanes > stream.count) {
+        for (size_t j = 0; j < lanes; ++j) {
+            const bool inside = j < fresh.count;
+            padded[0][j] = inside ? px[j] : T(0);
+            padded[1][j] = inside ? py[j] : T(0);
+            padded[2][j] = inside ? pz[j] : T(0);
+        }
+        px = padded[0];
+        py = padded[1];
+        pz = padded[2];
+    }
+    const hn::Vec<D> x = hn::LoadU(d, px), y = hn::LoadU(d, py), z = hn::LoadU(d, pz);
+    for (int i = 0; i < 4; ++i)
+        fresh.q[i] = hn::MulAdd(z, k.basis[2][i],
+                                hn::MulAdd(y, k.basis[1][i], hn::MulAdd(x, k.basis[0][i], k.origin[i])));
+    return fresh;
+}
+
+// Refills g after writing out its finished lanes. With every lane finished (the usual case for
+// short orbits) the next block of points simply replaces the group. Otherwise the live lanes are
+// compacted to the front (Compress) and only the free lanes take new points.
 template <class C, class D>
 HWY_NOINLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>& stream,
                          hn::Vec<hn::RebindToSigned<D>> step) {
@@ -333,81 +453,74 @@ HWY_NOINLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>&
 
     Flush<C>(d, k, g, stream);
 
-    const auto live = hn::Not(g.finished);
     const size_t liveCount = lanes - g.finishedCount;
-    const size_t freshCount = HWY_MIN(lanes - liveCount, stream.count - stream.next);
-
-    // The next points; past the end of the input, zeros from a padded copy.
-    HWY_ALIGN T padded[3][kMax] = {};
-    const T* px = stream.x + stream.next;
-    const T* py = stream.y + stream.next;
-    const T* pz = stream.z + stream.next;
-    if (stream.next + lanes > stream.count) {
-        for (size_t j = 0; j < freshCount; ++j) {
-            padded[0][j] = px[j];
-            padded[1][j] = py[j];
-            padded[2][j] = pz[j];
-        }
-        px = padded[0];
-        py = padded[1];
-        pz = padded[2];
-    }
-    const V x = hn::LoadU(d, px), y = hn::LoadU(d, py), z = hn::LoadU(d, pz);
-    V q[4];
-    for (int i = 0; i < 4; ++i)
-        q[i] = hn::MulAdd(z, k.basis[2][i],
-                          hn::MulAdd(y, k.basis[1][i], hn::MulAdd(x, k.basis[0][i], k.origin[i])));
-
-    // live lanes compacted to [0, liveCount), fresh ones from liveCount on.
-    HWY_ALIGN T buffer[2 * kMax];
-    HWY_ALIGN TI bufferI[2 * kMax];
-    auto merge = [&](V& state, V fresh) {
-        hn::StoreU(hn::Compress(state, live), d, buffer);
-        hn::StoreU(fresh, d, buffer + liveCount);
-        state = hn::LoadU(d, buffer);
-    };
-    const auto liveI = hn::RebindMask(di, live);
-    auto mergeI = [&](VI& state, VI fresh) {
-        hn::StoreU(hn::Compress(state, liveI), di, bufferI);
-        hn::StoreU(fresh, di, bufferI + liveCount);
-        state = hn::LoadU(di, bufferI);
-    };
-
-    for (int i = 0; i < 4; ++i) {
-        merge(g.z[i], C::kMandelbrot ? k.z0[i] : q[i]);
-        if constexpr (C::kMandelbrot) merge(g.c[i], q[i]);
-    }
-    if constexpr (C::kQuaternionDerivative) {
-        merge(g.dz[0], C::kMandelbrot ? k.zero : k.one);
-        for (int i = 1; i < 4; ++i) merge(g.dz[i], k.zero);
-    } else {
-        merge(g.dz[0], C::kMandelbrot ? k.zero : k.one);
-    }
-    if constexpr (C::kTraps) {
-        for (int i = 0; i < 5; ++i) merge(g.trap[i], k.infinity);
-    }
-    mergeI(g.deadline, hn::Add(step, k.maxIterationsI));
+    const FreshLanes<C, D> fresh = NextPoints<C>(d, k, stream, lanes - liveCount);
     const VI lane = hn::Iota(di, TI(0));
-    const VI freshIndex = hn::IfThenElse(hn::Lt(lane, hn::Set(di, TI(freshCount))),
+    const VI freshIndex = hn::IfThenElse(hn::Lt(lane, hn::Set(di, TI(fresh.count))),
                                          hn::Iota(di, TI(stream.next)), hn::Set(di, TI(-1)));
-    mergeI(g.index, freshIndex);
-    stream.next += freshCount;
+    const VI freshDeadline = hn::Add(step, k.maxIterationsI);
+    const V startDerivative = C::kMandelbrot ? k.zero : k.one;
 
+    if (liveCount == 0) {
+        for (int i = 0; i < 4; ++i) {
+            g.z[i] = C::kMandelbrot ? k.z0[i] : fresh.q[i];
+            if constexpr (C::kMandelbrot) g.c[i] = fresh.q[i];
+        }
+        g.dz[0] = startDerivative;
+        if constexpr (C::kQuaternionDerivative)
+            for (int i = 1; i < 4; ++i) g.dz[i] = k.zero;
+        if constexpr (C::kTraps)
+            for (int i = 0; i < 5; ++i) g.trap[i] = k.infinity;
+        g.deadline = freshDeadline;
+        g.index = freshIndex;
+        g.blockStart = fresh.count == lanes ? stream.next : kNoBlock;
+    } else {
+        // Live lanes compacted to [0, liveCount), fresh ones from liveCount on.
+        const auto live = hn::Not(g.finished);
+        const auto liveI = hn::RebindMask(di, live);
+        HWY_ALIGN T buffer[2 * kMax];
+        HWY_ALIGN TI bufferI[2 * kMax];
+        auto merge = [&](V& state, V freshValue) {
+            hn::StoreU(hn::Compress(state, live), d, buffer);
+            hn::StoreU(freshValue, d, buffer + liveCount);
+            state = hn::LoadU(d, buffer);
+        };
+        auto mergeI = [&](VI& state, VI freshValue) {
+            hn::StoreU(hn::Compress(state, liveI), di, bufferI);
+            hn::StoreU(freshValue, di, bufferI + liveCount);
+            state = hn::LoadU(di, bufferI);
+        };
+        for (int i = 0; i < 4; ++i) {
+            merge(g.z[i], C::kMandelbrot ? k.z0[i] : fresh.q[i]);
+            if constexpr (C::kMandelbrot) merge(g.c[i], fresh.q[i]);
+        }
+        merge(g.dz[0], startDerivative);
+        if constexpr (C::kQuaternionDerivative)
+            for (int i = 1; i < 4; ++i) merge(g.dz[i], k.zero);
+        if constexpr (C::kTraps)
+            for (int i = 0; i < 5; ++i) merge(g.trap[i], k.infinity);
+        mergeI(g.deadline, freshDeadline);
+        mergeI(g.index, freshIndex);
+        g.blockStart = kNoBlock;
+    }
+    stream.next += fresh.count;
     g.finished = hn::RebindMask(d, hn::Lt(g.index, hn::Zero(di)));
     g.finishedCount = hn::CountTrue(d, g.finished);
 }
 
 // ---- The loop --------------------------------------------------------------------------------
 
+// How full a group may stay before it is refilled: `lanes` waits for every lane (whole blocks,
+// no compaction), lanes/2 compacts and refills as soon as half the lanes are free.
 template <class C, class D>
 HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, Stream<D>& stream,
                       KernelStats* stats) {
-    using T = hn::TFromD<D>;
     const hn::RebindToSigned<D> di;
     using TI = hn::TFromD<decltype(di)>;
     const Constants<D> k(d, fractal);
     const size_t lanes = hn::Lanes(d);
-    const size_t refillThreshold = lanes / 2;
+    const size_t refillThreshold =
+        fractal.params.maxIterations >= kCompactionMinIterations ? HWY_MAX(lanes / 2, 1) : lanes;
 
     constexpr int kGroups = 2;
     LaneGroup<D> groups[kGroups];
@@ -419,6 +532,7 @@ HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, Stream
         g.index = hn::Set(di, TI(-1));
         g.finished = hn::RebindMask(d, hn::Lt(g.index, hn::Zero(di)));
         g.finishedCount = lanes;
+        g.blockStart = kNoBlock;
     }
 
     TI step = 0;
@@ -450,7 +564,6 @@ HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, Stream
         stats->usefulLaneIterations += stream.useful;
         stats->issuedLaneIterations += loops * kGroups * lanes;
     }
-    (void)sizeof(T);
 }
 
 // Picks the compile-time configuration that matches the parameters.

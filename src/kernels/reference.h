@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "dual.h"
 
@@ -51,10 +52,18 @@ Quat<Num> scaled(const Quat<Num>& a, Num s) {
 }
 
 // How the general-power path raises z: exponent e, |z|^2 = r2, |v|^2 = v2. Returns z^e and
-// writes |z|^e.
+// writes |z|^e. Float runs the transcendental part in double (see distance-inl.h's PolarPower for
+// why); double and the dual numbers run it in their own type.
 template <typename Num, typename T>
 Quat<Num> polarPower(const Quat<Num>& z, Num r2, Num v2, T exponent, Num& normPower) {
     using std::acos, std::cos, std::exp, std::log, std::sin, std::sqrt;
+    if constexpr (std::is_same_v<Num, float>) {
+        double normPowerWide;
+        const Quat<double> wide = polarPower(Quat<double>{z.w, z.x, z.y, z.z}, double(r2),
+                                             double(v2), double(exponent), normPowerWide);
+        normPower = float(normPowerWide);
+        return {float(wide.w), float(wide.x), float(wide.y), float(wide.z)};
+    }
     if (!(valueOf(r2) > 0)) {
         normPower = Num(T(0));
         return {Num(T(0)), Num(T(0)), Num(T(0)), Num(T(0))};
