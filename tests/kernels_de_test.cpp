@@ -1,1 +1,229 @@
-#include <gtest/gtest.h>
+// tests/kernels_de_test.cpp: the distance estimate's meaning: a safe lower bound on the distance
+// to the set, an exact analytic gradient, and invariance under rotations of the slice and set.
+#include <qjulia/interpolation.h>
+#include <qjulia/kernels.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "kernel_support.h"
+#include "test_support.h"
+
+namespace qjulia {
+namespace {
+
+using testing::evaluateAll;
+using testing::gridInBounds;
+using testing::PointSet;
+using testing::Results;
+
+// The formulas the geometric properties are checked on (double precision: these are properties
+// of the maths, not of rounding).
+std::vector<testing::FormulaCase<double>> geometricCases() {
+    std::vector<testing::FormulaCase<double>> out;
+    for (const auto& c : testing::formulaCases<double>())
+        if (c.name == "julia2-scalar" || c.name == "julia3-scalar" || c.name == "julia2.5-scalar" ||
+            c.name == "mandelbrot2-quaternion" || c.name == "mandelbrot4.5-scalar")
+            out.push_back(c);
+    return out;
+}
+
+bool insideSet(const PreparedFractal<double>& deep, const Vec3<double>& p) {
+    double distance;
+    DistanceOutputs<double> out;
+    out.distance = &distance;
+    evaluateDistance(deep, &p.x, &p.y, &p.z, 1, out, Kernel::scalar());
+    return distance == 0;
+}
+
+// For random exterior points, sample the ball of radius 0.9 DE densely and test every sample with
+// the escape-time test at twice the iteration count: none may be inside. Also estimate the true
+// distance (the nearest inside point found marching out along random directions) and report the
+// typical ratio of true distance to DE.
+TEST(DistanceEstimate, IsASafeLowerBound) {
+    for (const auto& formula : geometricCases()) {
+        SCOPED_TRACE(formula.name);
+        const PreparedFractal<double> f = prepareFractal(formula.params);
+        FractalParams<double> deeper = formula.params;
+        deeper.maxIterations *= 2;
+        const PreparedFractal<double> deep = prepareFractal(deeper);
+        std::mt19937_64 rng(801);
+        std::uniform_real_distribution<double> uniform(-1, 1);
+        auto randomDirection = [&] {
+            Vec3<double> v;
+            do v = {uniform(rng), uniform(rng), uniform(rng)};
+            while (lengthSquared(v) > 1 || lengthSquared(v) < 1e-6);
+            return normalize(v);
+        };
+        std::vector<double> ratios;
+        int tested = 0, violations = 0;
+        // z^p for non-integer p is discontinuous across the negative real axis (the polar form's
+        // axis is undefined there), so the estimate, which assumes an analytic map, can only be a
+        // heuristic near that cut. Integer powers must hold everywhere.
+        const bool integerPower = formula.params.power == std::round(formula.params.power);
+        while (tested < 1000) {
+            const Vec3<double> p = f.bounds.center + randomDirection() * (f.bounds.radius * std::cbrt(0.5 * (uniform(rng) + 1)));
+            double de;
+            DistanceOutputs<double> out;
+            out.distance = &de;
+            evaluateDistance(f, &p.x, &p.y, &p.z, 1, out, Kernel::scalar());
+            if (!(de > 1e-4)) continue;  // inside or on the surface
+            ++tested;
+            const double safe = 0.9 * de;
+            for (int s = 0; s < 150; ++s) {
+                // Half the samples on the ball's surface, half inside it.
+                const double radius = s % 2 ? safe : safe * std::cbrt(0.5 * (uniform(rng) + 1));
+                const Vec3<double> q = p + randomDirection() * radius;
+                if (!insideSet(deep, q)) continue;
+                ++violations;
+                ASSERT_FALSE(integerPower) << "point " << p << " DE " << de << ": " << q
+                                           << " is inside, at distance " << length(q - p);
+                break;
+            }
+            if (tested % 10 == 0) {
+                double nearest = std::numeric_limits<double>::infinity();
+                for (int dir = 0; dir < 48; ++dir) {
+                    const Vec3<double> v = randomDirection();
+                    for (double t = safe; t < std::min(nearest, 12 * de); t += de / 8)
+                        if (insideSet(f, p + v * t)) {
+                            nearest = std::min(nearest, t);
+                            break;
+                        }
+                }
+                if (std::isfinite(nearest)) ratios.push_back(nearest / de);
+            }
+        }
+        ASSERT_FALSE(ratios.empty());
+        std::sort(ratios.begin(), ratios.end());
+        const double median = ratios[ratios.size() / 2];
+        RecordProperty(formula.name + "_median_true_over_de", std::to_string(median));
+        std::printf("[ DE bound ] %-24s true distance / DE: median %.2f (%zu probes); "
+                    "balls violated: %d of %d\n",
+                    formula.name.c_str(), median, ratios.size(), violations, tested);
+        EXPECT_GE(median, 0.9);
+        EXPECT_LE(violations, tested / 100) << "non-integer power: at most 1% of balls";
+    }
+}
+
+// The gradient from forward-mode differentiation equals central differences of the DE, away from
+// the surface and away from the level sets where the iteration count changes.
+TEST(DistanceEstimate, GradientMatchesCentralDifferences) {
+    for (const auto& formula : geometricCases()) {
+        SCOPED_TRACE(formula.name);
+        const PreparedFractal<double> f = prepareFractal(formula.params);
+        const PointSet<double> grid = gridInBounds(f, 14);
+        std::vector<double> gx(grid.size()), gy(grid.size()), gz(grid.size());
+        Results<double> base(grid.size());
+        DistanceOutputs<double> out = base.outputs();
+        out.gradient[0] = gx.data();
+        out.gradient[1] = gy.data();
+        out.gradient[2] = gz.data();
+        evaluateDistance(f, grid.x.data(), grid.y.data(), grid.z.data(), grid.size(), out,
+                         Kernel::automatic());
+        const double h = 1e-6;
+        int compared = 0;
+        for (std::size_t i = 0; i < grid.size(); ++i) {
+            if (!(base.distance[i] > 1e-3)) continue;
+            PointSet<double> probes;
+            for (int axis = 0; axis < 3; ++axis)
+                for (double sign : {1.0, -1.0}) {
+                    double p[3] = {grid.x[i], grid.y[i], grid.z[i]};
+                    p[axis] += sign * h;
+                    probes.add(p[0], p[1], p[2]);
+                }
+            const Results<double> r = evaluateAll(f, probes, Kernel::scalar());
+            if (std::any_of(r.iterations.begin(), r.iterations.end(),
+                            [&](int32_t n) { return n != base.iterations[i]; }))
+                continue;
+            const double numeric[3] = {(r.distance[0] - r.distance[1]) / (2 * h),
+                                       (r.distance[2] - r.distance[3]) / (2 * h),
+                                       (r.distance[4] - r.distance[5]) / (2 * h)};
+            const double analytic[3] = {gx[i], gy[i], gz[i]};
+            const double scale = std::max(
+                1.0, std::sqrt(numeric[0] * numeric[0] + numeric[1] * numeric[1] + numeric[2] * numeric[2]));
+            for (int axis = 0; axis < 3; ++axis)
+                ASSERT_NEAR(analytic[axis], numeric[axis], 1e-5 * scale)
+                    << "point " << i << " axis " << axis << " DE " << base.distance[i];
+            ++compared;
+        }
+        EXPECT_GT(compared, 200);
+    }
+    // Float gradients come from the same code, in float.
+    FractalParams<float> params;
+    const PreparedFractal<float> f = prepareFractal(params);
+    const float x = 1.2f, y = 0.3f, z = -0.2f;
+    float distance, grad[3];
+    DistanceOutputs<float> out;
+    out.distance = &distance;
+    for (int i = 0; i < 3; ++i) out.gradient[i] = &grad[i];
+    evaluateDistance(f, &x, &y, &z, 1, out);
+    EXPECT_GT(distance, 0);
+    EXPECT_GT(grad[0], 0) << "outward: the DE grows away from the set";
+}
+
+// ---- Slices and 4D rotations -----------------------------------------------------------------
+
+// Conjugation q -> u q u* is an automorphism of the quaternions: (u z u*)^p = u z^p u*. So the
+// Julia set of u c u*, seen through the slice rotated by (u, u*), is the unrotated one.
+TEST(SliceRotation, RotatedSliceOfRotatedSetEqualsUnrotated) {
+    testing::Random<double> rng(802);
+    for (const auto& formula : geometricCases()) {
+        SCOPED_TRACE(formula.name);
+        for (int trial = 0; trial < 5; ++trial) {
+            const Quaternion<double> u = rng.unitQuaternion();
+            FractalParams<double> rotated = formula.params;
+            rotated.c = u * formula.params.c * conjugate(u);
+            rotated.z0 = u * formula.params.z0 * conjugate(u);
+            rotated.rotation = {u, conjugate(u)};
+            const PreparedFractal<double> a = prepareFractal(formula.params);
+            const PreparedFractal<double> b = prepareFractal(rotated);
+            EXPECT_NEAR(a.bounds.radius, b.bounds.radius, 1e-12);
+            const PointSet<double> grid = gridInBounds(a, 16);
+            const Results<double> ra = evaluateAll(a, grid, Kernel::automatic());
+            const Results<double> rb = evaluateAll(b, grid, Kernel::automatic());
+            std::size_t mismatches = 0;
+            for (std::size_t i = 0; i < grid.size(); ++i) {
+                if (ra.iterations[i] != rb.iterations[i]) {
+                    ++mismatches;
+                    continue;
+                }
+                ASSERT_NEAR(ra.distance[i], rb.distance[i], 1e-9 * (1 + ra.distance[i])) << i;
+            }
+            EXPECT_LE(mismatches, grid.size() / 1000);
+        }
+    }
+}
+
+// (l, r) is an isometry of R^4: the folded slice stays orthonormal, the slice keeps its distance
+// from the origin (so its bounding sphere), and evaluating through the rotation equals
+// evaluating on the slice rotated by hand.
+TEST(SliceRotation, FourDRotationIsAnIsometry) {
+    testing::Random<double> rng(803);
+    for (int trial = 0; trial < 50; ++trial) {
+        FractalParams<double> params;
+        params.slice.origin = {rng.uniform(-0.3, 0.3), 0, 0, 0};
+        params.rotation = {rng.unitQuaternion(), rng.unitQuaternion()};
+        const PreparedFractal<double> f = prepareFractal(params);
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+                ASSERT_NEAR(dot(f.slice.basis[i], f.slice.basis[j]), i == j ? 1.0 : 0.0, 1e-12);
+        FractalParams<double> plain = params;
+        plain.rotation = {};
+        EXPECT_NEAR(prepareFractal(plain).bounds.radius, f.bounds.radius, 1e-12);
+        FractalParams<double> byHand = plain;
+        byHand.slice.origin = params.rotation.apply(params.slice.origin);
+        for (int i = 0; i < 3; ++i) byHand.slice.basis[i] = params.rotation.apply(params.slice.basis[i]);
+        const PreparedFractal<double> g = prepareFractal(byHand);
+        const PointSet<double> grid = gridInBounds(f, 10);
+        const Results<double> rf = evaluateAll(f, grid, Kernel::automatic());
+        const Results<double> rg = evaluateAll(g, grid, Kernel::automatic());
+        for (std::size_t i = 0; i < grid.size(); ++i) {
+            ASSERT_EQ(rf.iterations[i], rg.iterations[i]) << i;
+            ASSERT_NEAR(rf.distance[i], rg.distance[i], 1e-12 * (1 + rf.distance[i])) << i;
+        }
+    }
+}
+
+}  // namespace
+}  // namespace qjulia
