@@ -60,7 +60,6 @@ struct Constants {
     V bailoutSquared, power, powerSquared;
     V maxIterations, insideIterations, logBailoutHalfInverse, inverseLog2Power;
     V zero, one, two, three, four, nine, quarter, infinity;
-    VI maxIterationsI;
 
     Constants(D d, const PreparedFractal<T>& f) {
         const Slice<T>& s = f.slice;
@@ -88,7 +87,6 @@ struct Constants {
         nine = hn::Set(d, T(9));
         quarter = hn::Set(d, T(0.25));
         infinity = hn::Set(d, std::numeric_limits<T>::infinity());
-        maxIterationsI = hn::Set(hn::RebindToSigned<D>(), f.params.maxIterations);
     }
 };
 
@@ -107,7 +105,7 @@ struct LaneGroup {
     V c[4];       // per-lane c (Mandelbrot only)
     V dz[4];      // z' (quaternion mode); dz[0] alone is |z'| or |z'|^2 in scalar mode
     V trap[5];    // min |z|^2, min |w|, |x|, |y|, |z|
-    VI deadline;  // the step at which the lane reaches maxIterations
+    V elapsed;    // n, the iterations the lane's point has had (exact in T up to 10^7)
     VI index;     // the point in the lane, or -1 for an empty lane
     // What finished lanes left behind, until they are written out.
     V recordR2, recordDerivative2, recordIterations;
@@ -221,7 +219,7 @@ HWY_INLINE void PolarPower(D d, const hn::Vec<D> z[4], hn::Vec<D> r2, hn::Vec<D>
 // z <- z^p + c and the derivative. Finished lanes keep iterating harmlessly; their results are
 // already recorded.
 template <class C, class D>
-HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g, hn::Vec<hn::RebindToSigned<D>> step) {
+HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g) {
     using V = hn::Vec<D>;
     const V v2 = hn::MulAdd(g.z[3], g.z[3], hn::MulAdd(g.z[2], g.z[2], hn::Mul(g.z[1], g.z[1])));
     const V r2 = hn::MulAdd(g.z[0], g.z[0], v2);
@@ -230,23 +228,21 @@ HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g, hn::Vec<hn::Re
         for (int i = 0; i < 4; ++i) g.trap[i + 1] = hn::Min(g.trap[i + 1], hn::Abs(g.z[i]));
     }
     const auto escaped = hn::Gt(r2, k.bailoutSquared);
-    const auto done = hn::Or(escaped, hn::RebindMask(d, hn::Eq(step, g.deadline)));
+    const auto done = hn::Or(escaped, hn::Eq(g.elapsed, k.maxIterations));
     const auto newlyDone = hn::AndNot(g.finished, done);
-    if (HWY_UNLIKELY(!hn::AllFalse(d, newlyDone))) {
-        const hn::RebindToSigned<D> di;
-        const V n = hn::ConvertTo(d, hn::Sub(hn::Add(step, k.maxIterationsI), g.deadline));
-        g.recordR2 = hn::IfThenElse(newlyDone, r2, g.recordR2);
-        g.recordDerivative2 = hn::IfThenElse(newlyDone, DerivativeSquared<C>(g), g.recordDerivative2);
-        g.recordIterations = hn::IfThenElse(newlyDone, hn::IfThenElse(escaped, n, k.insideIterations),
-                                            g.recordIterations);
-        if constexpr (C::kTraps) {
-            for (int i = 0; i < 5; ++i)
-                g.recordTrap[i] = hn::IfThenElse(newlyDone, g.trap[i], g.recordTrap[i]);
-        }
-        g.finished = hn::Or(g.finished, newlyDone);
-        g.finishedCount = hn::CountTrue(d, g.finished);
-        (void)di;
+    // Branchless: with short orbits some lane finishes on most steps but not all, and a branch
+    // on it mispredicts far more often than the masked moves cost (AVX-512 merges them free).
+    // Whether the lane escaped is told later by its recorded |z|^2 against the bailout.
+    g.recordR2 = hn::IfThenElse(newlyDone, r2, g.recordR2);
+    g.recordDerivative2 = hn::IfThenElse(newlyDone, DerivativeSquared<C>(g), g.recordDerivative2);
+    g.recordIterations = hn::IfThenElse(newlyDone, g.elapsed, g.recordIterations);
+    g.elapsed = hn::Add(g.elapsed, k.one);
+    if constexpr (C::kTraps) {
+        for (int i = 0; i < 5; ++i)
+            g.recordTrap[i] = hn::IfThenElse(newlyDone, g.trap[i], g.recordTrap[i]);
     }
+    g.finished = hn::Or(g.finished, newlyDone);
+    g.finishedCount = hn::CountTrue(d, g.finished);
 
     const V* c = C::kMandelbrot ? g.c : k.c;
     V zp[4];
@@ -309,6 +305,9 @@ HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g, hn::Vec<hn::Re
 
 // ---- Stream bookkeeping ----------------------------------------------------------------------
 
+// The stream of one chunk of points. Finished lanes leave raw records (|z|^2, |z'|^2, n, the
+// traps) in the chunk's scratch arrays; Finish turns them into outputs afterwards, in one pass
+// whose logarithms and divisions overlap instead of forming one long dependent chain per group.
 template <class D>
 struct Stream {
     using T = hn::TFromD<D>;
@@ -317,87 +316,132 @@ struct Stream {
     const T* z;
     size_t count;
     size_t next = 0;  // first point not yet handed to a lane
-    const DistanceOutputs<T>* out;
-    uint64_t useful = 0;
+    T* recordR2;
+    T* recordDerivative2;
+    T* recordIterations;
+    T* recordTrap[5];  // null when traps are off
 };
 
-// Writes the results of g's finished, non-empty lanes. When the group holds one contiguous block
-// of points, all finished, the results go out as whole vectors; otherwise lane by lane.
+// Stores the records of g's finished, non-empty lanes. When the group holds one contiguous block
+// of points, all finished, they go out as whole vectors; otherwise lane by lane.
 template <class C, class D>
-HWY_NOINLINE void Flush(D d, const Constants<D>& k, const LaneGroup<D>& g, Stream<D>& stream) {
+HWY_INLINE void Flush(D d, const LaneGroup<D>& g, Stream<D>& stream) {
     using T = hn::TFromD<D>;
-    using V = hn::Vec<D>;
     const hn::RebindToSigned<D> di;
     using TI = hn::TFromD<decltype(di)>;
     constexpr size_t kMax = HWY_MAX_BYTES / sizeof(T);
     const size_t lanes = hn::Lanes(d);
-    const DistanceOutputs<T>& out = *stream.out;
-
-    const auto escaped = hn::Le(g.recordIterations, k.maxIterations);
-    const V logR2 = hn::Log(d, hn::IfThenElse(escaped, g.recordR2, k.one));
-    const auto finite = hn::Lt(g.recordDerivative2, k.infinity);
-    const V estimate = hn::Mul(
-        hn::Mul(k.quarter, hn::Sqrt(hn::Div(g.recordR2, g.recordDerivative2))), logR2);
-    const V distance = hn::IfThenElseZero(hn::And(escaped, finite), estimate);
-    V smooth = k.zero;
-    if (out.smoothIterations) {
-        const V smoothEscaped = hn::NegMulAdd(
-            k.inverseLog2Power, hn::Log2(d, hn::Mul(logR2, k.logBailoutHalfInverse)),
-            hn::Add(g.recordIterations, k.one));
-        smooth = hn::IfThenElse(escaped, smoothEscaped, k.insideIterations);
-    }
-    // Useful work: n applications of f for an escape at n, maxIterations inside.
-    const V work = hn::Min(g.recordIterations, k.maxIterations);
 
     if (g.blockStart != kNoBlock && g.finishedCount == lanes) {
         const size_t base = g.blockStart;
-        hn::StoreU(distance, d, out.distance + base);
-        if (out.smoothIterations) hn::StoreU(smooth, d, out.smoothIterations + base);
-        if (out.iterations) {
-            if constexpr (sizeof(T) == 4) {
-                hn::StoreU(hn::ConvertTo(di, g.recordIterations), di, out.iterations + base);
-            } else {
-                HWY_ALIGN T iterations[kMax];
-                hn::Store(g.recordIterations, d, iterations);
-                for (size_t lane = 0; lane < lanes; ++lane)
-                    out.iterations[base + lane] = static_cast<int32_t>(iterations[lane]);
-            }
-        }
-        if constexpr (C::kTraps) {
-            if (out.trapMinNorm) hn::StoreU(hn::Sqrt(g.recordTrap[0]), d, out.trapMinNorm + base);
-            for (int t = 0; t < 4; ++t)
-                if (out.trapMinPlane[t]) hn::StoreU(g.recordTrap[t + 1], d, out.trapMinPlane[t] + base);
-        }
-        stream.useful += static_cast<uint64_t>(hn::GetLane(hn::SumOfLanes(d, work)));
+        hn::StoreU(g.recordR2, d, stream.recordR2 + base);
+        hn::StoreU(g.recordDerivative2, d, stream.recordDerivative2 + base);
+        hn::StoreU(g.recordIterations, d, stream.recordIterations + base);
+        if constexpr (C::kTraps)
+            for (int t = 0; t < 5; ++t) hn::StoreU(g.recordTrap[t], d, stream.recordTrap[t] + base);
         return;
     }
-
-    HWY_ALIGN T distanceLanes[kMax], smoothLanes[kMax], iterations[kMax], workLanes[kMax];
-    HWY_ALIGN T trap[5][kMax];
+    HWY_ALIGN T r2[kMax], d2[kMax], n[kMax], trap[5][kMax];
     HWY_ALIGN TI index[kMax];
-    hn::Store(distance, d, distanceLanes);
-    hn::Store(smooth, d, smoothLanes);
-    hn::Store(g.recordIterations, d, iterations);
-    hn::Store(work, d, workLanes);
-    if constexpr (C::kTraps) {
-        hn::Store(hn::Sqrt(g.recordTrap[0]), d, trap[0]);
-        for (int i = 1; i < 5; ++i) hn::Store(g.recordTrap[i], d, trap[i]);
-    }
+    hn::Store(g.recordR2, d, r2);
+    hn::Store(g.recordDerivative2, d, d2);
+    hn::Store(g.recordIterations, d, n);
+    if constexpr (C::kTraps)
+        for (int t = 0; t < 5; ++t) hn::Store(g.recordTrap[t], d, trap[t]);
     const auto finishedI = hn::RebindMask(di, g.finished);
     hn::Store(hn::IfThenElse(finishedI, g.index, hn::Set(di, TI(-1))), di, index);
     for (size_t lane = 0; lane < lanes; ++lane) {
         if (index[lane] < 0) continue;
         const size_t i = static_cast<size_t>(index[lane]);
-        stream.useful += static_cast<uint64_t>(workLanes[lane]);
-        out.distance[i] = distanceLanes[lane];
-        if (out.iterations) out.iterations[i] = static_cast<int32_t>(iterations[lane]);
-        if (out.smoothIterations) out.smoothIterations[i] = smoothLanes[lane];
+        stream.recordR2[i] = r2[lane];
+        stream.recordDerivative2[i] = d2[lane];
+        stream.recordIterations[i] = n[lane];
+        if constexpr (C::kTraps)
+            for (int t = 0; t < 5; ++t) stream.recordTrap[t][i] = trap[t][lane];
+    }
+}
+
+// Records -> outputs for points [0, count) of a chunk whose outputs start at `out`. Returns the
+// useful work: n applications of f for an escape at n, maxIterations inside.
+template <class C, class D>
+HWY_NOINLINE uint64_t Finish(D d, const Constants<D>& k, const Stream<D>& stream,
+                             const DistanceOutputs<hn::TFromD<D>>& out, size_t count) {
+    using T = hn::TFromD<D>;
+    using V = hn::Vec<D>;
+    const hn::RebindToSigned<D> di;
+    constexpr size_t kMax = HWY_MAX_BYTES / sizeof(T);
+    const size_t lanes = hn::Lanes(d);
+    uint64_t useful = 0;
+    for (size_t i = 0; i < count; i += lanes) {
+        const size_t valid = HWY_MIN(lanes, count - i);
+        // The scratch arrays are padded to whole vectors; the padding holds harmless values.
+        const V r2 = hn::LoadU(d, stream.recordR2 + i);
+        const V d2 = hn::LoadU(d, stream.recordDerivative2 + i);
+        const V n = hn::LoadU(d, stream.recordIterations + i);
+        const auto escaped = hn::Gt(r2, k.bailoutSquared);
+        const V iterations = hn::IfThenElse(escaped, n, k.insideIterations);
+        const V logR2 = hn::Log(d, hn::IfThenElse(escaped, r2, k.one));
+        const auto finite = hn::Lt(d2, k.infinity);
+        const V estimate = hn::Mul(hn::Mul(k.quarter, hn::Sqrt(hn::Div(r2, d2))), logR2);
+        const V distance = hn::IfThenElseZero(hn::And(escaped, finite), estimate);
+        V smooth = k.zero;
+        if (out.smoothIterations) {
+            const V smoothEscaped = hn::NegMulAdd(
+                k.inverseLog2Power, hn::Log2(d, hn::Mul(logR2, k.logBailoutHalfInverse)),
+                hn::Add(iterations, k.one));
+            smooth = hn::IfThenElse(escaped, smoothEscaped, k.insideIterations);
+        }
+        V trap[5];
         if constexpr (C::kTraps) {
-            if (out.trapMinNorm) out.trapMinNorm[i] = trap[0][lane];
-            for (int t = 0; t < 4; ++t)
-                if (out.trapMinPlane[t]) out.trapMinPlane[t][i] = trap[t + 1][lane];
+            trap[0] = hn::Sqrt(hn::LoadU(d, stream.recordTrap[0] + i));
+            for (int t = 1; t < 5; ++t) trap[t] = hn::LoadU(d, stream.recordTrap[t] + i);
+        }
+        const V work = n;
+        if (valid == lanes) {
+            useful += static_cast<uint64_t>(hn::GetLane(hn::SumOfLanes(d, work)));
+            hn::StoreU(distance, d, out.distance + i);
+            if (out.smoothIterations) hn::StoreU(smooth, d, out.smoothIterations + i);
+            if (out.iterations) {
+                if constexpr (sizeof(T) == 4) {
+                    hn::StoreU(hn::ConvertTo(di, iterations), di, out.iterations + i);
+                } else {
+                    HWY_ALIGN T lanesN[kMax];
+                    hn::Store(iterations, d, lanesN);
+                    for (size_t j = 0; j < lanes; ++j)
+                        out.iterations[i + j] = static_cast<int32_t>(lanesN[j]);
+                }
+            }
+            if constexpr (C::kTraps) {
+                if (out.trapMinNorm) hn::StoreU(trap[0], d, out.trapMinNorm + i);
+                for (int t = 0; t < 4; ++t)
+                    if (out.trapMinPlane[t]) hn::StoreU(trap[t + 1], d, out.trapMinPlane[t] + i);
+            }
+            continue;
+        }
+        // The last, partial vector: lane by lane.
+        HWY_ALIGN T values[8][kMax];
+        hn::Store(distance, d, values[0]);
+        hn::Store(smooth, d, values[1]);
+        hn::Store(iterations, d, values[2]);
+        hn::Store(work, d, values[3]);
+        if constexpr (C::kTraps)
+            for (int t = 0; t < 4; ++t) hn::Store(trap[t], d, values[4 + t]);
+        HWY_ALIGN T lastTrap[kMax];
+        if constexpr (C::kTraps) hn::Store(trap[4], d, lastTrap);
+        for (size_t j = 0; j < valid; ++j) {
+            useful += static_cast<uint64_t>(values[3][j]);
+            out.distance[i + j] = values[0][j];
+            if (out.smoothIterations) out.smoothIterations[i + j] = values[1][j];
+            if (out.iterations) out.iterations[i + j] = static_cast<int32_t>(values[2][j]);
+            if constexpr (C::kTraps) {
+                if (out.trapMinNorm) out.trapMinNorm[i + j] = values[4][j];
+                for (int t = 0; t < 3; ++t)
+                    if (out.trapMinPlane[t]) out.trapMinPlane[t][i + j] = values[5 + t][j];
+                if (out.trapMinPlane[3]) out.trapMinPlane[3][i + j] = lastTrap[j];
+            }
         }
     }
+    return useful;
 }
 
 // The start state of the next `lanes` points of the stream (zeros past its end).
@@ -441,8 +485,7 @@ HWY_INLINE FreshLanes<C, D> NextPoints(D d, const Constants<D>& k, const Stream<
 // short orbits) the next block of points simply replaces the group. Otherwise the live lanes are
 // compacted to the front (Compress) and only the free lanes take new points.
 template <class C, class D>
-HWY_NOINLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>& stream,
-                         hn::Vec<hn::RebindToSigned<D>> step) {
+HWY_INLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>& stream) {
     using T = hn::TFromD<D>;
     using V = hn::Vec<D>;
     const hn::RebindToSigned<D> di;
@@ -451,14 +494,13 @@ HWY_NOINLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>&
     constexpr size_t kMax = HWY_MAX_BYTES / sizeof(T);
     const size_t lanes = hn::Lanes(d);
 
-    Flush<C>(d, k, g, stream);
+    Flush<C>(d, g, stream);
 
     const size_t liveCount = lanes - g.finishedCount;
     const FreshLanes<C, D> fresh = NextPoints<C>(d, k, stream, lanes - liveCount);
     const VI lane = hn::Iota(di, TI(0));
     const VI freshIndex = hn::IfThenElse(hn::Lt(lane, hn::Set(di, TI(fresh.count))),
                                          hn::Iota(di, TI(stream.next)), hn::Set(di, TI(-1)));
-    const VI freshDeadline = hn::Add(step, k.maxIterationsI);
     const V startDerivative = C::kMandelbrot ? k.zero : k.one;
 
     if (liveCount == 0) {
@@ -471,7 +513,7 @@ HWY_NOINLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>&
             for (int i = 1; i < 4; ++i) g.dz[i] = k.zero;
         if constexpr (C::kTraps)
             for (int i = 0; i < 5; ++i) g.trap[i] = k.infinity;
-        g.deadline = freshDeadline;
+        g.elapsed = k.zero;
         g.index = freshIndex;
         g.blockStart = fresh.count == lanes ? stream.next : kNoBlock;
     } else {
@@ -499,7 +541,7 @@ HWY_NOINLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>&
             for (int i = 1; i < 4; ++i) merge(g.dz[i], k.zero);
         if constexpr (C::kTraps)
             for (int i = 0; i < 5; ++i) merge(g.trap[i], k.infinity);
-        mergeI(g.deadline, freshDeadline);
+        merge(g.elapsed, k.zero);
         mergeI(g.index, freshIndex);
         g.blockStart = kNoBlock;
     }
@@ -510,73 +552,99 @@ HWY_NOINLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>&
 
 // ---- The loop --------------------------------------------------------------------------------
 
-// How full a group may stay before it is refilled: `lanes` waits for every lane (whole blocks,
-// no compaction), lanes/2 compacts and refills as soon as half the lanes are free.
+// One chunk: the lane loop, then Finish. How full a group may stay before it is refilled:
+// `lanes` waits for every lane (whole blocks, no compaction); lanes/2 compacts and refills as soon
+// as half the lanes are free.
 template <class C, class D>
-HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, Stream<D>& stream,
-                      KernelStats* stats) {
+HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, int maxIterations, Stream<D>& stream,
+                           uint64_t& loops) {
     const hn::RebindToSigned<D> di;
     using TI = hn::TFromD<decltype(di)>;
-    const Constants<D> k(d, fractal);
     const size_t lanes = hn::Lanes(d);
     const size_t refillThreshold =
-        fractal.params.maxIterations >= kCompactionMinIterations ? HWY_MAX(lanes / 2, 1) : lanes;
+        maxIterations >= kCompactionMinIterations ? HWY_MAX(lanes / 2, 1) : lanes;
 
-    constexpr int kGroups = 2;
-    LaneGroup<D> groups[kGroups];
-    for (LaneGroup<D>& g : groups) {
+    // Two groups in flight, as named locals: with Refill and Flush inlined, nothing takes their
+    // address and the compiler keeps the hot state in registers. (An array of groups, or state
+    // in memory, puts a store-to-load round trip on every step's dependency chain.)
+    auto init = [&](LaneGroup<D>& g) {
         for (int i = 0; i < 4; ++i) g.z[i] = g.c[i] = g.dz[i] = k.zero;
         for (int i = 0; i < 5; ++i) g.trap[i] = g.recordTrap[i] = k.infinity;
         g.recordR2 = g.recordDerivative2 = g.recordIterations = k.zero;
-        g.deadline = hn::Zero(di);
+        g.elapsed = k.zero;
         g.index = hn::Set(di, TI(-1));
         g.finished = hn::RebindMask(d, hn::Lt(g.index, hn::Zero(di)));
         g.finishedCount = lanes;
         g.blockStart = kNoBlock;
-    }
+    };
+    LaneGroup<D> a, b;
+    init(a);
+    init(b);
 
-    TI step = 0;
-    uint64_t loops = 0;
     for (;;) {
-        const auto stepVector = hn::Set(di, step);
-        bool anyLive = false;
-        for (LaneGroup<D>& g : groups) {
-            if (g.finishedCount >= refillThreshold && stream.next < stream.count)
-                Refill<C>(d, k, g, stream, stepVector);
-            anyLive |= g.finishedCount < lanes;
-        }
-        if (!anyLive) break;
-        Step<C>(d, k, groups[0], stepVector);
-        Step<C>(d, k, groups[1], stepVector);
+        if (a.finishedCount >= refillThreshold && stream.next < stream.count)
+            Refill<C>(d, k, a, stream);
+        if (b.finishedCount >= refillThreshold && stream.next < stream.count)
+            Refill<C>(d, k, b, stream);
+        if (a.finishedCount == lanes && b.finishedCount == lanes) break;
+        Step<C>(d, k, a);
+        Step<C>(d, k, b);
         ++loops;
-        ++step;
-        // Keep the step counter far from overflow: deadlines are relative to it.
-        if (HWY_UNLIKELY(step > (TI(1) << 30))) {
-            const auto shift = hn::Set(di, step);
-            for (LaneGroup<D>& g : groups) g.deadline = hn::Sub(g.deadline, shift);
-            step = 0;
-        }
     }
-    for (LaneGroup<D>& g : groups) Flush<C>(d, k, g, stream);
+    Flush<C>(d, a, stream);
+    Flush<C>(d, b, stream);
+}
 
+// Points per chunk: the records of a chunk stay in L1/L2, and a chunk's step count stays small.
+constexpr size_t kChunkPoints = 2048;
+
+template <class C, class D>
+HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const hn::TFromD<D>* x,
+                      const hn::TFromD<D>* y, const hn::TFromD<D>* z, size_t count,
+                      const DistanceOutputs<hn::TFromD<D>>& out, KernelStats* stats) {
+    using T = hn::TFromD<D>;
+    constexpr size_t kMax = HWY_MAX_BYTES / sizeof(T);
+    const Constants<D> k(d, fractal);
+    HWY_ALIGN T records[3 + 5][kChunkPoints + kMax];
+    uint64_t loops = 0, useful = 0;
+    for (size_t start = 0; start < count; start += kChunkPoints) {
+        const size_t n = HWY_MIN(kChunkPoints, count - start);
+        Stream<D> stream{x + start, y + start, z + start, n, 0, records[0], records[1], records[2],
+                         {records[3], records[4], records[5], records[6], records[7]}};
+        RunChunk<C>(d, k, fractal.params.maxIterations, stream, loops);
+        // Finish reads whole vectors: give the lanes past the chunk's end defined values.
+        for (auto& r : records)
+            for (size_t j = n; j < n + hn::Lanes(d); ++j) r[j] = T(1);
+        DistanceOutputs<T> chunkOut = out;
+        auto advance = [start](auto*& p) {
+            if (p) p += start;
+        };
+        advance(chunkOut.distance);
+        advance(chunkOut.iterations);
+        advance(chunkOut.smoothIterations);
+        advance(chunkOut.trapMinNorm);
+        for (auto*& p : chunkOut.trapMinPlane) advance(p);
+        useful += Finish<C>(d, k, stream, chunkOut, n);
+    }
     if (stats) {
-        stats->points += stream.count;
-        stats->usefulLaneIterations += stream.useful;
-        stats->issuedLaneIterations += loops * kGroups * lanes;
+        stats->points += count;
+        stats->usefulLaneIterations += useful;
+        stats->issuedLaneIterations += loops * 2 * hn::Lanes(d);
     }
 }
 
 // Picks the compile-time configuration that matches the parameters.
 template <class D, bool kMandelbrot>
-HWY_INLINE void RunFormula(D d, const PreparedFractal<hn::TFromD<D>>& fractal, Stream<D>& stream,
+HWY_INLINE void RunFormula(D d, const PreparedFractal<hn::TFromD<D>>& fractal,
+                           const hn::TFromD<D>* x, const hn::TFromD<D>* y, const hn::TFromD<D>* z,
+                           size_t count, const DistanceOutputs<hn::TFromD<D>>& out,
                            KernelStats* stats) {
     const FractalParams<hn::TFromD<D>>& p = fractal.params;
     const bool quaternion = p.derivative == DerivativeMode::Quaternion;
-    const DistanceOutputs<hn::TFromD<D>>& out = *stream.out;
     const bool traps = out.trapMinNorm || out.trapMinPlane[0] || out.trapMinPlane[1] ||
                        out.trapMinPlane[2] || out.trapMinPlane[3];
     const int power = p.power == 2 ? 2 : (p.power == 3 ? 3 : 0);
-    auto go = [&](auto config) { Run<decltype(config)>(d, fractal, stream, stats); };
+    auto go = [&](auto config) { Run<decltype(config)>(d, fractal, x, y, z, count, out, stats); };
 #define QJULIA_POWER_CASE(P)                                                       \
     if (power == P) {                                                              \
         if (quaternion) {                                                          \

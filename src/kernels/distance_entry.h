@@ -25,8 +25,7 @@ void QJULIA_KERNEL_NAME(const PreparedFractal<QJULIA_KERNEL_T>& fractal,
                         const DistanceOutputs<QJULIA_KERNEL_T>& out, KernelStats* stats) {
     using D = hn::ScalableTag<QJULIA_KERNEL_T>;
     const D d;
-    Stream<D> stream{x, y, z, count, 0, &out, 0};
-    RunFormula<D, QJULIA_KERNEL_MANDELBROT != 0>(d, fractal, stream, stats);
+    RunFormula<D, QJULIA_KERNEL_MANDELBROT != 0>(d, fractal, x, y, z, count, out, stats);
 }
 
 }  // namespace qjulia::kernels::HWY_NAMESPACE
