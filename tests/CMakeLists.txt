@@ -23,5 +23,5 @@ set_tests_properties(cli.info PROPERTIES
 add_test(NAME cli.no_subcommand COMMAND qjulia)
 set_tests_properties(cli.no_subcommand PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli.unknown_flag_exit_code
-         COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:qjulia> -DARGS=info;--no-such-flag
+         COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:qjulia> -DARGS=info|--no-such-flag
                  -DEXPECTED=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)

@@ -564,9 +564,11 @@ HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, int maxIterations, Stream
     const size_t refillThreshold =
         maxIterations >= kCompactionMinIterations ? HWY_MAX(lanes / 2, 1) : lanes;
 
-    // Two groups in flight, as named locals: with Refill and Flush inlined, nothing takes their
-    // address and the compiler keeps the hot state in registers. (An array of groups, or state
-    // in memory, puts a store-to-load round trip on every step's dependency chain.)
+    // Four groups in flight, as named locals: with Refill and Flush inlined, nothing takes their
+    // address and the compiler keeps the hot state in registers. (An array of groups, or state in
+    // memory, puts a store-to-load round trip on every step's dependency chain.) One step is a
+    // chain of about 18 cycles; four independent chains cover it and the refills' mispredicted
+    // branches (measured: 2 groups 1.32, 3 groups 1.43, 4 groups 1.51 Giter/s on AVX3).
     auto init = [&](LaneGroup<D>& g) {
         for (int i = 0; i < 4; ++i) g.z[i] = g.c[i] = g.dz[i] = k.zero;
         for (int i = 0; i < 5; ++i) g.trap[i] = g.recordTrap[i] = k.infinity;
@@ -577,22 +579,32 @@ HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, int maxIterations, Stream
         g.finishedCount = lanes;
         g.blockStart = kNoBlock;
     };
-    LaneGroup<D> a, b;
-    init(a);
-    init(b);
-
+    LaneGroup<D> g0, g1, g2, g3;
+    init(g0);
+    init(g1);
+    init(g2);
+    init(g3);
+    auto refillIfDue = [&](LaneGroup<D>& g) {
+        if (g.finishedCount >= refillThreshold && stream.next < stream.count)
+            Refill<C>(d, k, g, stream);
+    };
     for (;;) {
-        if (a.finishedCount >= refillThreshold && stream.next < stream.count)
-            Refill<C>(d, k, a, stream);
-        if (b.finishedCount >= refillThreshold && stream.next < stream.count)
-            Refill<C>(d, k, b, stream);
-        if (a.finishedCount == lanes && b.finishedCount == lanes) break;
-        Step<C>(d, k, a);
-        Step<C>(d, k, b);
-        ++loops;
+        refillIfDue(g0);
+        refillIfDue(g1);
+        refillIfDue(g2);
+        refillIfDue(g3);
+        if (g0.finishedCount + g1.finishedCount + g2.finishedCount + g3.finishedCount == 4 * lanes)
+            break;
+        Step<C>(d, k, g0);
+        Step<C>(d, k, g1);
+        Step<C>(d, k, g2);
+        Step<C>(d, k, g3);
+        loops += 4;
     }
-    Flush<C>(d, a, stream);
-    Flush<C>(d, b, stream);
+    Flush<C>(d, g0, stream);
+    Flush<C>(d, g1, stream);
+    Flush<C>(d, g2, stream);
+    Flush<C>(d, g3, stream);
 }
 
 // Points per chunk: the records of a chunk stay in L1/L2, and a chunk's step count stays small.
@@ -606,7 +618,7 @@ HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const 
     constexpr size_t kMax = HWY_MAX_BYTES / sizeof(T);
     const Constants<D> k(d, fractal);
     HWY_ALIGN T records[3 + 5][kChunkPoints + kMax];
-    uint64_t loops = 0, useful = 0;
+    uint64_t loops = 0, useful = 0;  // loops: group steps issued
     for (size_t start = 0; start < count; start += kChunkPoints) {
         const size_t n = HWY_MIN(kChunkPoints, count - start);
         Stream<D> stream{x + start, y + start, z + start, n, 0, records[0], records[1], records[2],
@@ -629,7 +641,7 @@ HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const 
     if (stats) {
         stats->points += count;
         stats->usefulLaneIterations += useful;
-        stats->issuedLaneIterations += loops * 2 * hn::Lanes(d);
+        stats->issuedLaneIterations += loops * hn::Lanes(d);
     }
 }
 
