@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
     qjulia::bench::registerKernelBenchmarks();
     benchmark::Initialize(&restCount, rest.data());
     if (benchmark::ReportUnrecognizedArguments(restCount, rest.data())) return 1;
-    benchmark::RunSpecifiedBenchmarks();
+    qjulia::bench::SummaryReporter reporter;
+    benchmark::RunSpecifiedBenchmarks(&reporter);
     benchmark::Shutdown();
     qjulia::bench::printKernelSummary();
     return 0;

@@ -9,7 +9,6 @@
 #include <oneapi/tbb/info.h>
 #include <qjulia/kernels.h>
 
-#include <chrono>
 #include <map>
 #include <mutex>
 #include <string>
@@ -57,6 +56,8 @@ FractalParams<T> formulaParams(const std::string& formula) {
     FractalParams<T> p;  // c = (-0.2, 0.8, 0, 0), bailout 2: the standard case
     p.maxIterations = 32;
     if (formula == "quadratic-quaternion") p.derivative = DerivativeMode::Quaternion;
+    // Deep orbits, as near the surface of a close-up: where lane compaction pays.
+    if (formula == "quadratic-deep") p.maxIterations = 256;
     if (formula == "cubic") {
         p.power = 3;
         p.c = {-0.1, 0.6, 0.2, 0};
@@ -74,25 +75,21 @@ FractalParams<T> formulaParams(const std::string& formula) {
     return p;
 }
 
-const char* kFormulas[] = {"quadratic", "quadratic-quaternion", "cubic", "power2.5", "mandelbrot"};
+const char* kFormulas[] = {
+    "quadratic", "quadratic-quaternion", "quadratic-deep", "cubic", "power2.5", "mandelbrot"};
 
 // ---- Results shared with the summary ---------------------------------------------------------
 
 struct Measured {
-    double rate = 0;  // useful lane-iterations per second
+    double rate = 0;  // useful lane-iterations per second, all threads together
     double usefulFraction = 0;
 };
-std::mutex resultsMutex;
-std::map<std::string, Measured> results;  // key: case name without the thread suffix + threads
-
-std::string resultKey(const std::string& name, int threads) {
-    return name + (threads == 1 ? "" : fmt::format(" ({} threads)", threads));
-}
+std::map<std::string, Measured> results;  // "julia/<formula>/<precision>/<kernel>[ (N threads)]"
 
 // ---- The benchmark ---------------------------------------------------------------------------
 
 template <typename T>
-void kernelCase(benchmark::State& state, std::string formula, Kernel kernel, std::string name) {
+void kernelCase(benchmark::State& state, std::string formula, Kernel kernel) {
     static std::mutex setupMutex;
     const PreparedFractal<T> f = prepareFractal(formulaParams<T>(formula));
     Points<T> points;
@@ -108,26 +105,17 @@ void kernelCase(benchmark::State& state, std::string formula, Kernel kernel, std
     out.iterations = iterations.data();
 
     KernelStats stats;
-    const auto start = std::chrono::steady_clock::now();
     for (auto _ : state) {
         evaluateDistance(f, points.x.data(), points.y.data(), points.z.data(), n, out, kernel,
                          &stats);
         benchmark::DoNotOptimize(distance.data());
     }
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-    state.counters["iters/s"] = benchmark::Counter(double(stats.usefulLaneIterations),
-                                                   benchmark::Counter::kIsRate);
+    // A rate over real time, summed over threads: each thread runs the whole point set.
+    state.counters["iters/s"] =
+        benchmark::Counter(double(stats.usefulLaneIterations), benchmark::Counter::kIsRate);
     state.counters["useful_lanes"] =
         benchmark::Counter(stats.usefulLaneFraction(), benchmark::Counter::kAvgThreads);
     state.SetItemsProcessed(int64_t(stats.points));
-
-    std::lock_guard<std::mutex> lock(resultsMutex);
-    Measured& m = results[resultKey(name, state.threads())];
-    // Threads run the same work side by side: the case's rate is their sum.
-    m.rate += double(stats.usefulLaneIterations) / seconds;
-    m.usefulFraction = stats.usefulLaneFraction();
 }
 
 template <typename T>
@@ -139,8 +127,8 @@ void registerPrecision(const char* precision) {
         for (Kernel kernel : kernels) {
             const std::string name =
                 fmt::format("julia/{}/{}/{}", formula, precision, kernelName(kernel));
-            auto* b = benchmark::RegisterBenchmark(name.c_str(), kernelCase<T>, std::string(formula),
-                                                   kernel, name);
+            auto* b = benchmark::RegisterBenchmark(name.c_str(), kernelCase<T>,
+                                                   std::string(formula), kernel);
             b->UseRealTime()->Unit(benchmark::kMillisecond)->Threads(1);
             if (allThreads > 1) b->Threads(allThreads);
         }
@@ -158,6 +146,24 @@ void registerKernelBenchmarks() {
     registerPrecision<double>("f64");
 }
 
+void SummaryReporter::ReportRuns(const std::vector<Run>& runs) {
+    for (const Run& run : runs) {
+        const std::string name = run.run_name.function_name;
+        // With --benchmark_repetitions the median, reported after the repetitions, wins.
+        const bool median = run.run_type == Run::RT_Aggregate && run.aggregate_name == "median";
+        if (name.rfind("julia/", 0) != 0 || (run.run_type != Run::RT_Iteration && !median))
+            continue;
+        const auto rate = run.counters.find("iters/s");
+        const auto fraction = run.counters.find("useful_lanes");
+        if (rate == run.counters.end()) continue;
+        const std::string key =
+            name + (run.threads == 1 ? "" : fmt::format(" ({} threads)", run.threads));
+        results[key] = {rate->second.value,
+                        fraction == run.counters.end() ? 0.0 : fraction->second.value};
+    }
+    ConsoleReporter::ReportRuns(runs);
+}
+
 void printKernelSummary() {
     if (results.empty()) return;
     fmt::print("\nqjulia-bench kernel summary (grid {}^3, useful lane-iterations):\n", gridSize);
@@ -167,7 +173,8 @@ void printKernelSummary() {
         std::string scalarKey = key;
         const std::size_t kernelStart = key.rfind('/') + 1;
         const std::size_t kernelEnd = key.find(' ', kernelStart);
-        scalarKey.replace(kernelStart, (kernelEnd == std::string::npos ? key.size() : kernelEnd) - kernelStart,
+        scalarKey.replace(kernelStart,
+                          (kernelEnd == std::string::npos ? key.size() : kernelEnd) - kernelStart,
                           "scalar");
         const auto scalar = results.find(scalarKey);
         const std::string speedup = scalar != results.end() && scalar->second.rate > 0

@@ -27,7 +27,8 @@ struct Operands {
         std::normal_distribution<T> normal;
         std::uniform_real_distribution<T> noise(-drift, drift);
         for (int i = 0; i < kOperands; ++i) {
-            Quaternion<T> q = normalize(Quaternion<T>{normal(rng), normal(rng), normal(rng), normal(rng)});
+            Quaternion<T> q =
+                normalize(Quaternion<T>{normal(rng), normal(rng), normal(rng), normal(rng)});
             Mat3<T> m = toMatrix(q);
             if (drift > 0) {
                 q = q * (T(1) + noise(rng));

@@ -62,7 +62,8 @@ TYPED_TEST(InterpolationTest, ConstantAngularSpeed) {
         Quaternion<T> previous = a;
         for (int s = 1; s <= kSteps; ++s) {
             const Quaternion<T> current = slerp(a, b, T(s) / kSteps);
-            ASSERT_NEAR(angleBetween(previous, current), total / kSteps, T(2e-3) * total + Tolerance<T>::kLoose * 10)
+            ASSERT_NEAR(angleBetween(previous, current), total / kSteps,
+                        T(2e-3) * total + Tolerance<T>::kLoose * 10)
                 << "seed " << rng.seed() << " case " << n << " step " << s;
             previous = current;
         }
@@ -137,7 +138,8 @@ TYPED_TEST(InterpolationTest, SplinePassesThroughKeysSmoothly) {
         ASSERT_LE(maxAbsDifference(velocityIn, velocityOut), T(2e-3) + tol * 100)
             << "trial " << trial;
     }
-    EXPECT_THROW(QuaternionSpline<T>({0, 0}, {Quaternion<T>::one(), Quaternion<T>::one()}), MathError);
+    EXPECT_THROW(QuaternionSpline<T>({0, 0}, {Quaternion<T>::one(), Quaternion<T>::one()}),
+                 MathError);
     EXPECT_THROW(QuaternionSpline<T>({0}, {}), MathError);
     const QuaternionSpline<T> single({5}, {Quaternion<T>::i()});
     EXPECT_EQ(single.evaluate(-1), Quaternion<T>::i());

@@ -93,8 +93,10 @@ struct Results {
     KernelStats stats;
 
     explicit Results(std::size_t n)
-        : distance(n), smooth(n), trapNorm(n), trapPlane{std::vector<T>(n), std::vector<T>(n),
-                                                         std::vector<T>(n), std::vector<T>(n)},
+        : distance(n),
+          smooth(n),
+          trapNorm(n),
+          trapPlane{std::vector<T>(n), std::vector<T>(n), std::vector<T>(n), std::vector<T>(n)},
           iterations(n) {}
 
     DistanceOutputs<T> outputs() {

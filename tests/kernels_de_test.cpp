@@ -63,7 +63,9 @@ TEST(DistanceEstimate, IsASafeLowerBound) {
         // heuristic near that cut. Integer powers must hold everywhere.
         const bool integerPower = formula.params.power == std::round(formula.params.power);
         while (tested < 1000) {
-            const Vec3<double> p = f.bounds.center + randomDirection() * (f.bounds.radius * std::cbrt(0.5 * (uniform(rng) + 1)));
+            const Vec3<double> p =
+                f.bounds.center +
+                randomDirection() * (f.bounds.radius * std::cbrt(0.5 * (uniform(rng) + 1)));
             double de;
             DistanceOutputs<double> out;
             out.distance = &de;
@@ -98,9 +100,10 @@ TEST(DistanceEstimate, IsASafeLowerBound) {
         std::sort(ratios.begin(), ratios.end());
         const double median = ratios[ratios.size() / 2];
         RecordProperty(formula.name + "_median_true_over_de", std::to_string(median));
-        std::printf("[ DE bound ] %-24s true distance / DE: median %.2f (%zu probes); "
-                    "balls violated: %d of %d\n",
-                    formula.name.c_str(), median, ratios.size(), violations, tested);
+        std::printf(
+            "[ DE bound ] %-24s true distance / DE: median %.2f (%zu probes); "
+            "balls violated: %d of %d\n",
+            formula.name.c_str(), median, ratios.size(), violations, tested);
         EXPECT_GE(median, 0.9);
         EXPECT_LE(violations, tested / 100) << "non-integer power: at most 1% of balls";
     }
@@ -140,8 +143,9 @@ TEST(DistanceEstimate, GradientMatchesCentralDifferences) {
                                        (r.distance[2] - r.distance[3]) / (2 * h),
                                        (r.distance[4] - r.distance[5]) / (2 * h)};
             const double analytic[3] = {gx[i], gy[i], gz[i]};
-            const double scale = std::max(
-                1.0, std::sqrt(numeric[0] * numeric[0] + numeric[1] * numeric[1] + numeric[2] * numeric[2]));
+            const double scale =
+                std::max(1.0, std::sqrt(numeric[0] * numeric[0] + numeric[1] * numeric[1] +
+                                        numeric[2] * numeric[2]));
             for (int axis = 0; axis < 3; ++axis)
                 ASSERT_NEAR(analytic[axis], numeric[axis], 1e-5 * scale)
                     << "point " << i << " axis " << axis << " DE " << base.distance[i];
@@ -213,7 +217,8 @@ TEST(SliceRotation, FourDRotationIsAnIsometry) {
         EXPECT_NEAR(prepareFractal(plain).bounds.radius, f.bounds.radius, 1e-12);
         FractalParams<double> byHand = plain;
         byHand.slice.origin = params.rotation.apply(params.slice.origin);
-        for (int i = 0; i < 3; ++i) byHand.slice.basis[i] = params.rotation.apply(params.slice.basis[i]);
+        for (int i = 0; i < 3; ++i)
+            byHand.slice.basis[i] = params.rotation.apply(params.slice.basis[i]);
         const PreparedFractal<double> g = prepareFractal(byHand);
         const PointSet<double> grid = gridInBounds(f, 10);
         const Results<double> rf = evaluateAll(f, grid, Kernel::automatic());

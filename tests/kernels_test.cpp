@@ -30,7 +30,8 @@ constexpr T kDistanceTolerance = std::is_same_v<T, float> ? T(1e-4) : T(1e-10);
 // points are found with the double reference and set aside (and counted). For double, every
 // point counts.
 template <typename T>
-std::vector<bool> wellConditioned(const FractalParams<T>& params, const testing::PointSet<T>& points) {
+std::vector<bool> wellConditioned(const FractalParams<T>& params,
+                                  const testing::PointSet<T>& points) {
     std::vector<bool> keep(points.size(), true);
     if constexpr (std::is_same_v<T, float>) {
         FractalParams<double> wide;
@@ -39,7 +40,9 @@ std::vector<bool> wellConditioned(const FractalParams<T>& params, const testing:
         wide.derivative = params.derivative;
         wide.maxIterations = params.maxIterations;
         wide.bailout = params.bailout;
-        auto widen = [](const Quaternion<float>& q) { return Quaternion<double>{q.w, q.x, q.y, q.z}; };
+        auto widen = [](const Quaternion<float>& q) {
+            return Quaternion<double>{q.w, q.x, q.y, q.z};
+        };
         wide.c = widen(params.c);
         wide.z0 = widen(params.z0);
         wide.slice.origin = widen(params.slice.origin);
@@ -104,7 +107,8 @@ TYPED_TEST(KernelAgreement, EveryTargetMatchesTheReference) {
                     worstRelative = relative;
                     worstPoint = i;
                 }
-                ASSERT_NEAR(simd.smooth[i], reference.smooth[i], T(1e-2) + kDistanceTolerance<T> * 1e3)
+                ASSERT_NEAR(simd.smooth[i], reference.smooth[i],
+                            T(1e-2) + kDistanceTolerance<T> * 1e3)
                     << "point " << i;
                 ASSERT_NEAR(simd.trapNorm[i], reference.trapNorm[i],
                             kDistanceTolerance<T> * (1 + reference.trapNorm[i]) * 10);
@@ -121,9 +125,8 @@ TYPED_TEST(KernelAgreement, EveryTargetMatchesTheReference) {
                 << points.z[worstPoint] << "): reference " << reference.distance[worstPoint]
                 << ", simd " << simd.distance[worstPoint];
             // Lane accounting: the useful work is the reference's, and idle lanes are counted.
-            const double usefulDifference =
-                std::abs(double(simd.stats.usefulLaneIterations) -
-                         double(reference.stats.usefulLaneIterations));
+            const double usefulDifference = std::abs(double(simd.stats.usefulLaneIterations) -
+                                                     double(reference.stats.usefulLaneIterations));
             EXPECT_LE(usefulDifference, 0.001 * double(reference.stats.usefulLaneIterations));
             EXPECT_GE(simd.stats.issuedLaneIterations, simd.stats.usefulLaneIterations);
             EXPECT_GT(simd.stats.usefulLaneFraction(), 0.3);
@@ -156,7 +159,8 @@ TYPED_TEST(KernelAgreement, ResultsIndependentOfBatchingAndOrder) {
         EXPECT_EQ(iterations, whole.iterations) << "batch " << batch;
     }
     testing::PointSet<T> reversed;
-    for (std::size_t i = points.size(); i-- > 0;) reversed.add(points.x[i], points.y[i], points.z[i]);
+    for (std::size_t i = points.size(); i-- > 0;)
+        reversed.add(points.x[i], points.y[i], points.z[i]);
     const Results<T> backwards = evaluateAll(f, reversed, Kernel::automatic());
     for (std::size_t i = 0; i < points.size(); ++i) {
         ASSERT_EQ(backwards.distance[points.size() - 1 - i], whole.distance[i]) << i;
@@ -181,7 +185,8 @@ TYPED_TEST(KernelAgreement, ScalarDerivativeEqualsQuaternionDerivativeForJulia) 
             const Results<T> b = evaluateAll(quaternionMode, points, kernel);
             std::size_t compared = 0;
             for (std::size_t i = 0; i < points.size(); ++i) {
-                if (a.iterations[i] != b.iterations[i]) continue;  // p != 2, 3: z^p differs in rounding
+                if (a.iterations[i] != b.iterations[i])
+                    continue;  // p != 2, 3: z^p differs in rounding
                 ++compared;
                 const T scale = std::max(std::abs(a.distance[i]), T(1e-30));
                 ASSERT_LE(std::abs(a.distance[i] - b.distance[i]) / scale,

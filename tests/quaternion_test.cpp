@@ -179,7 +179,8 @@ TYPED_TEST(QuaternionTest, PowersAddForUnitQuaternions) {
         const Quaternion<T> q = rng.quaternion(1.5);
         if (norm(q) < T(0.1)) continue;
         const Quaternion<T> cube = q * q * q;
-        ASSERT_LE(maxAbsDifference(pow(q, T(3)), cube), Tolerance<T>::kLoose * 16 * normSquared(q) * norm(q))
+        ASSERT_LE(maxAbsDifference(pow(q, T(3)), cube),
+                  Tolerance<T>::kLoose * 16 * normSquared(q) * norm(q))
             << "case " << n << " q=" << q;
     }
 }

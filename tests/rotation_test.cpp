@@ -22,9 +22,10 @@ TYPED_TEST_SUITE(RotationTest, Precisions);
 template <typename T>
 Mat3<T> seedEq14(const Vec3<T>& axis, T theta) {
     const T l = axis.x, m = axis.y, n = axis.z, c = std::cos(theta), s = std::sin(theta);
-    return Mat3<T>::fromRows({l * l * (1 - c) + c, l * m * (1 - c) - n * s, n * l * (1 - c) + m * s},
-                             {l * m * (1 - c) + n * s, m * m * (1 - c) + c, m * n * (1 - c) - l * s},
-                             {n * l * (1 - c) - m * s, m * n * (1 - c) + l * s, n * n * (1 - c) + c});
+    return Mat3<T>::fromRows(
+        {l * l * (1 - c) + c, l * m * (1 - c) - n * s, n * l * (1 - c) + m * s},
+        {l * m * (1 - c) + n * s, m * m * (1 - c) + c, m * n * (1 - c) - l * s},
+        {n * l * (1 - c) - m * s, m * n * (1 - c) + l * s, n * n * (1 - c) + c});
 }
 
 // ---- The operator L_q (eqs. 14-19) -----------------------------------------------------------
@@ -163,8 +164,7 @@ TYPED_TEST(RotationTest, EulerAtGimbalLockIsCanonicalAndConsistent) {
         ASSERT_TRUE(e.gimbalLock) << "case " << n;
         ASSERT_EQ(e.psi, T(0)) << "canonical answer puts all freedom in theta";
         // The reported angles rebuild the same rotation.
-        ASSERT_LE(maxAbsDifference(toMatrix(fromEuler(e)), toMatrix(q)),
-                  Tolerance<T>::kLoose * 16)
+        ASSERT_LE(maxAbsDifference(toMatrix(fromEuler(e)), toMatrix(q)), Tolerance<T>::kLoose * 16)
             << "seed " << rng.seed() << " case " << n << " psi " << psi << " theta " << theta;
     }
 }

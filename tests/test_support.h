@@ -17,8 +17,8 @@ template <typename T>
 struct Tolerance;
 template <>
 struct Tolerance<float> {
-    static constexpr float kTight = 2e-5f;   // a few operations
-    static constexpr float kLoose = 2e-4f;   // chains of products, transcendental functions
+    static constexpr float kTight = 2e-5f;  // a few operations
+    static constexpr float kLoose = 2e-4f;  // chains of products, transcendental functions
 };
 template <>
 struct Tolerance<double> {
@@ -29,7 +29,7 @@ struct Tolerance<double> {
 // A seeded generator whose seed every failure message names.
 template <typename T>
 class Random {
-public:
+  public:
     explicit Random(uint64_t seed) : seed_(seed), engine_(seed) {}
     uint64_t seed() const { return seed_; }
 
@@ -42,7 +42,8 @@ public:
     Quaternion<T> unitQuaternion() {
         std::normal_distribution<T> normal;
         Quaternion<T> q{normal(engine_), normal(engine_), normal(engine_), normal(engine_)};
-        while (norm(q) < T(1e-3)) q = {normal(engine_), normal(engine_), normal(engine_), normal(engine_)};
+        while (norm(q) < T(1e-3))
+            q = {normal(engine_), normal(engine_), normal(engine_), normal(engine_)};
         return normalize(q);
     }
     Vec3<T> vec3(T range = 2) {
@@ -55,7 +56,7 @@ public:
         return normalize(v);
     }
 
-private:
+  private:
     uint64_t seed_;
     std::mt19937_64 engine_;
 };

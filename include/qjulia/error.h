@@ -12,7 +12,7 @@ namespace qjulia {
 
 // A value outside an operation's domain: inverting zero, normalising a zero axis, and so on.
 class MathError : public std::domain_error {
-public:
+  public:
     explicit MathError(const std::string& what) : std::domain_error(what) {}
 };
 

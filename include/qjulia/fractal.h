@@ -42,14 +42,14 @@ struct Slice {
 template <typename T>
 struct FractalParams {
     FractalFormula formula = FractalFormula::Julia;
-    T power = 2;                          // real, >= 2; 2 and 3 use exact products
-    Quaternion<T> c{-0.2, 0.8, 0, 0};     // Julia constant
-    Quaternion<T> z0{0, 0, 0, 0};         // Mandelbrot start
+    T power = 2;                       // real, >= 2; 2 and 3 use exact products
+    Quaternion<T> c{-0.2, 0.8, 0, 0};  // Julia constant
+    Quaternion<T> z0{0, 0, 0, 0};      // Mandelbrot start
     int maxIterations = 12;
-    T bailout = 2;                        // escape radius: iterate while |z| <= bailout
+    T bailout = 2;  // escape radius: iterate while |z| <= bailout
     DerivativeMode derivative = DerivativeMode::Scalar;
     Slice<T> slice;
-    Rotation4<T> rotation;                // applied after the slice: q -> l q r
+    Rotation4<T> rotation;  // applied after the slice: q -> l q r
 };
 
 // ---- Derived quantities ----------------------------------------------------------------------

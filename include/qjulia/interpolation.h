@@ -85,7 +85,7 @@ Quaternion<T> squad(const Quaternion<T>& q1, const Quaternion<T>& q2, const Quat
 // the last it holds the end key.
 template <typename T>
 class QuaternionSpline {
-public:
+  public:
     QuaternionSpline() = default;
 
     // Throws MathError when the sizes differ, there are no keys, a key is zero, or the times do
@@ -104,8 +104,8 @@ public:
         controls_.resize(keys_.size());
         for (std::size_t i = 0; i < keys_.size(); ++i) {
             const bool interior = i > 0 && i + 1 < keys_.size();
-            controls_[i] = interior ? squadControlPoint(keys_[i - 1], keys_[i], keys_[i + 1])
-                                    : keys_[i];
+            controls_[i] =
+                interior ? squadControlPoint(keys_[i - 1], keys_[i], keys_[i + 1]) : keys_[i];
         }
     }
 
@@ -122,7 +122,7 @@ public:
         return squad(keys_[i], keys_[i + 1], controls_[i], controls_[i + 1], u);
     }
 
-private:
+  private:
     std::vector<T> times_;
     std::vector<Quaternion<T>> keys_;
     std::vector<Quaternion<T>> controls_;

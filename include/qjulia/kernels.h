@@ -116,8 +116,8 @@ extern template PreparedFractal<double> prepareFractal(const FractalParams<doubl
 extern template void evaluateDistance(const PreparedFractal<float>&, const float*, const float*,
                                       const float*, std::size_t, const DistanceOutputs<float>&,
                                       Kernel, KernelStats*);
-extern template void evaluateDistance(const PreparedFractal<double>&, const double*,
-                                      const double*, const double*, std::size_t,
-                                      const DistanceOutputs<double>&, Kernel, KernelStats*);
+extern template void evaluateDistance(const PreparedFractal<double>&, const double*, const double*,
+                                      const double*, std::size_t, const DistanceOutputs<double>&,
+                                      Kernel, KernelStats*);
 
 }  // namespace qjulia

@@ -119,8 +119,8 @@ Quaternion<T> fromMatrix(const Mat3<T>& r) {
              (r.m[1][2] + r.m[2][1]) / s};
     } else {
         const T s = std::sqrt(T(1) + m22 - m00 - m11) * T(2);  // 4z
-        q = {(r.m[1][0] - r.m[0][1]) / s, (r.m[0][2] + r.m[2][0]) / s,
-             (r.m[1][2] + r.m[2][1]) / s, s / 4};
+        q = {(r.m[1][0] - r.m[0][1]) / s, (r.m[0][2] + r.m[2][0]) / s, (r.m[1][2] + r.m[2][1]) / s,
+             s / 4};
     }
     if (q.w < 0) q = -q;
     return normalize(q);
@@ -228,12 +228,18 @@ struct Rotation4 {
     static Rotation4 inPlane(Plane4 plane, T angle) {
         const T c = std::cos(angle / 2), s = std::sin(angle / 2);
         switch (plane) {
-            case Plane4::XY: return {{c, 0, 0, s}, {c, 0, 0, -s}};
-            case Plane4::XZ: return {{c, 0, -s, 0}, {c, 0, s, 0}};
-            case Plane4::YZ: return {{c, s, 0, 0}, {c, -s, 0, 0}};
-            case Plane4::XW: return {{c, -s, 0, 0}, {c, -s, 0, 0}};
-            case Plane4::YW: return {{c, 0, -s, 0}, {c, 0, -s, 0}};
-            case Plane4::ZW: return {{c, 0, 0, -s}, {c, 0, 0, -s}};
+            case Plane4::XY:
+                return {{c, 0, 0, s}, {c, 0, 0, -s}};
+            case Plane4::XZ:
+                return {{c, 0, -s, 0}, {c, 0, s, 0}};
+            case Plane4::YZ:
+                return {{c, s, 0, 0}, {c, -s, 0, 0}};
+            case Plane4::XW:
+                return {{c, -s, 0, 0}, {c, -s, 0, 0}};
+            case Plane4::YW:
+                return {{c, 0, -s, 0}, {c, 0, -s, 0}};
+            case Plane4::ZW:
+                return {{c, 0, 0, -s}, {c, 0, 0, -s}};
         }
         return {};
     }

@@ -165,7 +165,8 @@ T maxAbsDifference(const Mat3<T>& a, const Mat3<T>& b) {
 // iteration X <- X (3I - X^T X) / 2, which converges quadratically to exactly that factor when
 // ||M^T M - I|| < 1; it stops when a step changes no entry by more than `tolerance`.
 template <typename T>
-Mat3<T> orthonormalizePolar(const Mat3<T>& drifting, T tolerance = T(16) * std::numeric_limits<T>::epsilon(),
+Mat3<T> orthonormalizePolar(const Mat3<T>& drifting,
+                            T tolerance = T(16) * std::numeric_limits<T>::epsilon(),
                             int maxSteps = 16) {
     Mat3<T> x = drifting;
     const Mat3<T> threeI = Mat3<T>::identity() * T(3);

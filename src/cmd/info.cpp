@@ -1,11 +1,10 @@
 // src/cmd/info.cpp: `qjulia info`: what this build and this machine offer.
+#include <OpenImageIO/imageio.h>
 #include <OpenImageIO/oiioversion.h>
 #include <fmt/format.h>
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/version.h>
 #include <qjulia/kernels.h>
-
-#include <OpenImageIO/imageio.h>
 
 #include "hwy/highway.h"
 #include "src/cmd/commands.h"

@@ -1,8 +1,8 @@
 // src/cmd/main.cpp: the qjulia command line. Thin: parse flags, call the library, map errors
 // to exit codes.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <exception>
 
 #include "src/cmd/commands.h"
@@ -12,7 +12,8 @@ int main(int argc, char** argv) {
     CLI::App app{"qjulia: a renderer for quaternion Julia and Mandelbrot fractals"};
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string(QJULIA_VERSION));
-    CLI::App* info = app.add_subcommand("info", "Show the version, SIMD targets, kernels and libraries");
+    CLI::App* info =
+        app.add_subcommand("info", "Show the version, SIMD targets, kernels and libraries");
 
     try {
         app.parse(argc, argv);

@@ -11,12 +11,12 @@ namespace qjulia::embree {
 
 // An Embree call failed; the message carries Embree's error code and text.
 class EmbreeError : public std::runtime_error {
-public:
+  public:
     explicit EmbreeError(const std::string& what) : std::runtime_error(what) {}
 };
 
 class Device {
-public:
+  public:
     // `config` is Embree's device configuration string (e.g. "threads=1"); throws EmbreeError.
     explicit Device(const char* config = nullptr);
     ~Device();
@@ -29,7 +29,7 @@ public:
     // Throws EmbreeError if an Embree call on this device failed since the last check.
     void check(const char* operation);
 
-private:
+  private:
     RTCDevice device_ = nullptr;
     std::string lastError_;
 };

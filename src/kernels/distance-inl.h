@@ -2,16 +2,18 @@
 //
 // Computes exactly what reference.h computes (see there for the maths: seed eqs. 4 and 10-12 for
 // the powers, Hart, Sandin & Kauffman 1989 for DE = 0.5 |z| ln|z| / |z'|), for a stream of
-// points, with two techniques that keep the lanes busy:
+// points. What keeps the lanes busy (all measured; README, Performance):
 //
-// - Lane refill. Points escape after very different iteration counts, and in a plain loop a
-//   lane whose point has escaped idles until the slowest lane of its vector is done. Here a lane
-//   that finishes is recorded (its |z|^2, |z'|^2, n and traps are kept aside), and once half the
-//   lanes of a vector have finished, the live lanes are compacted to the front (Compress) and the
-//   free lanes are refilled with the next points of the input stream. The useful-lane fraction
-//   is counted and reported.
-// - Two vectors in flight. Each step of the iteration is a short dependent chain (norm, compare,
-//   product); two independent lane groups advanced in the same loop hide its latency.
+// - Blocks of neighbours. Points escape after very different iteration counts, and a lane whose
+//   point has escaped idles until the slowest lane of its vector is done. Neighbouring points
+//   have similar orbits, so a vector takes a block of consecutive points (callers order them as
+//   4x2x2 bricks or packets of neighbouring rays) and is refilled from the stream when its last
+//   lane finishes.
+// - Branchless records. A lane that finishes leaves |z|^2, |z'|^2, n and its traps in record
+//   registers through masked moves, then iterates on harmlessly; Finish turns the records into
+//   outputs in one throughput-bound pass per chunk.
+// - Four vectors in flight. A step is a dependent chain of about 18 cycles (norm, compare,
+//   square); four independent lane groups cover it and the refills' branches.
 //
 // Included by the per-precision translation units through foreach_target.h, so it has the
 // per-target include guard of Highway's skeleton-inl.h.
@@ -93,20 +95,17 @@ struct Constants {
 // ---- One vector of lanes ---------------------------------------------------------------------
 
 constexpr size_t kNoBlock = ~size_t(0);
-// Compaction pays for itself only when orbits are long: below this many maximum iterations,
-// whole blocks of neighbouring points are iterated together instead (measured in README).
-constexpr int kCompactionMinIterations = 64;
 
 template <class D>
 struct LaneGroup {
     using V = hn::Vec<D>;
     using VI = hn::Vec<hn::RebindToSigned<D>>;
     V z[4];
-    V c[4];       // per-lane c (Mandelbrot only)
-    V dz[4];      // z' (quaternion mode); dz[0] alone is |z'| or |z'|^2 in scalar mode
-    V trap[5];    // min |z|^2, min |w|, |x|, |y|, |z|
-    V elapsed;    // n, the iterations the lane's point has had (exact in T up to 10^7)
-    VI index;     // the point in the lane, or -1 for an empty lane
+    V c[4];     // per-lane c (Mandelbrot only)
+    V dz[4];    // z' (quaternion mode); dz[0] alone is |z'| or |z'|^2 in scalar mode
+    V trap[5];  // min |z|^2, min |w|, |x|, |y|, |z|
+    V elapsed;  // n, the iterations the lane's point has had (exact in T up to 10^7)
+    VI index;   // the point in the lane, or -1 for an empty lane
     // What finished lanes left behind, until they are written out.
     V recordR2, recordDerivative2, recordIterations;
     V recordTrap[5];
@@ -119,9 +118,9 @@ struct LaneGroup {
 template <class C, class D>
 HWY_INLINE hn::Vec<D> DerivativeSquared(const LaneGroup<D>& g) {
     if constexpr (C::kQuaternionDerivative) {
-        return hn::MulAdd(g.dz[3], g.dz[3],
-                          hn::MulAdd(g.dz[2], g.dz[2],
-                                     hn::MulAdd(g.dz[1], g.dz[1], hn::Mul(g.dz[0], g.dz[0]))));
+        return hn::MulAdd(
+            g.dz[3], g.dz[3],
+            hn::MulAdd(g.dz[2], g.dz[2], hn::MulAdd(g.dz[1], g.dz[1], hn::Mul(g.dz[0], g.dz[0]))));
     } else if constexpr (C::kMandelbrot) {
         return hn::Mul(g.dz[0], g.dz[0]);
     } else {
@@ -132,14 +131,14 @@ HWY_INLINE hn::Vec<D> DerivativeSquared(const LaneGroup<D>& g) {
 // Hamilton product (seed eq. 4) of vectors of quaternions.
 template <class V>
 HWY_INLINE void Multiply(const V a[4], const V b[4], V out[4]) {
-    const V w = hn::NegMulAdd(a[3], b[3], hn::NegMulAdd(a[2], b[2], hn::MulSub(a[0], b[0],
-                                                                               hn::Mul(a[1], b[1]))));
-    const V x = hn::NegMulAdd(a[3], b[2], hn::MulAdd(a[2], b[3], hn::MulAdd(a[0], b[1],
-                                                                            hn::Mul(a[1], b[0]))));
-    const V y = hn::MulAdd(a[3], b[1], hn::MulAdd(a[2], b[0], hn::NegMulAdd(a[1], b[3],
-                                                                            hn::Mul(a[0], b[2]))));
-    const V z = hn::MulAdd(a[3], b[0], hn::NegMulAdd(a[2], b[1], hn::MulAdd(a[1], b[2],
-                                                                            hn::Mul(a[0], b[3]))));
+    const V w = hn::NegMulAdd(
+        a[3], b[3], hn::NegMulAdd(a[2], b[2], hn::MulSub(a[0], b[0], hn::Mul(a[1], b[1]))));
+    const V x = hn::NegMulAdd(a[3], b[2],
+                              hn::MulAdd(a[2], b[3], hn::MulAdd(a[0], b[1], hn::Mul(a[1], b[0]))));
+    const V y = hn::MulAdd(a[3], b[1],
+                           hn::MulAdd(a[2], b[0], hn::NegMulAdd(a[1], b[3], hn::Mul(a[0], b[2]))));
+    const V z = hn::MulAdd(a[3], b[0],
+                           hn::NegMulAdd(a[2], b[1], hn::MulAdd(a[1], b[2], hn::Mul(a[0], b[3]))));
     out[0] = w;
     out[1] = x;
     out[2] = y;
@@ -149,8 +148,7 @@ HWY_INLINE void Multiply(const V a[4], const V b[4], V out[4]) {
 // z^e in polar form (reference.h's polarPower); writes |z|^e.
 template <class D>
 HWY_INLINE void PolarPowerCore(D d, const hn::Vec<D> z[4], hn::Vec<D> r2, hn::Vec<D> v2,
-                               hn::TFromD<D> exponent, hn::Vec<D> out[4],
-                               hn::Vec<D>& normPower) {
+                               hn::TFromD<D> exponent, hn::Vec<D> out[4], hn::Vec<D>& normPower) {
     using T = hn::TFromD<D>;
     using V = hn::Vec<D>;
     const V zero = hn::Zero(d), one = hn::Set(d, T(1));
@@ -188,11 +186,11 @@ HWY_INLINE void PolarPower(D d, const hn::Vec<D> z[4], hn::Vec<D> r2, hn::Vec<D>
         // One lane: promote it whole (there are no halves).
         const hn::Rebind<double, D> dd;
         using VD = hn::Vec<decltype(dd)>;
-        const VD zd[4] = {hn::PromoteTo(dd, z[0]), hn::PromoteTo(dd, z[1]),
-                          hn::PromoteTo(dd, z[2]), hn::PromoteTo(dd, z[3])};
+        const VD zd[4] = {hn::PromoteTo(dd, z[0]), hn::PromoteTo(dd, z[1]), hn::PromoteTo(dd, z[2]),
+                          hn::PromoteTo(dd, z[3])};
         VD outd[4], normd;
-        PolarPowerCore(dd, zd, hn::PromoteTo(dd, r2), hn::PromoteTo(dd, v2), double(exponent),
-                       outd, normd);
+        PolarPowerCore(dd, zd, hn::PromoteTo(dd, r2), hn::PromoteTo(dd, v2), double(exponent), outd,
+                       normd);
         for (int i = 0; i < 4; ++i) out[i] = hn::DemoteTo(d, outd[i]);
         normPower = hn::DemoteTo(d, normd);
 #else
@@ -205,8 +203,7 @@ HWY_INLINE void PolarPower(D d, const hn::Vec<D> z[4], hn::Vec<D> r2, hn::Vec<D>
         VD result[2][4], norms[2];
         for (int h = 0; h < 2; ++h) {
             const VD zd[4] = {half(h, z[0]), half(h, z[1]), half(h, z[2]), half(h, z[3])};
-            PolarPowerCore(dd, zd, half(h, r2), half(h, v2), double(exponent), result[h],
-                           norms[h]);
+            PolarPowerCore(dd, zd, half(h, r2), half(h, v2), double(exponent), result[h], norms[h]);
         }
         for (int i = 0; i < 4; ++i)
             out[i] = hn::Combine(d, hn::DemoteTo(dh, result[1][i]), hn::DemoteTo(dh, result[0][i]));
@@ -476,75 +473,44 @@ HWY_INLINE FreshLanes<C, D> NextPoints(D d, const Constants<D>& k, const Stream<
     }
     const hn::Vec<D> x = hn::LoadU(d, px), y = hn::LoadU(d, py), z = hn::LoadU(d, pz);
     for (int i = 0; i < 4; ++i)
-        fresh.q[i] = hn::MulAdd(z, k.basis[2][i],
-                                hn::MulAdd(y, k.basis[1][i], hn::MulAdd(x, k.basis[0][i], k.origin[i])));
+        fresh.q[i] =
+            hn::MulAdd(z, k.basis[2][i],
+                       hn::MulAdd(y, k.basis[1][i], hn::MulAdd(x, k.basis[0][i], k.origin[i])));
     return fresh;
 }
 
-// Refills g after writing out its finished lanes. With every lane finished (the usual case for
-// short orbits) the next block of points simply replaces the group. Otherwise the live lanes are
-// compacted to the front (Compress) and only the free lanes take new points.
+// Replaces g's points, once every lane has finished, with the next block of the stream. The
+// block's points are neighbours (the caller orders them so), which keeps their orbit lengths
+// alike and the lanes busy.
+//
+// Measured alternative, not kept: refilling as soon as half the lanes are free, by compacting
+// the live lanes (Compress) and permuting fresh points in behind them. It raised the useful-lane
+// fraction (0.53 -> 0.69 on the standard case, 0.29 -> 0.61 at 256 iterations) but lost
+// throughput on every target (AVX3 1.35 -> 1.25 Giter/s, AVX2 0.74 -> 0.36 at 256 iterations):
+// the per-lane bookkeeping costs more than the idle lanes it saves. See README, Performance.
 template <class C, class D>
 HWY_INLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>& stream) {
-    using T = hn::TFromD<D>;
-    using V = hn::Vec<D>;
     const hn::RebindToSigned<D> di;
     using TI = hn::TFromD<decltype(di)>;
     using VI = hn::Vec<decltype(di)>;
-    constexpr size_t kMax = HWY_MAX_BYTES / sizeof(T);
     const size_t lanes = hn::Lanes(d);
 
     Flush<C>(d, g, stream);
-
-    const size_t liveCount = lanes - g.finishedCount;
-    const FreshLanes<C, D> fresh = NextPoints<C>(d, k, stream, lanes - liveCount);
+    const FreshLanes<C, D> fresh = NextPoints<C>(d, k, stream, lanes);
     const VI lane = hn::Iota(di, TI(0));
-    const VI freshIndex = hn::IfThenElse(hn::Lt(lane, hn::Set(di, TI(fresh.count))),
-                                         hn::Iota(di, TI(stream.next)), hn::Set(di, TI(-1)));
-    const V startDerivative = C::kMandelbrot ? k.zero : k.one;
-
-    if (liveCount == 0) {
-        for (int i = 0; i < 4; ++i) {
-            g.z[i] = C::kMandelbrot ? k.z0[i] : fresh.q[i];
-            if constexpr (C::kMandelbrot) g.c[i] = fresh.q[i];
-        }
-        g.dz[0] = startDerivative;
-        if constexpr (C::kQuaternionDerivative)
-            for (int i = 1; i < 4; ++i) g.dz[i] = k.zero;
-        if constexpr (C::kTraps)
-            for (int i = 0; i < 5; ++i) g.trap[i] = k.infinity;
-        g.elapsed = k.zero;
-        g.index = freshIndex;
-        g.blockStart = fresh.count == lanes ? stream.next : kNoBlock;
-    } else {
-        // Live lanes compacted to [0, liveCount), fresh ones from liveCount on.
-        const auto live = hn::Not(g.finished);
-        const auto liveI = hn::RebindMask(di, live);
-        HWY_ALIGN T buffer[2 * kMax];
-        HWY_ALIGN TI bufferI[2 * kMax];
-        auto merge = [&](V& state, V freshValue) {
-            hn::StoreU(hn::Compress(state, live), d, buffer);
-            hn::StoreU(freshValue, d, buffer + liveCount);
-            state = hn::LoadU(d, buffer);
-        };
-        auto mergeI = [&](VI& state, VI freshValue) {
-            hn::StoreU(hn::Compress(state, liveI), di, bufferI);
-            hn::StoreU(freshValue, di, bufferI + liveCount);
-            state = hn::LoadU(di, bufferI);
-        };
-        for (int i = 0; i < 4; ++i) {
-            merge(g.z[i], C::kMandelbrot ? k.z0[i] : fresh.q[i]);
-            if constexpr (C::kMandelbrot) merge(g.c[i], fresh.q[i]);
-        }
-        merge(g.dz[0], startDerivative);
-        if constexpr (C::kQuaternionDerivative)
-            for (int i = 1; i < 4; ++i) merge(g.dz[i], k.zero);
-        if constexpr (C::kTraps)
-            for (int i = 0; i < 5; ++i) merge(g.trap[i], k.infinity);
-        merge(g.elapsed, k.zero);
-        mergeI(g.index, freshIndex);
-        g.blockStart = kNoBlock;
+    for (int i = 0; i < 4; ++i) {
+        g.z[i] = C::kMandelbrot ? k.z0[i] : fresh.q[i];
+        if constexpr (C::kMandelbrot) g.c[i] = fresh.q[i];
     }
+    g.dz[0] = C::kMandelbrot ? k.zero : k.one;
+    if constexpr (C::kQuaternionDerivative)
+        for (int i = 1; i < 4; ++i) g.dz[i] = k.zero;
+    if constexpr (C::kTraps)
+        for (int i = 0; i < 5; ++i) g.trap[i] = k.infinity;
+    g.elapsed = k.zero;
+    g.index = hn::IfThenElse(hn::Lt(lane, hn::Set(di, TI(fresh.count))),
+                             hn::Iota(di, TI(stream.next)), hn::Set(di, TI(-1)));
+    g.blockStart = fresh.count == lanes ? stream.next : kNoBlock;
     stream.next += fresh.count;
     g.finished = hn::RebindMask(d, hn::Lt(g.index, hn::Zero(di)));
     g.finishedCount = hn::CountTrue(d, g.finished);
@@ -552,17 +518,12 @@ HWY_INLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>& s
 
 // ---- The loop --------------------------------------------------------------------------------
 
-// One chunk: the lane loop, then Finish. How full a group may stay before it is refilled:
-// `lanes` waits for every lane (whole blocks, no compaction); lanes/2 compacts and refills as soon
-// as half the lanes are free.
+// One chunk of the stream through the lane groups.
 template <class C, class D>
-HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, int maxIterations, Stream<D>& stream,
-                           uint64_t& loops) {
+HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& stream, uint64_t& loops) {
     const hn::RebindToSigned<D> di;
     using TI = hn::TFromD<decltype(di)>;
     const size_t lanes = hn::Lanes(d);
-    const size_t refillThreshold =
-        maxIterations >= kCompactionMinIterations ? HWY_MAX(lanes / 2, 1) : lanes;
 
     // Four groups in flight, as named locals: with Refill and Flush inlined, nothing takes their
     // address and the compiler keeps the hot state in registers. (An array of groups, or state in
@@ -585,8 +546,7 @@ HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, int maxIterations, Stream
     init(g2);
     init(g3);
     auto refillIfDue = [&](LaneGroup<D>& g) {
-        if (g.finishedCount >= refillThreshold && stream.next < stream.count)
-            Refill<C>(d, k, g, stream);
+        if (g.finishedCount == lanes && stream.next < stream.count) Refill<C>(d, k, g, stream);
     };
     for (;;) {
         refillIfDue(g0);
@@ -621,9 +581,11 @@ HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const 
     uint64_t loops = 0, useful = 0;  // loops: group steps issued
     for (size_t start = 0; start < count; start += kChunkPoints) {
         const size_t n = HWY_MIN(kChunkPoints, count - start);
-        Stream<D> stream{x + start, y + start, z + start, n, 0, records[0], records[1], records[2],
-                         {records[3], records[4], records[5], records[6], records[7]}};
-        RunChunk<C>(d, k, fractal.params.maxIterations, stream, loops);
+        Stream<D> stream{
+            x + start,  y + start,  z + start,
+            n,          0,          records[0],
+            records[1], records[2], {records[3], records[4], records[5], records[6], records[7]}};
+        RunChunk<C>(d, k, stream, loops);
         // Finish reads whole vectors: give the lanes past the chunk's end defined values.
         for (auto& r : records)
             for (size_t j = n; j < n + hn::Lanes(d); ++j) r[j] = T(1);
@@ -657,14 +619,14 @@ HWY_INLINE void RunFormula(D d, const PreparedFractal<hn::TFromD<D>>& fractal,
                        out.trapMinPlane[2] || out.trapMinPlane[3];
     const int power = p.power == 2 ? 2 : (p.power == 3 ? 3 : 0);
     auto go = [&](auto config) { Run<decltype(config)>(d, fractal, x, y, z, count, out, stats); };
-#define QJULIA_POWER_CASE(P)                                                       \
-    if (power == P) {                                                              \
-        if (quaternion) {                                                          \
-            if (traps) return go(Config<kMandelbrot, P, true, true>{});            \
-            return go(Config<kMandelbrot, P, true, false>{});                      \
-        }                                                                          \
-        if (traps) return go(Config<kMandelbrot, P, false, true>{});               \
-        return go(Config<kMandelbrot, P, false, false>{});                         \
+#define QJULIA_POWER_CASE(P)                                            \
+    if (power == P) {                                                   \
+        if (quaternion) {                                               \
+            if (traps) return go(Config<kMandelbrot, P, true, true>{}); \
+            return go(Config<kMandelbrot, P, true, false>{});           \
+        }                                                               \
+        if (traps) return go(Config<kMandelbrot, P, false, true>{});    \
+        return go(Config<kMandelbrot, P, false, false>{});              \
     }
     QJULIA_POWER_CASE(2)
     QJULIA_POWER_CASE(3)

@@ -10,7 +10,6 @@
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "src/kernels/distance_entry.h"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
-
 #include "hwy/highway.h"
 #include "src/kernels/distance-inl.h"
 
@@ -19,9 +18,8 @@
 HWY_BEFORE_NAMESPACE();
 namespace qjulia::kernels::HWY_NAMESPACE {
 
-void QJULIA_KERNEL_NAME(const PreparedFractal<QJULIA_KERNEL_T>& fractal,
-                        const QJULIA_KERNEL_T* x, const QJULIA_KERNEL_T* y,
-                        const QJULIA_KERNEL_T* z, std::size_t count,
+void QJULIA_KERNEL_NAME(const PreparedFractal<QJULIA_KERNEL_T>& fractal, const QJULIA_KERNEL_T* x,
+                        const QJULIA_KERNEL_T* y, const QJULIA_KERNEL_T* z, std::size_t count,
                         const DistanceOutputs<QJULIA_KERNEL_T>& out, KernelStats* stats) {
     using D = hn::ScalableTag<QJULIA_KERNEL_T>;
     const D d;
@@ -51,10 +49,9 @@ void QJULIA_KERNEL_ENTRY(int64_t target, const PreparedFractal<QJULIA_KERNEL_T>&
     // The table HWY_EXPORT built holds one slot per dynamic target, in the order of the target
     // bits, then the fallback (EMU128 or SCALAR) last: the same index ChosenTarget computes.
     const bool fallback = target == HWY_EMU128 || target == HWY_SCALAR;
-    const std::size_t slot =
-        fallback ? HWY_MAX_DYNAMIC_TARGETS + 1
-                 : hwy::Num0BitsBelowLS1Bit_Nonzero64(
-                       static_cast<uint64_t>(HWY_CHOSEN_TARGET_SHIFT(target)));
+    const std::size_t slot = fallback ? HWY_MAX_DYNAMIC_TARGETS + 1
+                                      : hwy::Num0BitsBelowLS1Bit_Nonzero64(
+                                            static_cast<uint64_t>(HWY_CHOSEN_TARGET_SHIFT(target)));
     HWY_DISPATCH_TABLE(QJULIA_KERNEL_NAME)[slot](fractal, x, y, z, count, out, stats);
 }
 

@@ -39,8 +39,7 @@ struct Dual3 {
     constexpr Dual3 operator/(const Dual3& b) const {
         const T inv = T(1) / b.value;
         const T q = value * inv;
-        return {q, (d[0] - q * b.d[0]) * inv, (d[1] - q * b.d[1]) * inv,
-                (d[2] - q * b.d[2]) * inv};
+        return {q, (d[0] - q * b.d[0]) * inv, (d[1] - q * b.d[1]) * inv, (d[2] - q * b.d[2]) * inv};
     }
     constexpr Dual3& operator+=(const Dual3& b) { return *this = *this + b; }
     constexpr Dual3& operator*=(const Dual3& b) { return *this = *this * b; }

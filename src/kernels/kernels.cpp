@@ -171,9 +171,9 @@ void evaluateSimd(Kernel kernel, const PreparedFractal<float>& f, const float* x
         kernels::evaluateJuliaF32(kernel.target, f, x, y, z, count, out, stats);
 }
 
-void evaluateSimd(Kernel kernel, const PreparedFractal<double>& f, const double* x,
-                  const double* y, const double* z, std::size_t count,
-                  const DistanceOutputs<double>& out, KernelStats* stats) {
+void evaluateSimd(Kernel kernel, const PreparedFractal<double>& f, const double* x, const double* y,
+                  const double* z, std::size_t count, const DistanceOutputs<double>& out,
+                  KernelStats* stats) {
     if (f.params.formula == FractalFormula::Mandelbrot)
         kernels::evaluateMandelbrotF64(kernel.target, f, x, y, z, count, out, stats);
     else

@@ -96,14 +96,11 @@ PointResult<Num> iteratePoint(const PreparedFractal<T>& f, Num px, Num py, Num p
     using std::abs, std::log, std::log2, std::sqrt;
     const FractalParams<T>& params = f.params;
     const Slice<T>& s = f.slice;
-    const Quat<Num> q{Num(s.origin.w) + px * Num(s.basis[0].w) + py * Num(s.basis[1].w) +
-                          pz * Num(s.basis[2].w),
-                      Num(s.origin.x) + px * Num(s.basis[0].x) + py * Num(s.basis[1].x) +
-                          pz * Num(s.basis[2].x),
-                      Num(s.origin.y) + px * Num(s.basis[0].y) + py * Num(s.basis[1].y) +
-                          pz * Num(s.basis[2].y),
-                      Num(s.origin.z) + px * Num(s.basis[0].z) + py * Num(s.basis[1].z) +
-                          pz * Num(s.basis[2].z)};
+    const Quat<Num> q{
+        Num(s.origin.w) + px * Num(s.basis[0].w) + py * Num(s.basis[1].w) + pz * Num(s.basis[2].w),
+        Num(s.origin.x) + px * Num(s.basis[0].x) + py * Num(s.basis[1].x) + pz * Num(s.basis[2].x),
+        Num(s.origin.y) + px * Num(s.basis[0].y) + py * Num(s.basis[1].y) + pz * Num(s.basis[2].y),
+        Num(s.origin.z) + px * Num(s.basis[0].z) + py * Num(s.basis[1].z) + pz * Num(s.basis[2].z)};
     const bool mandelbrot = params.formula == FractalFormula::Mandelbrot;
     const bool quaternionDerivative = params.derivative == DerivativeMode::Quaternion;
     const Num zero(T(0)), one(T(1));
@@ -113,8 +110,8 @@ PointResult<Num> iteratePoint(const PreparedFractal<T>& f, Num px, Num py, Num p
                                          Num(params.z0.z)}
                              : q;
     const Quat<Num> c =
-        mandelbrot ? q : Quat<Num>{Num(params.c.w), Num(params.c.x), Num(params.c.y),
-                                   Num(params.c.z)};
+        mandelbrot ? q
+                   : Quat<Num>{Num(params.c.w), Num(params.c.x), Num(params.c.y), Num(params.c.z)};
     Quat<Num> dz{mandelbrot ? zero : one, zero, zero, zero};
     Num dr = mandelbrot ? zero : one;  // |z'| (Mandelbrot) or |z'|^2 (Julia), scalar mode
     const T p = params.power;

@@ -14,8 +14,8 @@
 
 namespace qjulia::kernels {
 
-#define QJULIA_DECLARE_SIMD_ENTRY(NAME, T)                                                     \
-    void NAME(int64_t target, const PreparedFractal<T>& fractal, const T* x, const T* y,      \
+#define QJULIA_DECLARE_SIMD_ENTRY(NAME, T)                                               \
+    void NAME(int64_t target, const PreparedFractal<T>& fractal, const T* x, const T* y, \
               const T* z, std::size_t count, const DistanceOutputs<T>& out, KernelStats* stats)
 QJULIA_DECLARE_SIMD_ENTRY(evaluateJuliaF32, float);
 QJULIA_DECLARE_SIMD_ENTRY(evaluateJuliaF64, double);
