@@ -54,7 +54,7 @@ TYPED_TEST(InterpolationTest, PowerFormEqualsClosedForm) {
 TYPED_TEST(InterpolationTest, ConstantAngularSpeed) {
     using T = TypeParam;
     Random<T> rng(703);
-    for (int n = 0; n < kPropertyCases / 10; ++n) {
+    for (int n = 0; n < kPropertyCases; ++n) {
         const Quaternion<T> a = rng.unitQuaternion(), b = rng.unitQuaternion();
         const T total = angleBetween(a, b);
         if (total < T(0.05)) continue;
@@ -109,7 +109,8 @@ TYPED_TEST(InterpolationTest, TinyAndOppositeArcsStayFinite) {
 TYPED_TEST(InterpolationTest, SplinePassesThroughKeysSmoothly) {
     using T = TypeParam;
     Random<T> rng(705);
-    for (int trial = 0; trial < 200; ++trial) {
+    // 2,000 splines of 5 keys: 10,000 keys, each checked.
+    for (int trial = 0; trial < kPropertyCases / 5; ++trial) {
         std::vector<T> times;
         std::vector<Quaternion<T>> keys;
         for (int k = 0; k < 5; ++k) {

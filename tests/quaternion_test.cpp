@@ -175,7 +175,7 @@ TYPED_TEST(QuaternionTest, PowersAddForUnitQuaternions) {
             << "seed " << rng.seed() << " case " << n << " q=" << q << " a=" << a << " b=" << b;
     }
     // Integer powers agree with repeated products, for any q.
-    for (int n = 0; n < 1000; ++n) {
+    for (int n = 0; n < kPropertyCases; ++n) {
         const Quaternion<T> q = rng.quaternion(1.5);
         if (norm(q) < T(0.1)) continue;
         const Quaternion<T> cube = q * q * q;

@@ -156,7 +156,7 @@ TYPED_TEST(RotationTest, EulerAtGimbalLockIsCanonicalAndConsistent) {
     using T = TypeParam;
     Random<T> rng(507);
     const T halfPi = std::numbers::pi_v<T> / 2;
-    for (int n = 0; n < 2000; ++n) {
+    for (int n = 0; n < kPropertyCases; ++n) {
         const T phi = n % 2 ? halfPi : -halfPi;
         const T psi = rng.uniform(-3, 3), theta = rng.uniform(-3, 3);
         const Quaternion<T> q = fromEuler(psi, phi, theta);
