@@ -1,5 +1,5 @@
 # Thin wrapper over CMakePresets.json. Everything real lives in CMake.
-#   make render   install deps, build Release, run the default job (see README)
+#   make render   install deps, build Release, render scenes/default.toml to out/
 #   make test     install deps, build, run every test through ctest
 #   make bench    build Release and run qjulia-bench
 PRESET ?= release
@@ -19,10 +19,11 @@ configure: deps
 build: configure
 	cmake --build --preset $(PRESET) -j $(JOBS)
 
-# Until the renderer lands, the default job reports what this machine offers.
+# The default scene, as an EXR with every AOV and a PNG preview.
 render: build
 	mkdir -p out
-	$(BUILD)/qjulia info | tee out/info.txt
+	$(BUILD)/qjulia info
+	$(BUILD)/qjulia render scenes/default.toml -o out/default.exr --preview out/default.png
 
 test: build
 	ctest --preset $(PRESET) -j $(JOBS)

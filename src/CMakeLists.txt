@@ -22,9 +22,16 @@ add_library(qjulia_embree STATIC embree/device.cpp)
 target_include_directories(qjulia_embree PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_embree PUBLIC embree PRIVATE fmt::fmt)
 
+# ---- Scene reader, renderer, image output ----------------------------------------------------
+add_library(qjulia_render STATIC scene/scene_loader.cpp render/marcher.cpp render/renderer.cpp
+                                 io/image_writer.cpp)
+target_include_directories(qjulia_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(qjulia_render PUBLIC qjulia_kernels OpenImageIO::OpenImageIO TBB::tbb
+                                    PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
+
 # ---- Command line ----------------------------------------------------------------------------
-add_executable(qjulia cmd/main.cpp cmd/info.cpp)
+add_executable(qjulia cmd/main.cpp cmd/info.cpp cmd/render.cpp)
 target_include_directories(qjulia PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(qjulia PRIVATE QJULIA_VERSION="${PROJECT_VERSION}")
-target_link_libraries(qjulia PRIVATE qjulia_kernels qjulia_embree OpenImageIO::OpenImageIO
+target_link_libraries(qjulia PRIVATE qjulia_render qjulia_kernels qjulia_embree OpenImageIO::OpenImageIO
                                      TBB::tbb hwy::hwy CLI11::CLI11 fmt::fmt)

@@ -2,10 +2,26 @@
 // (0 ok, 1 render or I/O failure, 2 bad input).
 #pragma once
 
+#include <string>
+#include <vector>
+
 namespace qjulia::cmd {
 
 enum ExitCode : int { kOk = 0, kFailure = 1, kBadInput = 2 };
 
 int runInfo();
+
+struct RenderArgs {
+    std::string scenePath;
+    std::string output;   // overrides [output] path
+    std::string preview;  // a second, 8-bit image of the same render
+    int width = 0, height = 0, samples = 0, threads = 0;
+    std::string kernel = "auto";
+    std::vector<std::string> sets;
+    std::vector<int> crop;  // x0 y0 x1 y1
+    bool quiet = false;
+};
+
+int runRender(const RenderArgs& args);
 
 }  // namespace qjulia::cmd

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <exception>
+#include <string>
 
 #include "src/cmd/commands.h"
 
@@ -15,6 +16,28 @@ int main(int argc, char** argv) {
     CLI::App* info =
         app.add_subcommand("info", "Show the version, SIMD targets, kernels and libraries");
 
+    RenderArgs render;
+    CLI::App* renderCommand = app.add_subcommand("render", "Render a scene file to an image");
+    renderCommand->add_option("scene", render.scenePath, "Scene file (TOML)")->required();
+    renderCommand->add_option("-o,--output", render.output,
+                              "Output image (.exr, .png, .jpg, .tif)");
+    renderCommand->add_option("--preview", render.preview,
+                              "Also write an 8-bit preview (.png, .jpg)");
+    renderCommand->add_option("--width", render.width, "Image width")->check(CLI::Range(1, 65535));
+    renderCommand->add_option("--height", render.height, "Image height")
+        ->check(CLI::Range(1, 65535));
+    renderCommand->add_option("--spp", render.samples, "Samples per pixel")
+        ->check(CLI::Range(1, 4096));
+    renderCommand->add_option("--threads", render.threads, "Worker threads (default: all)")
+        ->check(CLI::Range(1, 4096));
+    renderCommand->add_option("--kernel", render.kernel,
+                              "scalar, auto, or a SIMD target (qjulia info)");
+    renderCommand->add_option("--set", render.sets,
+                              "Override a scene key: key.path=value (TOML value)");
+    renderCommand->add_option("--crop", render.crop, "Render only X0 Y0 X1 Y1 (EXR data window)")
+        ->expected(4);
+    renderCommand->add_flag("-q,--quiet", render.quiet, "No progress output");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -24,6 +47,7 @@ int main(int argc, char** argv) {
 
     try {
         if (info->parsed()) return runInfo();
+        if (renderCommand->parsed()) return runRender(render);
     } catch (const std::exception& e) {
         fmt::print(stderr, "qjulia: error: {}\n", e.what());
         return kFailure;

@@ -1,0 +1,136 @@
+// src/cmd/render.cpp: `qjulia render`: a scene file becomes an image.
+#include <fmt/format.h>
+#include <oneapi/tbb/global_control.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <mutex>
+
+#include "src/cmd/commands.h"
+#include "src/io/image_writer.h"
+#include "src/render/renderer.h"
+#include "src/scene/scene_loader.h"
+
+namespace qjulia::cmd {
+
+namespace {
+
+// Percentage lines on a pipe or file; a bar with an ETA on a terminal.
+class Progress {
+  public:
+    explicit Progress(bool quiet) : quiet_(quiet), terminal_(::isatty(STDERR_FILENO) != 0) {}
+
+    void operator()(int done, int total) {
+        if (quiet_) return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        const int percent = done * 100 / total;
+        if (terminal_) {
+            const double elapsed =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+            const double eta = done > 0 ? elapsed * (total - done) / done : 0;
+            const int filled = percent / 4;
+            fmt::print(stderr, "\r[{:<25}] {:3d}%  ETA {:.1f} s ", std::string(filled, '#'),
+                       percent, eta);
+            if (done == total) fmt::print(stderr, "\n");
+        } else if (percent >= lastPrinted_ + 10 || done == total) {
+            lastPrinted_ = percent;
+            fmt::print(stderr, "qjulia: {}% ({} of {} tiles)\n", percent, done, total);
+        }
+    }
+
+  private:
+    bool quiet_, terminal_;
+    int lastPrinted_ = -10;
+    std::mutex mutex_;
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+int runRender(const RenderArgs& args) {
+    // ---- Input: everything is checked before any pixel is computed.
+    Scene scene;
+    Kernel kernel;
+    try {
+        std::vector<scene::Override> overrides;
+        for (const std::string& s : args.sets) overrides.push_back({s});
+        scene = scene::loadScene(args.scenePath, overrides);
+        if (args.width > 0) scene.image.width = args.width;
+        if (args.height > 0) scene.image.height = args.height;
+        if (args.samples > 0) scene.image.samples = args.samples;
+        if (!args.output.empty()) scene.output.path = args.output;
+        (void)io::formatForPath(scene.output.path);
+        if (!args.preview.empty()) (void)io::formatForPath(args.preview);
+        if (!parseKernel(args.kernel, kernel))
+            throw std::invalid_argument(fmt::format("--kernel {}: unknown; available: {}",
+                                                    args.kernel,
+                                                    fmt::join(availableKernelNames(), ", ")));
+    } catch (const scene::SceneError& e) {
+        fmt::print(stderr, "qjulia: error: {}\n", e.what());
+        return kBadInput;
+    } catch (const std::invalid_argument& e) {
+        fmt::print(stderr, "qjulia: error: {}\n", e.what());
+        return kBadInput;
+    } catch (const MathError& e) {
+        fmt::print(stderr, "qjulia: error: {}: {}\n", args.scenePath, e.what());
+        return kBadInput;
+    } catch (const std::runtime_error& e) {  // the scene file cannot be read
+        fmt::print(stderr, "qjulia: error: {}\n", e.what());
+        return kBadInput;
+    }
+    render::RenderOptions options;
+    options.kernel = kernel;
+    if (!args.crop.empty()) {
+        const auto& c = args.crop;
+        options.crop = {c[0], c[1], c[2], c[3]};
+        if (c[0] < 0 || c[1] < 0 || c[2] > scene.image.width || c[3] > scene.image.height ||
+            c[0] >= c[2] || c[1] >= c[3]) {
+            fmt::print(stderr, "qjulia: error: --crop {} {} {} {} is not inside the {}x{} image\n",
+                       c[0], c[1], c[2], c[3], scene.image.width, scene.image.height);
+            return kBadInput;
+        }
+    }
+
+    // ---- Render.
+    std::optional<tbb::global_control> threads;
+    if (args.threads > 0)
+        threads.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(args.threads));
+    Progress progress(args.quiet);
+    options.progress = [&](int done, int total) { progress(done, total); };
+    render::RenderStats stats;
+    const render::Framebuffer fb = render::renderScene(scene, options, stats);
+
+    // ---- Output.
+    io::WriteRequest request;
+    request.framebuffer = &fb;
+    request.fullWidth = scene.image.width;
+    request.fullHeight = scene.image.height;
+    request.originX = options.crop.width() > 0 ? options.crop.x0 : 0;
+    request.originY = options.crop.width() > 0 ? options.crop.y0 : 0;
+    request.aovs = scene.output.aovs;
+    request.exposure = scene.render.exposure;
+    request.metadata = {QJULIA_VERSION, io::hashText(scene.sourceText), scene.sourceText,
+                        stats.kernelName, stats.seconds};
+    try {
+        io::writeImage(scene.output.path, request);
+        if (!args.preview.empty()) io::writeImage(args.preview, request);
+    } catch (const io::IoError& e) {
+        fmt::print(stderr, "qjulia: error: {}\n", e.what());
+        return kFailure;
+    }
+    const double megapixels = double(fb.width) * fb.height * 1e-6;
+    const int threadCount =
+        args.threads > 0
+            ? args.threads
+            : int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+    fmt::print(
+        "qjulia: {} {}x{} ({} spp) in {:.3f} s: {:.2f} Mpixel/s, {:.2f} Giter/s, kernel {}, "
+        "{} threads\n",
+        scene.output.path, fb.width, fb.height, scene.image.samples, stats.seconds,
+        megapixels / stats.seconds,
+        double(stats.kernel.usefulLaneIterations) * 1e-9 / stats.seconds, stats.kernelName,
+        threadCount);
+    return kOk;
+}
+
+}  // namespace qjulia::cmd

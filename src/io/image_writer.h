@@ -1,0 +1,47 @@
+// src/io/image_writer.h: framebuffers to files, through OpenImageIO, atomically.
+//
+// The extension picks the format: .exr writes half RGBA plus the requested AOVs as float,
+// ZIP-compressed, with metadata; .png, .jpg/.jpeg and .tif/.tiff write 8-bit sRGB from the
+// exposed, clamped RGBA. Every file is written to a temporary name in the same directory and
+// renamed into place when complete, so the final name never holds a partial image.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "src/render/renderer.h"
+
+namespace qjulia::io {
+
+// The file could not be written (exit code 1).
+class IoError : public std::runtime_error {
+  public:
+    explicit IoError(const std::string& what) : std::runtime_error(what) {}
+};
+
+enum class ImageFormat { Exr, Png, Jpeg, Tiff };
+
+// Throws std::invalid_argument naming the supported extensions for anything else.
+ImageFormat formatForPath(const std::string& path);
+
+struct ImageMetadata {
+    std::string version, sceneHash, sceneText, kernel;
+    double renderSeconds = 0;
+};
+
+struct WriteRequest {
+    const render::Framebuffer* framebuffer = nullptr;
+    int fullWidth = 0, fullHeight = 0;  // the whole image; the framebuffer may be a crop of it
+    int originX = 0, originY = 0;       // the crop's corner: the EXR data window's origin
+    std::vector<std::string> aovs;      // for EXR
+    double exposure = 1;                // for 8-bit formats
+    ImageMetadata metadata;
+};
+
+void writeImage(const std::string& path, const WriteRequest& request);
+
+// FNV-1a, as 16 hex digits: the scene hash in image metadata.
+std::string hashText(const std::string& text);
+
+}  // namespace qjulia::io

@@ -1,0 +1,67 @@
+// src/render/marcher.h: sphere tracing of many rays at once on the distance estimate.
+//
+// Rays advance as a wavefront: each round gathers the positions of every live ray into
+// structure-of-arrays form and evaluates them in one call of the SIMD kernels, so neighbouring
+// rays (a tile's pixels) share vectors. A ray ends when
+// - it comes within its hit threshold eps(t) = (epsBase + epsSlope t) * detail of the set, a
+//   short bisection places it on the threshold, and escape-time membership confirms that it
+//   really enters the set within 2 eps (otherwise it only grazed a thin sheet and marches on,
+//   so silhouettes are the set's and not the set dilated by a pixel);
+// - it leaves its interval [tNear, tFar] (the bounding sphere), or uses up maxSteps.
+#pragma once
+
+#include <qjulia/kernels.h>
+#include <qjulia/vec.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace qjulia::render {
+
+struct MarchRequest {
+    std::vector<Vec3<double>> origin, direction;
+    std::vector<double> tNear, tFar;
+    std::vector<double> epsBase, epsSlope;
+
+    std::size_t size() const { return origin.size(); }
+    void add(const Vec3<double>& o, const Vec3<double>& d, double t0, double t1, double base,
+             double slope) {
+        origin.push_back(o);
+        direction.push_back(d);
+        tNear.push_back(t0);
+        tFar.push_back(t1);
+        epsBase.push_back(base);
+        epsSlope.push_back(slope);
+    }
+    void clear() { *this = MarchRequest{}; }
+};
+
+struct MarchResult {
+    std::vector<uint8_t> hit;
+    std::vector<double> t;
+    std::vector<int32_t> steps;  // distance evaluations spent on the ray
+};
+
+class Marcher {
+  public:
+    Marcher(const PreparedFractal<float>& fractal, double detail, int maxSteps, Kernel kernel)
+        : fractal_(fractal), detail_(detail), maxSteps_(maxSteps), kernel_(kernel) {}
+
+    void march(const MarchRequest& rays, MarchResult& result, KernelStats* stats) const;
+
+    // Whether point p is inside the set by the escape-time test.
+    void membership(const std::vector<Vec3<double>>& points, std::vector<uint8_t>& inside,
+                    KernelStats* stats) const;
+
+  private:
+    const PreparedFractal<float>& fractal_;
+    double detail_;
+    int maxSteps_;
+    Kernel kernel_;
+};
+
+// [t0, t1] where the ray o + t d (d unit) is inside the sphere; false if it misses.
+bool clipToSphere(const Vec3<double>& o, const Vec3<double>& d, const Vec3<double>& center,
+                  double radius, double& t0, double& t1);
+
+}  // namespace qjulia::render

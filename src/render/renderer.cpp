@@ -1,0 +1,319 @@
+// src/render/renderer.cpp: tiles, primary rays, shading (Lambert + Blinn-Phong, hard shadows,
+// fog, background gradient) and the AOVs.
+#include "src/render/renderer.h"
+
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
+#include <qjulia/camera.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+
+#include "src/render/marcher.h"
+
+namespace qjulia::render {
+
+namespace {
+
+constexpr int kTileSize = 32;
+
+// ---- Deterministic per-pixel jitter ----------------------------------------------------------
+
+uint64_t mix(uint64_t x) {  // splitmix64's finaliser
+    x += 0x9e3779b97f4a7c15ULL;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+    return x ^ (x >> 31);
+}
+
+double unitFromHash(uint64_t h) { return double(h >> 11) * (1.0 / 9007199254740992.0); }
+
+// Stratified jitter: sample s of n falls in cell s of a ceil(sqrt(n))^2 grid over the pixel.
+void samplePosition(uint64_t seed, int px, int py, int s, int n, double& dx, double& dy) {
+    if (n == 1) {
+        dx = dy = 0.5;
+        return;
+    }
+    const int side = int(std::ceil(std::sqrt(double(n))));
+    const uint64_t h = mix(seed ^ mix(uint64_t(px) << 32 | uint32_t(py)) ^ mix(uint64_t(s) + 1));
+    dx = ((s % side) + unitFromHash(h)) / side;
+    dy = ((s / side) + unitFromHash(mix(h))) / side;
+}
+
+// ---- Colours ---------------------------------------------------------------------------------
+
+using Color = Vec3<double>;
+
+Color multiply(const Color& a, const Color& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
+
+// A smooth cosine palette (Inigo Quilez's form) tinted by the material colour.
+Color palette(double t, const Color& tint) {
+    const double two_pi = 6.283185307179586;
+    const Color p{0.5 + 0.5 * std::cos(two_pi * (t + 0.00)),
+                  0.5 + 0.5 * std::cos(two_pi * (t + 0.33)),
+                  0.5 + 0.5 * std::cos(two_pi * (t + 0.67))};
+    return multiply(p * 0.6 + Color{0.4, 0.4, 0.4}, tint);
+}
+
+Color background(const BackgroundDesc& b, const Vec3<double>& direction) {
+    const double u = std::clamp(0.5 * (direction.y + 1), 0.0, 1.0);
+    return b.bottom * (1 - u) + b.top * u;
+}
+
+// ---- One tile --------------------------------------------------------------------------------
+
+struct Context {
+    const Scene& scene;
+    const Camera& camera;
+    const PreparedFractal<float>& fractal;
+    const Marcher& marcher;
+    Kernel kernel;
+    Crop crop;
+};
+
+void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffer& fb,
+                KernelStats& stats) {
+    const Scene& scene = c.scene;
+    const BoundingSphere<float>& bounds = c.fractal.bounds;
+    const Vec3<double> center{bounds.center.x, bounds.center.y, bounds.center.z};
+    // A little beyond the bounding sphere, so a surface grazing it is not cut.
+    const double radius = bounds.radius * 1.001;
+    const int samples = scene.image.samples;
+    const bool perspective = scene.camera.projection == Projection::Perspective;
+    const double pixelSize = c.camera.footprint(1.0);
+
+    std::vector<Ray> rays;
+    std::vector<int> rayPixel;  // index into the tile's pixels
+    MarchRequest request;
+    MarchResult result;
+    const int tileWidth = tx1 - tx0;
+    const int tilePixels = tileWidth * (ty1 - ty0);
+    std::vector<Color> sum(tilePixels, Color{0, 0, 0});
+
+    for (int s = 0; s < samples; ++s) {
+        rays.clear();
+        rayPixel.clear();
+        request.clear();
+        for (int y = ty0; y < ty1; ++y)
+            for (int x = tx0; x < tx1; ++x) {
+                double dx, dy;
+                samplePosition(scene.image.seed, x, y, s, samples, dx, dy);
+                const Ray ray = c.camera.ray(x + dx, y + dy);
+                rays.push_back(ray);
+                rayPixel.push_back((y - ty0) * tileWidth + (x - tx0));
+                double t0 = 0, t1 = -1;
+                if (bounds.empty ||
+                    !clipToSphere(ray.origin, ray.direction, center, radius, t0, t1))
+                    t0 = 0, t1 = -1;  // an empty interval: a miss
+                request.add(ray.origin, ray.direction, t0, t1, perspective ? 0.0 : pixelSize,
+                            perspective ? pixelSize : 0.0);
+            }
+        c.marcher.march(request, result, &stats);
+
+        // ---- Hits: colour inputs and normals from one kernel call with every output.
+        std::vector<std::size_t> hits;
+        for (std::size_t i = 0; i < rays.size(); ++i)
+            if (result.hit[i]) hits.push_back(i);
+        const std::size_t h = hits.size();
+        std::vector<float> hx(h), hy(h), hz(h), de(h), smooth(h), trap(h), gx(h), gy(h), gz(h);
+        std::vector<int32_t> iterations(h);
+        for (std::size_t k = 0; k < h; ++k) {
+            const std::size_t i = hits[k];
+            const Vec3<double> p = rays[i].origin + rays[i].direction * result.t[i];
+            hx[k] = float(p.x);
+            hy[k] = float(p.y);
+            hz[k] = float(p.z);
+        }
+        if (h > 0) {
+            DistanceOutputs<float> out;
+            out.distance = de.data();
+            out.iterations = iterations.data();
+            out.smoothIterations = smooth.data();
+            out.trapMinNorm = trap.data();
+            out.gradient[0] = gx.data();
+            out.gradient[1] = gy.data();
+            out.gradient[2] = gz.data();
+            evaluateDistance(c.fractal, hx.data(), hy.data(), hz.data(), h, out, c.kernel, &stats);
+        }
+        std::vector<Vec3<double>> normals(h), points(h);
+        for (std::size_t k = 0; k < h; ++k) {
+            const std::size_t i = hits[k];
+            points[k] = rays[i].origin + rays[i].direction * result.t[i];
+            const Vec3<double> g{gx[k], gy[k], gz[k]};
+            // Inside the set the gradient vanishes (DE = 0): face the viewer.
+            normals[k] =
+                length(g) > 0 && std::isfinite(length(g)) ? normalize(g) : -rays[i].direction;
+        }
+
+        // ---- Shadows: one march per light for all hits.
+        std::vector<std::vector<uint8_t>> lit(scene.lights.size(), std::vector<uint8_t>(h, 1));
+        for (std::size_t l = 0; l < scene.lights.size(); ++l) {
+            const LightDesc& light = scene.lights[l];
+            if (!light.shadows || h == 0) continue;
+            MarchRequest shadow;
+            for (std::size_t k = 0; k < h; ++k) {
+                const double e = (perspective ? pixelSize * result.t[hits[k]] : pixelSize) *
+                                 scene.fractal.detail;
+                const Vec3<double> start = points[k] + normals[k] * (4 * e);
+                Vec3<double> toLight;
+                double limit = std::numeric_limits<double>::infinity();
+                if (light.type == LightType::Directional) {
+                    toLight = normalize(-light.direction);
+                } else {
+                    toLight = light.position - start;
+                    limit = length(toLight);
+                    toLight = toLight / limit;
+                }
+                double t0 = 0, t1 = -1;
+                if (!clipToSphere(start, toLight, center, radius, t0, t1)) t1 = -1;
+                shadow.add(start, toLight, t0, std::min(t1, limit), e, 0);
+            }
+            MarchResult shadowResult;
+            c.marcher.march(shadow, shadowResult, &stats);
+            for (std::size_t k = 0; k < h; ++k) lit[l][k] = !shadowResult.hit[k];
+        }
+
+        // ---- Shading and the AOVs (AOVs from the first sample).
+        std::vector<int> hitOfRay(rays.size(), -1);
+        for (std::size_t k = 0; k < h; ++k) hitOfRay[hits[k]] = int(k);
+        const MaterialDesc& m = scene.fractal.material;
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+            const int k = hitOfRay[i];
+            const Color sky = background(scene.background, rays[i].direction);
+            Color color = sky;
+            if (k >= 0) {
+                Color base = m.color;
+                const int maxIterations = scene.fractal.params.maxIterations;
+                if (m.coloring == Coloring::Trap)
+                    base = palette(double(trap[k]) * 0.9, m.color * 1.2);
+                if (m.coloring == Coloring::Iterations)
+                    base = palette(double(smooth[k]) / (maxIterations + 1) * 2.5, m.color * 1.2);
+                const Vec3<double>& n = normals[k];
+                const Vec3<double> toEye = -rays[i].direction;
+                Color shaded = base * scene.render.ambient;
+                for (std::size_t l = 0; l < scene.lights.size(); ++l) {
+                    const LightDesc& light = scene.lights[l];
+                    Vec3<double> toLight;
+                    double falloff = 1;
+                    if (light.type == LightType::Directional) {
+                        toLight = normalize(-light.direction);
+                    } else {
+                        toLight = light.position - points[k];
+                        const double d2 = lengthSquared(toLight);
+                        falloff = 1 / std::max(d2, 1e-6);
+                        toLight = toLight / std::sqrt(d2);
+                    }
+                    if (!lit[l][k]) continue;
+                    const double lambert = std::max(0.0, dot(n, toLight));
+                    if (lambert <= 0) continue;
+                    const Vec3<double> half = normalize(toLight + toEye);
+                    const double specular =
+                        m.specular * std::pow(std::max(0.0, dot(n, half)), m.shininess);
+                    const Color radiance = light.color * (light.intensity * falloff);
+                    shaded +=
+                        multiply(base * lambert + Color{specular, specular, specular}, radiance) *
+                        (1.0 / 3.14159265358979);
+                }
+                const double fog = std::exp(-scene.render.fogDensity * result.t[i]);
+                color = shaded * fog + sky * (1 - fog);
+            }
+            sum[rayPixel[i]] += color;
+
+            if (s != 0) continue;
+            const int px = tx0 + rayPixel[i] % tileWidth - c.crop.x0;
+            const int py = ty0 + rayPixel[i] / tileWidth - c.crop.y0;
+            const std::size_t o = std::size_t(py) * fb.width + px;
+            fb.steps[o] = float(result.steps[i]);
+            if (k < 0) continue;
+            fb.depth[o] = float(result.t[i]);
+            for (int a = 0; a < 3; ++a) {
+                fb.normal[3 * o + a] = float(normals[k][a]);
+                fb.position[3 * o + a] = float(points[k][a]);
+            }
+            fb.id[o] = 1;
+            fb.iterations[o] = smooth[k];
+        }
+    }
+    for (int p = 0; p < tilePixels; ++p) {
+        const int px = tx0 + p % tileWidth - c.crop.x0;
+        const int py = ty0 + p / tileWidth - c.crop.y0;
+        const std::size_t o = std::size_t(py) * fb.width + px;
+        for (int a = 0; a < 3; ++a) fb.rgba[4 * o + a] = float(sum[p][a] / samples);
+        fb.rgba[4 * o + 3] = 1;
+    }
+}
+
+PreparedFractal<float> floatFractal(const FractalParams<double>& p) {
+    auto narrow = [](const Quaternion<double>& q) {
+        return Quaternion<float>{float(q.w), float(q.x), float(q.y), float(q.z)};
+    };
+    FractalParams<float> f;
+    f.formula = p.formula;
+    f.power = float(p.power);
+    f.c = narrow(p.c);
+    f.z0 = narrow(p.z0);
+    f.maxIterations = p.maxIterations;
+    f.bailout = float(p.bailout);
+    f.derivative = p.derivative;
+    f.slice.origin = narrow(p.slice.origin);
+    for (int i = 0; i < 3; ++i) f.slice.basis[i] = narrow(p.slice.basis[i]);
+    f.rotation = {narrow(p.rotation.left), narrow(p.rotation.right)};
+    return prepareFractal(f);
+}
+
+}  // namespace
+
+// ---- Entry -----------------------------------------------------------------------------------
+
+Framebuffer renderScene(const Scene& scene, const RenderOptions& options, RenderStats& stats) {
+    const auto start = std::chrono::steady_clock::now();
+    Crop crop = options.crop;
+    if (crop.width() <= 0 || crop.height() <= 0)
+        crop = {0, 0, scene.image.width, scene.image.height};
+
+    const Camera camera(scene.camera, scene.image.width, scene.image.height);
+    const PreparedFractal<float> fractal = floatFractal(scene.fractal.params);
+    const Marcher marcher(fractal, scene.fractal.detail, scene.render.maxSteps, options.kernel);
+
+    Framebuffer fb;
+    fb.width = crop.width();
+    fb.height = crop.height();
+    const std::size_t pixels = std::size_t(fb.width) * fb.height;
+    fb.rgba.assign(4 * pixels, 0);
+    fb.depth.assign(pixels, std::numeric_limits<float>::infinity());
+    fb.normal.assign(3 * pixels, 0);
+    fb.position.assign(3 * pixels, 0);
+    fb.id.assign(pixels, 0);
+    fb.iterations.assign(pixels, 0);
+    fb.steps.assign(pixels, 0);
+
+    const int tilesX = (crop.width() + kTileSize - 1) / kTileSize;
+    const int tilesY = (crop.height() + kTileSize - 1) / kTileSize;
+    const int tiles = tilesX * tilesY;
+    std::atomic<int> done{0};
+    std::mutex statsMutex;
+    const Context context{scene, camera, fractal, marcher, options.kernel, crop};
+    tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& r) {
+        KernelStats local;
+        for (int tile = r.begin(); tile != r.end(); ++tile) {
+            const int tx0 = crop.x0 + (tile % tilesX) * kTileSize;
+            const int ty0 = crop.y0 + (tile / tilesX) * kTileSize;
+            renderTile(context, tx0, ty0, std::min(tx0 + kTileSize, crop.x1),
+                       std::min(ty0 + kTileSize, crop.y1), fb, local);
+            const int finished = ++done;
+            if (options.progress) options.progress(finished, tiles);
+        }
+        std::lock_guard<std::mutex> lock(statsMutex);
+        stats.kernel += local;
+    });
+    stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    stats.kernelName =
+        kernelName(options.kernel.target == Kernel::kAuto ? bestSimdKernel() : options.kernel);
+    return fb;
+}
+
+}  // namespace qjulia::render

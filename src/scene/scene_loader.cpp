@@ -1,0 +1,487 @@
+// src/scene/scene_loader.cpp: the TOML scene reader. docs/scene-format.md documents every key.
+#include "src/scene/scene_loader.h"
+
+#include <qjulia/rotation.h>
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+namespace qjulia::scene {
+
+// ---- Suggestions -----------------------------------------------------------------------------
+
+namespace {
+
+std::size_t editDistance(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diagonal = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t above = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+            diagonal = above;
+        }
+    }
+    return row[b.size()];
+}
+
+}  // namespace
+
+std::string closestMatch(const std::string& word, const std::vector<std::string>& candidates) {
+    std::string best;
+    std::size_t bestDistance = std::max<std::size_t>(2, word.size() / 3) + 1;
+    for (const std::string& c : candidates) {
+        const std::size_t d = editDistance(word, c);
+        if (d < bestDistance) {
+            bestDistance = d;
+            best = c;
+        }
+    }
+    return best;
+}
+
+namespace {
+
+std::string joinNames(const std::vector<std::string>& names) {
+    std::string out;
+    for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+    return out;
+}
+
+// ---- Reading one table -----------------------------------------------------------------------
+
+// Reads the keys of one table, remembering which it knows, so that whatever is left over is
+// reported as unknown with the closest known key.
+class TableReader {
+  public:
+    TableReader(const toml::table& table, std::string prefix, const std::string& file)
+        : table_(table), prefix_(std::move(prefix)), file_(file) {}
+
+    [[noreturn]] void fail(const toml::node& node, const std::string& key,
+                           const std::string& message) const {
+        const toml::source_region& r = node.source();
+        throw SceneError(file(r), int(r.begin.line), int(r.begin.column), qualified(key), message);
+    }
+    [[noreturn]] void failTable(const std::string& message) const { fail(table_, "", message); }
+
+    const toml::node* get(const std::string& key) {
+        known_.push_back(key);
+        return table_.get(key);
+    }
+
+    double number(const std::string& key, double fallback) {
+        const toml::node* n = get(key);
+        return n ? toNumber(*n, key) : fallback;
+    }
+    double positive(const std::string& key, double fallback, bool allowZero = false) {
+        const toml::node* n = get(key);
+        if (!n) return fallback;
+        const double v = toNumber(*n, key);
+        if (allowZero ? v < 0 : v <= 0) fail(*n, key, allowZero ? "must be >= 0" : "must be > 0");
+        return v;
+    }
+    int integer(const std::string& key, int fallback, int64_t lo, int64_t hi) {
+        const toml::node* n = get(key);
+        if (!n) return fallback;
+        if (!n->is_integer()) fail(*n, key, "expected an integer");
+        const int64_t v = n->as_integer()->get();
+        if (v < lo || v > hi)
+            fail(*n, key,
+                 "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " +
+                     std::to_string(v));
+        return int(v);
+    }
+    bool boolean(const std::string& key, bool fallback) {
+        const toml::node* n = get(key);
+        if (!n) return fallback;
+        if (!n->is_boolean()) fail(*n, key, "expected true or false");
+        return n->as_boolean()->get();
+    }
+    std::string string(const std::string& key, const std::string& fallback) {
+        const toml::node* n = get(key);
+        if (!n) return fallback;
+        if (!n->is_string()) fail(*n, key, "expected a string");
+        return n->as_string()->get();
+    }
+    // One of `choices`, as a string.
+    int choice(const std::string& key, int fallback, const std::vector<std::string>& choices) {
+        const toml::node* n = get(key);
+        if (!n) return fallback;
+        if (!n->is_string()) fail(*n, key, "expected one of: " + joinNames(choices));
+        const std::string v = n->as_string()->get();
+        const auto it = std::find(choices.begin(), choices.end(), v);
+        if (it != choices.end()) return int(it - choices.begin());
+        const std::string guess = closestMatch(v, choices);
+        fail(*n, key,
+             "unknown value '" + v + "'; expected one of: " + joinNames(choices) +
+                 (guess.empty() ? "" : " (did you mean '" + guess + "'?)"));
+    }
+    std::vector<double> numbers(const toml::node& n, const std::string& key, std::size_t count) {
+        const toml::array* a = n.as_array();
+        if (!a || a->size() != count)
+            fail(n, key, "expected an array of " + std::to_string(count) + " numbers");
+        std::vector<double> out;
+        for (const toml::node& e : *a) out.push_back(toNumber(e, key));
+        return out;
+    }
+    Vec3<double> vec3(const std::string& key, const Vec3<double>& fallback) {
+        const toml::node* n = get(key);
+        if (!n) return fallback;
+        const std::vector<double> v = numbers(*n, key, 3);
+        return {v[0], v[1], v[2]};
+    }
+    // A direction: non-zero.
+    Vec3<double> direction(const std::string& key, const Vec3<double>& fallback) {
+        const Vec3<double> v = vec3(key, fallback);
+        if (const toml::node* n = table_.get(key); n && !(length(v) > 0))
+            fail(*n, key, "must be a non-zero vector");
+        return v;
+    }
+    Vec3<double> color(const std::string& key, const Vec3<double>& fallback) {
+        const Vec3<double> v = vec3(key, fallback);
+        if (const toml::node* n = table_.get(key); n && (v.x < 0 || v.y < 0 || v.z < 0))
+            fail(*n, key, "colour components must be >= 0");
+        return v;
+    }
+    Quaternion<double> quaternion(const toml::node& n, const std::string& key) {
+        const std::vector<double> v = numbers(n, key, 4);
+        return {v[0], v[1], v[2], v[3]};
+    }
+    Quaternion<double> quaternion(const std::string& key, const Quaternion<double>& fallback) {
+        const toml::node* n = get(key);
+        return n ? quaternion(*n, key) : fallback;
+    }
+    // A sub-table (a [section] or an inline table), or nothing.
+    std::optional<TableReader> table(const std::string& key) {
+        const toml::node* n = get(key);
+        if (!n) return std::nullopt;
+        if (!n->is_table()) fail(*n, key, "expected a table");
+        return TableReader(*n->as_table(), qualified(key), file_);
+    }
+    const toml::node* node(const std::string& key) const { return table_.get(key); }
+    const toml::table& raw() const { return table_; }
+
+    // Every key must have been asked for.
+    void finish() const {
+        for (auto&& [key, value] : table_) {
+            const std::string name(key.str());
+            if (std::find(known_.begin(), known_.end(), name) != known_.end()) continue;
+            const std::string guess = closestMatch(name, known_);
+            const toml::source_region& r = key.source();
+            throw SceneError(file(r), int(r.begin.line), int(r.begin.column), qualified(name),
+                             "unknown key" + (guess.empty() ? std::string("; known keys here: " +
+                                                                          joinNames(known_))
+                                                            : "; did you mean '" + guess + "'?"));
+        }
+    }
+
+    std::string qualified(const std::string& key) const {
+        if (key.empty()) return prefix_;
+        return prefix_.empty() ? key : prefix_ + "." + key;
+    }
+
+  private:
+    double toNumber(const toml::node& n, const std::string& key) const {
+        double v;
+        if (n.is_integer())
+            v = double(n.as_integer()->get());
+        else if (n.is_floating_point())
+            v = n.as_floating_point()->get();
+        else
+            fail(n, key, "expected a number");
+        if (!std::isfinite(v)) fail(n, key, "must be a finite number (not NaN or infinity)");
+        return v;
+    }
+    std::string file(const toml::source_region& r) const {
+        return r.path && !r.path->empty() ? *r.path : file_;
+    }
+
+    const toml::table& table_;
+    std::string prefix_;
+    const std::string& file_;
+    std::vector<std::string> known_;
+};
+
+// ---- Sections --------------------------------------------------------------------------------
+
+void readImage(TableReader& t, ImageDesc& image) {
+    image.width = t.integer("width", image.width, 1, 65535);
+    image.height = t.integer("height", image.height, 1, 65535);
+    image.samples = t.integer("samples", image.samples, 1, 4096);
+    image.seed = uint64_t(t.integer("seed", 0, 0, std::numeric_limits<int>::max()));
+    t.finish();
+}
+
+void readCamera(TableReader& t, CameraDesc& camera) {
+    camera.projection =
+        Projection(t.choice("projection", int(camera.projection), {"perspective", "orthographic"}));
+    camera.position = t.vec3("position", camera.position);
+    camera.lookAt = t.vec3("look_at", camera.lookAt);
+    camera.up = t.direction("up", camera.up);
+    if (const toml::node* n = t.get("orientation")) {
+        const Quaternion<double> q = t.quaternion(*n, "orientation");
+        if (!(norm(q) > 0)) t.fail(*n, "orientation", "must be a non-zero quaternion");
+        camera.orientation = normalize(q);
+        if (t.node("look_at"))
+            t.fail(*n, "orientation", "give either orientation or look_at, not both");
+    }
+    if (const toml::node* n = t.node("fov")) {
+        camera.fov = t.number("fov", camera.fov);
+        if (!(camera.fov > 0 && camera.fov < 180)) t.fail(*n, "fov", "must be in (0, 180) degrees");
+    } else {
+        t.get("fov");
+    }
+    camera.height = t.positive("height", camera.height);
+    if (!camera.orientation) {
+        const Vec3<double> forward = camera.lookAt - camera.position;
+        if (!(length(forward) > 0)) {
+            const toml::node* n = t.node("look_at") ? t.node("look_at") : t.node("position");
+            if (n)
+                t.fail(*n, n == t.node("look_at") ? "look_at" : "position",
+                       "look_at equals position: the view direction is zero");
+            t.failTable("look_at equals position: the view direction is zero");
+        }
+        if (length(cross(normalize(forward), normalize(camera.up))) < 1e-6) {
+            if (const toml::node* n = t.node("up"))
+                t.fail(*n, "up", "up is parallel to the view direction; pick another up vector");
+            t.failTable("up is parallel to the view direction; set camera.up");
+        }
+    }
+    t.finish();
+}
+
+void readMaterial(TableReader& t, MaterialDesc& m) {
+    m.color = t.color("color", m.color);
+    m.specular = t.positive("specular", m.specular, true);
+    m.shininess = t.positive("shininess", m.shininess);
+    m.coloring = Coloring(t.choice("coloring", int(m.coloring), {"flat", "trap", "iterations"}));
+    t.finish();
+}
+
+void readFractal(TableReader& t, FractalDesc& f) {
+    FractalParams<double>& p = f.params;
+    p.formula = FractalFormula(t.choice("formula", int(p.formula), {"julia", "mandelbrot"}));
+    if (const toml::node* n = t.node("power")) {
+        p.power = t.number("power", p.power);
+        if (!(p.power >= 2)) t.fail(*n, "power", "must be a real >= 2");
+    } else {
+        t.get("power");
+    }
+    p.c = t.quaternion("c", p.c);
+    p.z0 = t.quaternion("z0", p.z0);
+    p.maxIterations = t.integer("max_iterations", p.maxIterations, 1, 100000);
+    if (const toml::node* n = t.node("bailout")) {
+        p.bailout = t.number("bailout", p.bailout);
+        if (!(p.bailout > 1 && p.bailout <= 1e6)) t.fail(*n, "bailout", "must be in (1, 1e6]");
+    } else {
+        t.get("bailout");
+    }
+    p.derivative =
+        DerivativeMode(t.choice("derivative", int(p.derivative), {"quaternion", "scalar"}));
+    f.detail = t.positive("detail", f.detail);
+    if (auto slice = t.table("slice")) {
+        p.slice.origin = slice->quaternion("origin", p.slice.origin);
+        if (const toml::node* n = slice->get("basis")) {
+            const toml::array* rows = n->as_array();
+            if (!rows || rows->size() != 3)
+                slice->fail(*n, "basis", "expected three quaternions [[w,x,y,z], [..], [..]]");
+            for (int i = 0; i < 3; ++i)
+                p.slice.basis[i] = slice->quaternion(*rows->get(i), "basis");
+            try {
+                (void)orthonormalized(p.slice);
+            } catch (const MathError& e) {
+                slice->fail(*n, "basis", std::string(e.what()) + ": cannot orthonormalise");
+            }
+        }
+        slice->finish();
+    }
+    if (auto rotation = t.table("rotation_4d")) {
+        const bool byPlane = rotation->node("plane") || rotation->node("degrees");
+        const bool byPair = rotation->node("left") || rotation->node("right");
+        if (byPlane && byPair) rotation->failTable("give plane/degrees or left/right, not both");
+        const int plane =
+            rotation->choice("plane", int(Plane4::XW), {"xy", "xz", "xw", "yz", "yw", "zw"});
+        const double degrees = rotation->number("degrees", 0);
+        p.rotation = Rotation4<double>::inPlane(Plane4(plane), degrees * std::numbers::pi / 180);
+        if (byPair) {
+            for (const char* side : {"left", "right"}) {
+                const toml::node* n = rotation->get(side);
+                if (!n) continue;
+                const Quaternion<double> q = rotation->quaternion(*n, side);
+                if (!(norm(q) > 0)) rotation->fail(*n, side, "must be a non-zero quaternion");
+                (std::string(side) == "left" ? p.rotation.left : p.rotation.right) = normalize(q);
+            }
+        }
+        rotation->finish();
+    }
+    if (auto material = t.table("material")) readMaterial(*material, f.material);
+    t.finish();
+    if (p.formula == FractalFormula::Mandelbrot && !(norm(p.z0) <= p.bailout)) {
+        const toml::node* n = t.node("z0");
+        if (n) t.fail(*n, "z0", "lies outside the bailout: every point would escape");
+    }
+}
+
+void readLight(TableReader& t, LightDesc& light) {
+    light.type = LightType(t.choice("type", int(light.type), {"directional", "point"}));
+    light.direction = t.direction("direction", light.direction);
+    light.position = t.vec3("position", light.position);
+    light.color = t.color("color", light.color);
+    light.intensity = t.positive("intensity", light.intensity, true);
+    light.shadows = t.boolean("shadows", light.shadows);
+    t.finish();
+}
+
+void readBackground(TableReader& t, BackgroundDesc& b) {
+    if (t.node("color") && (t.node("top") || t.node("bottom")))
+        t.failTable("give color, or top and bottom, not both");
+    const Vec3<double> color = t.color("color", b.top);
+    b.top = t.color("top", color);
+    b.bottom = t.color("bottom", t.node("top") && !t.node("bottom") ? b.top : color);
+    t.finish();
+}
+
+void readRender(TableReader& t, RenderDesc& r) {
+    r.maxSteps = t.integer("max_steps", r.maxSteps, 1, 100000);
+    r.fogDensity = t.positive("fog", r.fogDensity, true);
+    r.ambient = t.positive("ambient", r.ambient, true);
+    r.exposure = t.positive("exposure", r.exposure);
+    t.finish();
+}
+
+void readOutput(TableReader& t, OutputDesc& o) {
+    o.path = t.string("path", o.path);
+    if (o.path.empty()) t.failTable("output.path must not be empty");
+    if (const toml::node* n = t.get("aovs")) {
+        const toml::array* a = n->as_array();
+        if (!a) t.fail(*n, "aovs", "expected an array of names: " + joinNames(knownAovs()));
+        for (const toml::node& e : *a) {
+            if (!e.is_string()) t.fail(e, "aovs", "expected a name: " + joinNames(knownAovs()));
+            const std::string name = e.as_string()->get();
+            if (std::find(knownAovs().begin(), knownAovs().end(), name) == knownAovs().end()) {
+                const std::string guess = closestMatch(name, knownAovs());
+                t.fail(e, "aovs",
+                       "unknown AOV '" + name + "'; known: " + joinNames(knownAovs()) +
+                           (guess.empty() ? "" : " (did you mean '" + guess + "'?)"));
+            }
+            if (std::find(o.aovs.begin(), o.aovs.end(), name) == o.aovs.end())
+                o.aovs.push_back(name);
+        }
+    }
+    t.finish();
+}
+
+// ---- Overrides -------------------------------------------------------------------------------
+
+void applyOverride(toml::table& root, const Override& o) {
+    const std::string origin = "--set " + o.assignment;
+    const std::size_t equals = o.assignment.find('=');
+    if (equals == std::string::npos || equals == 0)
+        throw SceneError(origin, 1, 1, "", "expected key.path=value");
+    const std::string path = o.assignment.substr(0, equals);
+    toml::table parsed;
+    try {
+        parsed = toml::parse("value = " + o.assignment.substr(equals + 1), origin);
+    } catch (const toml::parse_error& e) {
+        throw SceneError(origin, 1, int(e.source().begin.column) - 8, path,
+                         "the value is not valid TOML: " + std::string(e.description()));
+    }
+    std::vector<std::string> parts;
+    std::stringstream stream(path);
+    for (std::string part; std::getline(stream, part, '.');) parts.push_back(part);
+    toml::node* where = &root;
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+        if (toml::table* t = where->as_table()) {
+            const bool nextIsIndex =
+                parts[i + 1].find_first_not_of("0123456789") == std::string::npos;
+            if (!t->contains(parts[i])) {
+                if (nextIsIndex) {  // light.0.x with no [[light]] yet: the default light, made
+                                    // explicit
+                    toml::array tables;
+                    for (std::size_t k = 0; k <= std::strtoul(parts[i + 1].c_str(), nullptr, 10);
+                         ++k)
+                        tables.push_back(toml::table{});
+                    t->insert(parts[i], std::move(tables));
+                } else {
+                    t->insert(parts[i], toml::table{});
+                }
+            }
+            where = t->get(parts[i]);
+        } else if (toml::array* a = where->as_array()) {
+            // light.0.intensity: an element of an array of tables.
+            const std::size_t index = std::strtoul(parts[i].c_str(), nullptr, 10);
+            if (parts[i].find_first_not_of("0123456789") != std::string::npos || index >= a->size())
+                throw SceneError(origin, 1, 1, path, "no element " + parts[i] + " here");
+            where = a->get(index);
+        } else {
+            throw SceneError(origin, 1, 1, path, "'" + parts[i] + "' is not a table");
+        }
+    }
+    toml::table* parent = where->as_table();
+    if (!parent) throw SceneError(origin, 1, 1, path, "the parent of the key is not a table");
+    parent->insert_or_assign(parts.back(), *parsed.get("value"));
+}
+
+}  // namespace
+
+// ---- Entry points ----------------------------------------------------------------------------
+
+Scene parseScene(const std::string& text, const std::string& name,
+                 const std::vector<Override>& overrides) {
+    toml::table root;
+    try {
+        root = toml::parse(text, name);
+    } catch (const toml::parse_error& e) {
+        throw SceneError(name, int(e.source().begin.line), int(e.source().begin.column), "",
+                         std::string(e.description()));
+    }
+    for (const Override& o : overrides) applyOverride(root, o);
+
+    Scene scene;
+    scene.sourcePath = name;
+    scene.sourceText = text;
+    TableReader top(root, "", name);
+    if (auto t = top.table("image")) readImage(*t, scene.image);
+    if (auto t = top.table("camera")) readCamera(*t, scene.camera);
+    if (auto t = top.table("fractal")) readFractal(*t, scene.fractal);
+    if (const toml::node* lights = top.get("light")) {
+        const toml::array* a = lights->as_array();
+        if (!a || !a->is_array_of_tables()) top.fail(*lights, "light", "expected [[light]] tables");
+        for (std::size_t i = 0; i < a->size(); ++i) {
+            TableReader t(*a->get(i)->as_table(), "light." + std::to_string(i), name);
+            LightDesc light;
+            readLight(t, light);
+            scene.lights.push_back(light);
+        }
+    } else {
+        scene.lights.push_back(LightDesc{});
+    }
+    if (auto t = top.table("background")) readBackground(*t, scene.background);
+    if (auto t = top.table("render")) readRender(*t, scene.render);
+    if (auto t = top.table("output")) readOutput(*t, scene.output);
+    top.finish();
+    return scene;
+}
+
+Scene loadScene(const std::string& path, const std::vector<Override>& overrides) {
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(path, error))
+        throw std::runtime_error(
+            "cannot read scene file " + path +
+            (std::filesystem::exists(path, error) ? ": not a regular file" : ": no such file"));
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::runtime_error("cannot read scene file " + path);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (in.bad()) throw std::runtime_error("cannot read scene file " + path);
+    return parseScene(text.str(), path, overrides);
+}
+
+}  // namespace qjulia::scene

@@ -1,0 +1,55 @@
+// src/scene/scene_loader.h: TOML scene files -> validated Scene descriptions.
+//
+// TOML stays in this room. Every error is a SceneError naming file:line:column and the key, with a
+// suggestion for misspelt keys; the command line maps it to exit code 2.
+#pragma once
+
+#include <qjulia/scene.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace qjulia::scene {
+
+class SceneError : public std::runtime_error {
+  public:
+    SceneError(std::string file, int line, int column, std::string key, const std::string& message)
+        : std::runtime_error(format(file, line, column, key, message)),
+          file_(std::move(file)),
+          line_(line),
+          column_(column),
+          key_(std::move(key)) {}
+
+    const std::string& file() const { return file_; }
+    int line() const { return line_; }
+    int column() const { return column_; }
+    const std::string& key() const { return key_; }
+
+  private:
+    static std::string format(const std::string& file, int line, int column, const std::string& key,
+                              const std::string& message) {
+        std::string where = file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ";
+        return where + (key.empty() ? "" : "'" + key + "': ") + message;
+    }
+    std::string file_;
+    int line_, column_;
+    std::string key_;
+};
+
+// An override from the command line: `key.path=value`, the value in TOML syntax.
+struct Override {
+    std::string assignment;
+};
+
+// Reads and validates a scene file. Throws SceneError for any problem with the file's content or
+// an override, std::runtime_error (naming the file) when it cannot be read.
+Scene loadScene(const std::string& path, const std::vector<Override>& overrides = {});
+// The same from text already in memory; `name` stands for the file in messages.
+Scene parseScene(const std::string& text, const std::string& name,
+                 const std::vector<Override>& overrides = {});
+
+// The candidate closest to `word` by edit distance, if it is close enough to be a likely typo.
+std::string closestMatch(const std::string& word, const std::vector<std::string>& candidates);
+
+}  // namespace qjulia::scene

@@ -1,0 +1,181 @@
+// tests/scene_test.cpp: the scene reader: defaults, every validation rule, and error locations.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "src/scene/scene_loader.h"
+
+namespace qjulia::scene {
+namespace {
+
+// Parses `text` and returns the SceneError it must raise.
+SceneError errorOf(const std::string& text, const std::vector<Override>& overrides = {}) {
+    try {
+        parseScene(text, "test.toml", overrides);
+    } catch (const SceneError& e) {
+        return e;
+    }
+    ADD_FAILURE() << "no error for:\n" << text;
+    return SceneError("", 0, 0, "", "");
+}
+
+TEST(SceneReader, DefaultsForAnEmptyFile) {
+    const Scene s = parseScene("", "empty.toml");
+    EXPECT_EQ(s.image.width, 640);
+    EXPECT_EQ(s.image.height, 360);
+    EXPECT_EQ(s.image.samples, 1);
+    EXPECT_EQ(s.fractal.params.formula, FractalFormula::Julia);
+    EXPECT_EQ(s.fractal.params.maxIterations, 12);
+    ASSERT_EQ(s.lights.size(), 1u);
+    EXPECT_EQ(s.output.path, "out/render.exr");
+}
+
+TEST(SceneReader, ReadsEveryTable) {
+    const Scene s = parseScene(R"(
+[image]
+width = 64
+height = 32
+samples = 4
+seed = 7
+[camera]
+projection = "orthographic"
+position = [0, 0, 5]
+height = 2.5
+[fractal]
+formula = "mandelbrot"
+power = 3
+c = [0.1, 0.2, 0.3, 0.4]
+max_iterations = 20
+bailout = 4
+derivative = "quaternion"
+slice = { origin = [0, 0, 0, 0.1], basis = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]] }
+rotation_4d = { plane = "yw", degrees = 30 }
+material = { color = [1, 0, 0], coloring = "iterations" }
+[[light]]
+type = "point"
+position = [1, 2, 3]
+shadows = false
+[[light]]
+direction = [0, -1, 0]
+[background]
+color = [0.1, 0.2, 0.3]
+[render]
+max_steps = 99
+fog = 0.1
+[output]
+path = "x.png"
+aovs = ["Z", "N"]
+)",
+                               "all.toml");
+    EXPECT_EQ(s.image.samples, 4);
+    EXPECT_EQ(s.camera.projection, Projection::Orthographic);
+    EXPECT_DOUBLE_EQ(s.camera.height, 2.5);
+    EXPECT_EQ(s.fractal.params.formula, FractalFormula::Mandelbrot);
+    EXPECT_EQ(s.fractal.params.power, 3);
+    EXPECT_EQ(s.fractal.params.derivative, DerivativeMode::Quaternion);
+    EXPECT_DOUBLE_EQ(s.fractal.params.slice.origin.z, 0.1);
+    EXPECT_EQ(s.fractal.material.coloring, Coloring::Iterations);
+    ASSERT_EQ(s.lights.size(), 2u);
+    EXPECT_EQ(s.lights[0].type, LightType::Point);
+    EXPECT_FALSE(s.lights[0].shadows);
+    EXPECT_EQ(s.background.top, s.background.bottom);
+    EXPECT_EQ(s.render.maxSteps, 99);
+    EXPECT_EQ(s.output.aovs, (std::vector<std::string>{"Z", "N"}));
+}
+
+// ---- One test per rule: message and location -------------------------------------------------
+
+TEST(SceneReader, UnknownKeySuggestsTheClosest) {
+    const SceneError e = errorOf("[fractal]\nmax_iteration = 3\n");
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_EQ(e.column(), 1);
+    EXPECT_EQ(e.key(), "fractal.max_iteration");
+    EXPECT_NE(std::string(e.what()).find("did you mean 'max_iterations'"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("test.toml:2:1"), std::string::npos) << e.what();
+    const SceneError table = errorOf("[camra]\nfov = 3\n");
+    EXPECT_NE(std::string(table.what()).find("did you mean 'camera'"), std::string::npos)
+        << table.what();
+}
+
+TEST(SceneReader, WrongTypeNamesTheValue) {
+    const SceneError e = errorOf("[image]\nwidth = \"wide\"\n");
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_EQ(e.column(), 9);
+    EXPECT_EQ(e.key(), "image.width");
+    EXPECT_NE(std::string(e.what()).find("expected an integer"), std::string::npos);
+    EXPECT_EQ(errorOf("[fractal]\nc = [1, 2, 3]\n").key(), "fractal.c");
+}
+
+TEST(SceneReader, NanAndInfinityAreRejected) {
+    EXPECT_NE(std::string(errorOf("[fractal]\nbailout = nan\n").what()).find("finite"),
+              std::string::npos);
+    EXPECT_NE(std::string(errorOf("[camera]\nfov = inf\n").what()).find("finite"),
+              std::string::npos);
+    const SceneError e = errorOf("[fractal]\nc = [0, inf, 0, 0]\n");
+    EXPECT_EQ(e.key(), "fractal.c");
+    EXPECT_EQ(e.line(), 2);
+}
+
+TEST(SceneReader, SizesAndSamplesInRange) {
+    EXPECT_EQ(errorOf("[image]\nwidth = 0\n").key(), "image.width");
+    EXPECT_EQ(errorOf("[image]\nheight = 70000\n").key(), "image.height");
+    const SceneError e = errorOf("[image]\nsamples = 0\n");
+    EXPECT_EQ(e.key(), "image.samples");
+    EXPECT_NE(std::string(e.what()).find("must be in 1..4096"), std::string::npos);
+}
+
+TEST(SceneReader, DirectionsMustBeNonZeroAndUpNotParallel) {
+    EXPECT_EQ(errorOf("[[light]]\ndirection = [0, 0, 0]\n").key(), "light.0.direction");
+    const SceneError up =
+        errorOf("[camera]\nposition = [0, 3, 0]\nlook_at = [0, 0, 0]\nup = [0, 1, 0]\n");
+    EXPECT_EQ(up.key(), "camera.up");
+    EXPECT_EQ(up.line(), 4);
+    EXPECT_NE(std::string(up.what()).find("parallel"), std::string::npos);
+    EXPECT_EQ(errorOf("[camera]\nposition = [1, 1, 1]\nlook_at = [1, 1, 1]\n").key(),
+              "camera.look_at");
+}
+
+TEST(SceneReader, SliceBasisMustBeOrthonormalisable) {
+    const SceneError e =
+        errorOf("[fractal]\nslice = { basis = [[1, 0, 0, 0], [2, 0, 0, 0], [0, 0, 1, 0]] }\n");
+    EXPECT_EQ(e.key(), "fractal.slice.basis");
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_NE(std::string(e.what()).find("orthonormalise"), std::string::npos);
+}
+
+TEST(SceneReader, EnumsSuggestTheClosestValue) {
+    const SceneError e = errorOf("[fractal]\nformula = \"julai\"\n");
+    EXPECT_EQ(e.key(), "fractal.formula");
+    EXPECT_NE(std::string(e.what()).find("did you mean 'julia'"), std::string::npos) << e.what();
+    EXPECT_EQ(errorOf("[output]\naovs = [\"Zz\"]\n").key(), "output.aovs");
+}
+
+TEST(SceneReader, SyntaxErrorsCarryTheirPosition) {
+    const SceneError e = errorOf("[image]\nwidth = = 3\n");
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_GT(e.column(), 1);
+    EXPECT_EQ(errorOf("[image]\nwidth = 1\nwidth = 2\n").line(), 3);  // a duplicate key
+}
+
+TEST(SceneReader, OverridesGoThroughTheSameValidation) {
+    const Scene s =
+        parseScene("[fractal]\nc = [0, 0, 0, 0]\n", "o.toml",
+                   {{"fractal.c=[-0.4, 0.6, 0, 0]"}, {"image.width=100"}, {"light.0.intensity=2"}});
+    EXPECT_DOUBLE_EQ(s.fractal.params.c.w, -0.4);
+    EXPECT_EQ(s.image.width, 100);
+    EXPECT_DOUBLE_EQ(s.lights[0].intensity, 2);
+    EXPECT_EQ(errorOf("", {{"image.width=0"}}).key(), "image.width");
+    EXPECT_NE(std::string(errorOf("", {{"image.widht=3"}}).what()).find("did you mean 'width'"),
+              std::string::npos);
+    EXPECT_NE(std::string(errorOf("", {{"nonsense"}}).what()).find("key.path=value"),
+              std::string::npos);
+}
+
+TEST(SceneReader, MissingFileIsAnIoStyleError) {
+    EXPECT_THROW(loadScene("/no/such/scene.toml"), std::runtime_error);
+    EXPECT_THROW(loadScene("/tmp"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace qjulia::scene
