@@ -9,7 +9,8 @@ add_executable(qjulia_tests
     kernels_test.cpp
     kernels_de_test.cpp
     scene_test.cpp
-    render_test.cpp)
+    render_test.cpp
+    io_test.cpp)
 target_include_directories(qjulia_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_tests PRIVATE qjulia_render qjulia_kernels qjulia_math GTest::gtest_main
                                            hwy::hwy TBB::tbb)

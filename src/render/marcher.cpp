@@ -22,10 +22,13 @@ bool clipToSphere(const Vec3<double>& o, const Vec3<double>& d, const Vec3<doubl
 namespace {
 
 // Positions gathered for one kernel call.
+// Kept per thread and only ever grown: reallocating (and zero-filling) them every round cost
+// more than the sphere tracing itself.
 struct Batch {
     std::vector<float> x, y, z, distance;
     std::vector<int32_t> iterations;
     void resize(std::size_t n) {
+        if (x.size() >= n) return;
         x.resize(n);
         y.resize(n);
         z.resize(n);
@@ -52,9 +55,11 @@ constexpr int kGrazeSamples = 5;  // membership probes over [t, t + 2 eps]
 
 }  // namespace
 
+thread_local Batch batch;
+
 void Marcher::membership(const std::vector<Vec3<double>>& points, std::vector<uint8_t>& inside,
                          KernelStats* stats) const {
-    Batch b;
+    Batch& b = batch;
     b.resize(points.size());
     for (std::size_t i = 0; i < points.size(); ++i) b.set(i, points[i]);
     evaluate(fractal_, kernel_, b, points.size(), stats);
@@ -77,16 +82,17 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
     std::vector<std::size_t> live, candidates;
     for (std::size_t i = 0; i < n; ++i)
         if (rays.tFar[i] > rays.tNear[i]) live.push_back(i);
-    std::vector<double> previous(n);  // the last t known to be outside the threshold
-    for (std::size_t i = 0; i < n; ++i) previous[i] = rays.tNear[i];
-    Batch b;
+    std::vector<double> previous(rays.tNear);  // the last t known to be outside the threshold
+    Batch& b = batch;
+    std::vector<std::size_t> stillLive, grazed;
 
     while (!live.empty()) {
         // ---- One sphere-tracing step for every live ray.
         b.resize(live.size());
         for (std::size_t k = 0; k < live.size(); ++k) b.set(k, at(live[k], result.t[live[k]]));
         evaluate(fractal_, kernel_, b, live.size(), stats);
-        std::vector<std::size_t> stillLive;
+        stillLive.clear();
+        grazed.clear();
         candidates.clear();
         for (std::size_t k = 0; k < live.size(); ++k) {
             const std::size_t i = live[k];
@@ -142,11 +148,14 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
                 // A graze: march on past it, one threshold at a time until the DE grows again.
                 previous[i] = hi[k];
                 result.t[i] = hi[k] + eps(i, hi[k]);
-                if (result.t[i] <= rays.tFar[i] && result.steps[i] < maxSteps_)
-                    stillLive.push_back(i);
+                if (result.t[i] <= rays.tFar[i] && result.steps[i] < maxSteps_) grazed.push_back(i);
             }
         }
-        std::sort(stillLive.begin(), stillLive.end());  // neighbours stay neighbours in the batch
+        if (!grazed.empty()) {  // neighbours stay neighbours in the next batch
+            const std::size_t middle = stillLive.size();
+            stillLive.insert(stillLive.end(), grazed.begin(), grazed.end());
+            std::inplace_merge(stillLive.begin(), stillLive.begin() + middle, stillLive.end());
+        }
         live.swap(stillLive);
     }
 }

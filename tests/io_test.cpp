@@ -1,0 +1,130 @@
+// tests/io_test.cpp: images written through OpenImageIO: EXR channels, metadata and data windows
+// read back, previews, and atomic writes that leave nothing behind on failure.
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "src/io/image_writer.h"
+
+namespace qjulia::io {
+namespace {
+
+render::Framebuffer smallFramebuffer(int w, int h) {
+    render::Framebuffer fb;
+    fb.width = w;
+    fb.height = h;
+    const std::size_t n = std::size_t(w) * h;
+    fb.rgba.assign(4 * n, 0.5f);
+    for (std::size_t p = 0; p < n; ++p) fb.rgba[4 * p + 3] = 1.0f;  // opaque, as renders are
+    fb.depth.assign(n, 2.0f);
+    fb.normal.assign(3 * n, 0.0f);
+    fb.position.assign(3 * n, 1.0f);
+    fb.id.assign(n, 1.0f);
+    fb.iterations.assign(n, 7.5f);
+    fb.steps.assign(n, 12.0f);
+    return fb;
+}
+
+std::filesystem::path scratch(const std::string& name) {
+    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "qjulia_io_test";
+    std::filesystem::create_directories(dir);
+    return dir / name;
+}
+
+TEST(ImageWriter, ExrChannelsMetadataAndDataWindow) {
+    const render::Framebuffer fb = smallFramebuffer(8, 4);
+    WriteRequest r;
+    r.framebuffer = &fb;
+    r.fullWidth = 32;
+    r.fullHeight = 16;
+    r.originX = 10;
+    r.originY = 6;
+    r.aovs = {"Z", "N", "P", "id", "iterations", "steps"};
+    r.metadata = {"0.1.0", "0123456789abcdef", "[image]\n", "AVX3", 1.5};
+    const std::string path = scratch("aovs.exr").string();
+    writeImage(path, r);
+
+    auto in = OIIO::ImageInput::open(path);
+    ASSERT_TRUE(in) << OIIO::geterror();
+    const OIIO::ImageSpec& spec = in->spec();
+    const std::vector<std::string> expected{"R",   "G",   "B",          "A",    "Z",
+                                            "N.X", "N.Y", "N.Z",        "P.X",  "P.Y",
+                                            "P.Z", "id",  "iterations", "steps"};
+    std::vector<std::string> names(spec.channelnames.begin(), spec.channelnames.end());
+    // OpenEXR stores channels sorted by name; compare as sets.
+    std::sort(names.begin(), names.end());
+    std::vector<std::string> sortedExpected = expected;
+    std::sort(sortedExpected.begin(), sortedExpected.end());
+    EXPECT_EQ(names, sortedExpected);
+    EXPECT_EQ(spec.x, 10);
+    EXPECT_EQ(spec.y, 6);
+    EXPECT_EQ(spec.width, 8);
+    EXPECT_EQ(spec.full_width, 32);
+    EXPECT_EQ(spec.full_height, 16);
+    EXPECT_EQ(spec.get_string_attribute("compression"), "zip");
+    EXPECT_EQ(spec.get_string_attribute("qjulia:sceneHash"), "0123456789abcdef");
+    EXPECT_EQ(spec.get_string_attribute("qjulia:kernel"), "AVX3");
+    EXPECT_EQ(spec.get_string_attribute("qjulia:version"), "0.1.0");
+    const int r0 = spec.channelindex("R"), z = spec.channelindex("Z");
+    EXPECT_EQ(spec.channelformat(r0), OIIO::TypeDesc::HALF);
+    EXPECT_EQ(spec.channelformat(z), OIIO::TypeDesc::FLOAT);
+    std::vector<float> pixels(std::size_t(spec.width) * spec.height * spec.nchannels);
+    ASSERT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()));
+    EXPECT_FLOAT_EQ(pixels[z], 2.0f);
+    EXPECT_FLOAT_EQ(pixels[spec.channelindex("iterations")], 7.5f);
+    in->close();
+}
+
+TEST(ImageWriter, PreviewsAndFormatsByExtension) {
+    EXPECT_EQ(formatForPath("a.EXR"), ImageFormat::Exr);
+    EXPECT_EQ(formatForPath("a.png"), ImageFormat::Png);
+    EXPECT_EQ(formatForPath("a.jpeg"), ImageFormat::Jpeg);
+    EXPECT_EQ(formatForPath("a.tif"), ImageFormat::Tiff);
+    EXPECT_THROW(formatForPath("a.gif2"), std::invalid_argument);
+    const render::Framebuffer fb = smallFramebuffer(4, 4);
+    WriteRequest r;
+    r.framebuffer = &fb;
+    r.fullWidth = r.fullHeight = 4;
+    for (const char* name : {"p.png", "p.jpg", "p.tif"}) {
+        const std::string path = scratch(name).string();
+        writeImage(path, r);
+        auto in = OIIO::ImageInput::open(path);
+        ASSERT_TRUE(in) << name;
+        EXPECT_EQ(in->spec().format, OIIO::TypeDesc::UINT8) << name;
+        std::vector<unsigned char> px(std::size_t(16) * in->spec().nchannels);
+        ASSERT_TRUE(
+            in->read_image(0, 0, 0, in->spec().nchannels, OIIO::TypeDesc::UINT8, px.data()));
+        EXPECT_NEAR(px[0], 188, 2) << "linear 0.5 is sRGB 188";
+    }
+}
+
+TEST(ImageWriter, FailuresLeaveNothingBehind) {
+    const render::Framebuffer fb = smallFramebuffer(4, 4);
+    WriteRequest r;
+    r.framebuffer = &fb;
+    r.fullWidth = r.fullHeight = 4;
+    const std::filesystem::path dir = scratch("failures");
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    // An existing image is only ever replaced whole.
+    const std::filesystem::path keep = dir / "keep.exr";
+    writeImage(keep.string(), r);
+    const auto size = std::filesystem::file_size(keep);
+    EXPECT_THROW(writeImage((dir / "missing" / "x.exr").string(), r), IoError);
+    EXPECT_THROW(writeImage(dir.string() + "/", r), std::exception);
+    std::filesystem::create_directories(dir / "adir.exr");
+    EXPECT_THROW(writeImage((dir / "adir.exr").string(), r), IoError);
+    // Only keep.exr and the directory we made: no temporary files.
+    int entries = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+        ++entries;
+        EXPECT_TRUE(e.path().filename() == "keep.exr" || e.path().filename() == "adir.exr")
+            << e.path();
+    }
+    EXPECT_EQ(entries, 2);
+    EXPECT_EQ(std::filesystem::file_size(keep), size);
+}
+
+}  // namespace
+}  // namespace qjulia::io
