@@ -50,8 +50,7 @@ void evaluate(const PreparedFractal<float>& f, Kernel kernel, Batch& b, std::siz
     evaluateDistance(f, b.x.data(), b.y.data(), b.z.data(), n, out, kernel, stats);
 }
 
-constexpr int kBisectionSteps = 5;
-constexpr int kGrazeSamples = 5;  // membership probes over [t, t + 2 eps]
+constexpr int kBisectionSteps = 6;
 
 }  // namespace
 
@@ -73,88 +72,71 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
     result.hit.assign(n, 0);
     result.t = rays.tNear;
     result.steps.assign(n, 0);
-    const int32_t insideCount = fractal_.params.maxIterations + 1;
     auto eps = [&](std::size_t i, double t) {
         return (rays.epsBase[i] + rays.epsSlope[i] * t) * detail_;
     };
     auto at = [&](std::size_t i, double t) { return rays.origin[i] + rays.direction[i] * t; };
 
-    std::vector<std::size_t> live, candidates;
+    std::vector<std::size_t> live;
     for (std::size_t i = 0; i < n; ++i)
         if (rays.tFar[i] > rays.tNear[i]) live.push_back(i);
-    std::vector<double> previous(rays.tNear);  // the last t known to be outside the threshold
+    std::vector<double> previous(rays.tNear);  // the last t known to be outside the set
     Batch& b = batch;
-    std::vector<std::size_t> stillLive, grazed;
+    std::vector<std::size_t> stillLive, entered;
 
     while (!live.empty()) {
-        // ---- One sphere-tracing step for every live ray.
+        // ---- One step for every live ray: sphere tracing far from the set, probing near it.
         b.resize(live.size());
         for (std::size_t k = 0; k < live.size(); ++k) b.set(k, at(live[k], result.t[live[k]]));
         evaluate(fractal_, kernel_, b, live.size(), stats);
         stillLive.clear();
-        grazed.clear();
-        candidates.clear();
+        entered.clear();
         for (std::size_t k = 0; k < live.size(); ++k) {
             const std::size_t i = live[k];
             ++result.steps[i];
             const double t = result.t[i];
             const double de = b.distance[k];
-            if (de < eps(i, t)) {
-                candidates.push_back(i);
+            if (de == 0) {  // inside the escape-time set: the ray has entered it
+                if (t == rays.tNear[i]) {
+                    result.hit[i] = 1;  // it starts inside
+                } else {
+                    entered.push_back(i);
+                }
                 continue;
             }
+            // Within eps of the set the estimate alone cannot tell a surface from a graze past a
+            // thin sheet: probe in quarter thresholds (or the estimate, if larger, which is safe)
+            // until the ray enters the set or the estimate grows again.
+            const double e = eps(i, t);
+            const double step = de >= e ? de : std::max(de, 0.25 * e);
             previous[i] = t;
-            result.t[i] = t + de;
+            result.t[i] = t + step;
             if (result.t[i] <= rays.tFar[i] && result.steps[i] < maxSteps_) stillLive.push_back(i);
         }
 
-        if (!candidates.empty()) {
-            // ---- Bisection between the last outside point and the candidate.
-            std::vector<double> lo(candidates.size()), hi(candidates.size());
-            for (std::size_t k = 0; k < candidates.size(); ++k) {
-                lo[k] = previous[candidates[k]];
-                hi[k] = result.t[candidates[k]];
+        if (!entered.empty()) {
+            // ---- Bisection between the last outside point and the first inside one.
+            std::vector<double> lo(entered.size()), hi(entered.size());
+            for (std::size_t k = 0; k < entered.size(); ++k) {
+                lo[k] = previous[entered[k]];
+                hi[k] = result.t[entered[k]];
             }
-            b.resize(candidates.size());
+            b.resize(entered.size());
             for (int step = 0; step < kBisectionSteps; ++step) {
-                for (std::size_t k = 0; k < candidates.size(); ++k)
-                    b.set(k, at(candidates[k], 0.5 * (lo[k] + hi[k])));
-                evaluate(fractal_, kernel_, b, candidates.size(), stats);
-                for (std::size_t k = 0; k < candidates.size(); ++k) {
-                    const double mid = 0.5 * (lo[k] + hi[k]);
-                    (b.distance[k] < eps(candidates[k], mid) ? hi[k] : lo[k]) = mid;
-                }
+                for (std::size_t k = 0; k < entered.size(); ++k)
+                    b.set(k, at(entered[k], 0.5 * (lo[k] + hi[k])));
+                evaluate(fractal_, kernel_, b, entered.size(), stats);
+                for (std::size_t k = 0; k < entered.size(); ++k)
+                    (b.distance[k] == 0 ? hi[k] : lo[k]) = 0.5 * (lo[k] + hi[k]);
             }
-            // ---- Thin sheets: does the ray enter the set within 2 eps of the candidate?
-            b.resize(candidates.size() * kGrazeSamples);
-            for (std::size_t k = 0; k < candidates.size(); ++k) {
-                const std::size_t i = candidates[k];
-                const double e = eps(i, hi[k]);
-                for (int s = 0; s < kGrazeSamples; ++s)
-                    b.set(k * kGrazeSamples + s, at(i, hi[k] + e * 2.0 * s / (kGrazeSamples - 1)));
+            for (std::size_t k = 0; k < entered.size(); ++k) {
+                const std::size_t i = entered[k];
+                result.steps[i] += kBisectionSteps;
+                result.hit[i] = 1;
+                // The outside end: the estimate's gradient there is the surface normal (inside,
+                // where the estimate is 0, it vanishes). It is within 1/64 of a step of the surface.
+                result.t[i] = lo[k];
             }
-            evaluate(fractal_, kernel_, b, candidates.size() * kGrazeSamples, stats);
-            for (std::size_t k = 0; k < candidates.size(); ++k) {
-                const std::size_t i = candidates[k];
-                bool enters = false;
-                for (int s = 0; s < kGrazeSamples; ++s)
-                    enters |= b.iterations[k * kGrazeSamples + s] == insideCount;
-                result.steps[i] += kBisectionSteps + 1;
-                if (enters) {
-                    result.hit[i] = 1;
-                    result.t[i] = hi[k];
-                    continue;
-                }
-                // A graze: march on past it, one threshold at a time until the DE grows again.
-                previous[i] = hi[k];
-                result.t[i] = hi[k] + eps(i, hi[k]);
-                if (result.t[i] <= rays.tFar[i] && result.steps[i] < maxSteps_) grazed.push_back(i);
-            }
-        }
-        if (!grazed.empty()) {  // neighbours stay neighbours in the next batch
-            const std::size_t middle = stillLive.size();
-            stillLive.insert(stillLive.end(), grazed.begin(), grazed.end());
-            std::inplace_merge(stillLive.begin(), stillLive.begin() + middle, stillLive.end());
         }
         live.swap(stillLive);
     }
