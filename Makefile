@@ -6,7 +6,7 @@ PRESET ?= release
 JOBS   ?= $(shell nproc 2>/dev/null || echo 2)
 BUILD  := build/$(PRESET)
 
-.PHONY: all deps configure build render test bench info clean format
+.PHONY: all deps configure build render test bench info golden contact-sheet clean format
 
 all: build
 
@@ -30,6 +30,14 @@ test: build
 
 bench: build
 	$(BUILD)/qjulia-bench $(BENCH_ARGS)
+
+# Regenerate the golden-image references (only when a change to the images is intended).
+golden: build
+	mkdir -p out
+	bash scripts/update-golden.sh $(BUILD)
+
+contact-sheet: build
+	bash scripts/contact-sheet.sh $(BUILD)
 
 info: build
 	$(BUILD)/qjulia info

@@ -10,11 +10,13 @@ add_executable(qjulia_tests
     kernels_de_test.cpp
     scene_test.cpp
     render_test.cpp
-    io_test.cpp)
+    io_test.cpp
+    golden_test.cpp
+    exactness_test.cpp)
 target_include_directories(qjulia_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_tests PRIVATE qjulia_render qjulia_kernels qjulia_math GTest::gtest_main
                                            hwy::hwy TBB::tbb)
-target_compile_definitions(qjulia_tests PRIVATE HWY_WANT_AVX3_DL
+target_compile_definitions(qjulia_tests PRIVATE QJULIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HWY_WANT_AVX3_DL
     "HWY_DISABLED_TARGETS=(HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128)")
 gtest_discover_tests(qjulia_tests DISCOVERY_TIMEOUT 60)
 

@@ -134,7 +134,8 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
                 result.steps[i] += kBisectionSteps;
                 result.hit[i] = 1;
                 // The outside end: the estimate's gradient there is the surface normal (inside,
-                // where the estimate is 0, it vanishes). It is within 1/64 of a step of the surface.
+                // where the estimate is 0, it vanishes). It is within 1/64 of a step of the
+                // surface.
                 result.t[i] = lo[k];
             }
         }
