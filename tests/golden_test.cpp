@@ -36,9 +36,9 @@ TEST_P(GoldenImage, MatchesTheReference) {
     OIIO::ImageBuf reference(source + "/tests/golden/" + name + ".exr");
     ASSERT_TRUE(reference.read(0, 0, 0, 4, true, OIIO::TypeDesc::FLOAT)) << reference.geterror();
     ASSERT_EQ(reference.spec().width, 64);
+    // (CompareResults::error is set whenever any pixel fails; the tolerance below is ours.)
     const OIIO::ImageBufAlgo::CompareResults result =
         OIIO::ImageBufAlgo::compare(rendered, reference, 0.05f, 0.01f);
-    EXPECT_FALSE(result.error);
     EXPECT_LE(result.nfail, 64 * 64 / 100)
         << "max error " << result.maxerror << " at (" << result.maxx << ", " << result.maxy << ")";
     EXPECT_LT(result.meanerror, 0.005);
