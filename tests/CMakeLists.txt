@@ -43,7 +43,7 @@ add_test(NAME cli.render_writes_exr_and_png
                  "-DARGS=render|${PROJECT_SOURCE_DIR}/scenes/default.toml|-o|${render_dir}/ok.exr|--preview|${render_dir}/ok.png|--width|32|--height|24|-q"
                  -DEXPECTED=0 -DMUST_EXIST=${render_dir}/ok.exr|${render_dir}/ok.png
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
-set_tests_properties(cli.render_writes_exr_and_png PROPERTIES
+set_tests_properties(cli.render_writes_exr_and_png PROPERTIES FIXTURES_SETUP rendered_exr
     PASS_REGULAR_EXPRESSION "32x24 \\(1 spp\\) in [0-9.]+ s: [0-9.]+ Mpixel/s, [0-9.]+ Giter/s, kernel")
 foreach(case bad_key bad_value garbage)
     add_test(NAME cli.render_rejects_${case}
@@ -72,3 +72,18 @@ add_test(NAME cli.render_bad_kernel
          COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:qjulia>
                  "-DARGS=render|${PROJECT_SOURCE_DIR}/scenes/default.toml|--kernel|AVX9000|-q"
                  -DEXPECTED=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+
+# The EXR the binary wrote, read back with OpenImageIO's iinfo: channels and metadata.
+find_program(IINFO iinfo REQUIRED)
+add_test(NAME cli.render_exr_channels_and_metadata COMMAND ${IINFO} -v ${render_dir}/ok.exr)
+set_tests_properties(cli.render_exr_channels_and_metadata PROPERTIES FIXTURES_REQUIRED rendered_exr
+    PASS_REGULAR_EXPRESSION "R \\(half\\).*Z \\(float\\).*N\\.X \\(float\\).*compression: \"zip\".*qjulia:kernel.*qjulia:sceneHash: \"[0-9a-f]+\".*qjulia:version")
+add_test(NAME cli.render_crop
+         COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:qjulia>
+                 "-DARGS=render|${PROJECT_SOURCE_DIR}/scenes/default.toml|-o|${render_dir}/crop.exr|--width|40|--height|30|--crop|8|4|24|20|-q"
+                 -DEXPECTED=0 -DMUST_EXIST=${render_dir}/crop.exr
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+set_tests_properties(cli.render_crop PROPERTIES FIXTURES_SETUP cropped_exr)
+add_test(NAME cli.render_crop_data_window COMMAND ${IINFO} -v ${render_dir}/crop.exr)
+set_tests_properties(cli.render_crop_data_window PROPERTIES FIXTURES_REQUIRED cropped_exr
+    PASS_REGULAR_EXPRESSION "16 x +16.*pixel data origin: x=8, y=4.*full/display size: 40 x 30")

@@ -446,7 +446,9 @@ Scene parseScene(const std::string& text, const std::string& name,
 
     Scene scene;
     scene.sourcePath = name;
+    // The overrides are part of what was rendered: the text (and its hash) records them too.
     scene.sourceText = text;
+    for (const Override& o : overrides) scene.sourceText += "\n# --set " + o.assignment;
     TableReader top(root, "", name);
     if (auto t = top.table("image")) readImage(*t, scene.image);
     if (auto t = top.table("camera")) readCamera(*t, scene.camera);
