@@ -25,6 +25,7 @@ Framebuffer renderWith(const Scene& s, Kernel kernel, int threads) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
     RenderOptions options;
     options.kernel = kernel;
+    options.allAovs = true;
     RenderStats stats;
     return renderScene(s, options, stats);
 }

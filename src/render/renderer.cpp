@@ -227,15 +227,15 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
             const int px = tx0 + rayPixel[i] % tileWidth - c.crop.x0;
             const int py = ty0 + rayPixel[i] / tileWidth - c.crop.y0;
             const std::size_t o = std::size_t(py) * fb.width + px;
-            fb.steps[o] = float(result.steps[i]);
+            if (!fb.steps.empty()) fb.steps[o] = float(result.steps[i]);
             if (k < 0) continue;
-            fb.depth[o] = float(result.t[i]);
+            if (!fb.depth.empty()) fb.depth[o] = float(result.t[i]);
             for (int a = 0; a < 3; ++a) {
-                fb.normal[3 * o + a] = float(normals[k][a]);
-                fb.position[3 * o + a] = float(points[k][a]);
+                if (!fb.normal.empty()) fb.normal[3 * o + a] = float(normals[k][a]);
+                if (!fb.position.empty()) fb.position[3 * o + a] = float(points[k][a]);
             }
             fb.id[o] = 1;
-            fb.iterations[o] = smooth[k];
+            if (!fb.iterations.empty()) fb.iterations[o] = smooth[k];
         }
     }
     for (int p = 0; p < tilePixels; ++p) {
@@ -283,13 +283,18 @@ Framebuffer renderScene(const Scene& scene, const RenderOptions& options, Render
     fb.width = crop.width();
     fb.height = crop.height();
     const std::size_t pixels = std::size_t(fb.width) * fb.height;
+    // Only the AOVs the scene asks for (id is always kept: tests and masks use it).
+    auto wanted = [&](const char* name) {
+        const auto& aovs = scene.output.aovs;
+        return options.allAovs || std::find(aovs.begin(), aovs.end(), name) != aovs.end();
+    };
     fb.rgba.assign(4 * pixels, 0);
-    fb.depth.assign(pixels, std::numeric_limits<float>::infinity());
-    fb.normal.assign(3 * pixels, 0);
-    fb.position.assign(3 * pixels, 0);
     fb.id.assign(pixels, 0);
-    fb.iterations.assign(pixels, 0);
-    fb.steps.assign(pixels, 0);
+    if (wanted("Z")) fb.depth.assign(pixels, std::numeric_limits<float>::infinity());
+    if (wanted("N")) fb.normal.assign(3 * pixels, 0);
+    if (wanted("P")) fb.position.assign(3 * pixels, 0);
+    if (wanted("iterations")) fb.iterations.assign(pixels, 0);
+    if (wanted("steps")) fb.steps.assign(pixels, 0);
 
     const int tilesX = (crop.width() + kTileSize - 1) / kTileSize;
     const int tilesY = (crop.height() + kTileSize - 1) / kTileSize;

@@ -24,11 +24,14 @@ struct Crop {
 struct RenderOptions {
     Kernel kernel = Kernel::automatic();
     Crop crop;  // empty (the default) means the whole image
+    // Fill every AOV buffer, not only those the scene's [output] aovs name.
+    bool allAovs = false;
     // Called after each tile with (tiles done, tiles in all), from any thread.
     std::function<void(int, int)> progress;
 };
 
-// Channel-interleaved float buffers over the crop.
+// Channel-interleaved float buffers over the crop. AOV buffers that were not asked for are
+// empty.
 struct Framebuffer {
     int width = 0, height = 0;
     std::vector<float> rgba;        // 4 per pixel, linear
