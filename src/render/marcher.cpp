@@ -118,8 +118,8 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
         live.push(rays, i, float(detail_));
     }
     Batch& b = batch;
-    std::vector<uint32_t> entered;
-    std::vector<float> enteredLo, enteredHi;
+    thread_local std::vector<uint32_t> entered;
+    thread_local std::vector<float> enteredLo, enteredHi;
 
     while (live.size() > 0) {
         const std::size_t m = live.size();

@@ -33,7 +33,16 @@ struct MarchRequest {
         epsBase.push_back(base);
         epsSlope.push_back(slope);
     }
-    void clear() { *this = MarchRequest{}; }
+    // Keeps the capacity: the renderer reuses requests, and freeing tens of kilobytes per tile
+    // made the allocator hand pages back and fault them in again.
+    void clear() {
+        origin.clear();
+        direction.clear();
+        tNear.clear();
+        tFar.clear();
+        epsBase.clear();
+        epsSlope.clear();
+    }
 };
 
 struct MarchResult {

@@ -86,13 +86,15 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
     const bool perspective = scene.camera.projection == Projection::Perspective;
     const double pixelSize = c.camera.footprint(1.0);
 
-    std::vector<Ray> rays;
-    std::vector<int> rayPixel;  // index into the tile's pixels
-    MarchRequest request;
-    MarchResult result;
+    // Per-thread scratch, reused across tiles (see MarchRequest::clear).
+    thread_local std::vector<Ray> rays;
+    thread_local std::vector<int> rayPixel;  // index into the tile's pixels
+    thread_local MarchRequest request, shadow;
+    thread_local MarchResult result, shadowResult;
     const int tileWidth = tx1 - tx0;
     const int tilePixels = tileWidth * (ty1 - ty0);
-    std::vector<Color> sum(tilePixels, Color{0, 0, 0});
+    thread_local std::vector<Color> sum;
+    sum.assign(tilePixels, Color{0, 0, 0});
 
     for (int s = 0; s < samples; ++s) {
         rays.clear();
@@ -115,12 +117,15 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
         c.marcher.march(request, result, &stats);
 
         // ---- Hits: colour inputs and normals from one kernel call with every output.
-        std::vector<std::size_t> hits;
+        thread_local std::vector<std::size_t> hits;
+        hits.clear();
         for (std::size_t i = 0; i < rays.size(); ++i)
             if (result.hit[i]) hits.push_back(i);
         const std::size_t h = hits.size();
-        std::vector<float> hx(h), hy(h), hz(h), de(h), smooth(h), trap(h), gx(h), gy(h), gz(h);
-        std::vector<int32_t> iterations(h);
+        thread_local std::vector<float> hx, hy, hz, de, smooth, trap, gx, gy, gz;
+        for (auto* v : {&hx, &hy, &hz, &de, &smooth, &trap, &gx, &gy, &gz}) v->resize(h);
+        thread_local std::vector<int32_t> iterations;
+        iterations.resize(h);
         for (std::size_t k = 0; k < h; ++k) {
             const std::size_t i = hits[k];
             const Vec3<double> p = rays[i].origin + rays[i].direction * result.t[i];
@@ -139,7 +144,9 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
             out.gradient[2] = gz.data();
             evaluateDistance(c.fractal, hx.data(), hy.data(), hz.data(), h, out, c.kernel, &stats);
         }
-        std::vector<Vec3<double>> normals(h), points(h);
+        thread_local std::vector<Vec3<double>> normals, points;
+        normals.resize(h);
+        points.resize(h);
         for (std::size_t k = 0; k < h; ++k) {
             const std::size_t i = hits[k];
             points[k] = rays[i].origin + rays[i].direction * result.t[i];
@@ -150,11 +157,13 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
         }
 
         // ---- Shadows: one march per light for all hits.
-        std::vector<std::vector<uint8_t>> lit(scene.lights.size(), std::vector<uint8_t>(h, 1));
+        thread_local std::vector<std::vector<uint8_t>> lit;
+        lit.resize(scene.lights.size());
+        for (auto& l : lit) l.assign(h, 1);
         for (std::size_t l = 0; l < scene.lights.size(); ++l) {
             const LightDesc& light = scene.lights[l];
             if (!light.shadows || h == 0) continue;
-            MarchRequest shadow;
+            shadow.clear();
             for (std::size_t k = 0; k < h; ++k) {
                 const double e = (perspective ? pixelSize * result.t[hits[k]] : pixelSize) *
                                  scene.fractal.detail;
@@ -172,13 +181,13 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
                 if (!clipToSphere(start, toLight, center, radius, t0, t1)) t1 = -1;
                 shadow.add(start, toLight, t0, std::min(t1, limit), e, 0);
             }
-            MarchResult shadowResult;
             c.marcher.march(shadow, shadowResult, &stats);
             for (std::size_t k = 0; k < h; ++k) lit[l][k] = !shadowResult.hit[k];
         }
 
         // ---- Shading and the AOVs (AOVs from the first sample).
-        std::vector<int> hitOfRay(rays.size(), -1);
+        thread_local std::vector<int> hitOfRay;
+        hitOfRay.assign(rays.size(), -1);
         for (std::size_t k = 0; k < h; ++k) hitOfRay[hits[k]] = int(k);
         const MaterialDesc& m = scene.fractal.material;
         for (std::size_t i = 0; i < rays.size(); ++i) {
