@@ -165,7 +165,9 @@ TEST(SceneReader, OverridesGoThroughTheSameValidation) {
     EXPECT_DOUBLE_EQ(s.fractal.params.c.w, -0.4);
     EXPECT_EQ(s.image.width, 100);
     EXPECT_DOUBLE_EQ(s.lights[0].intensity, 2);
-    EXPECT_EQ(errorOf("", {{"image.width=0"}}).key(), "image.width");
+    const SceneError fromSet = errorOf("", {{"image.width=0"}});
+    EXPECT_EQ(fromSet.key(), "image.width");
+    EXPECT_EQ(fromSet.file(), "--set image.width") << fromSet.what();
     EXPECT_NE(std::string(errorOf("", {{"image.widht=3"}}).what()).find("did you mean 'width'"),
               std::string::npos);
     EXPECT_NE(std::string(errorOf("", {{"nonsense"}}).what()).find("key.path=value"),

@@ -59,6 +59,7 @@ int runRender(const RenderArgs& args) {
         if (args.height > 0) scene.image.height = args.height;
         if (args.samples > 0) scene.image.samples = args.samples;
         if (!args.output.empty()) scene.output.path = args.output;
+        (void)prepareFractal(scene.fractal.params);  // the kernels' own checks, before any work
         (void)io::formatForPath(scene.output.path);
         if (!args.preview.empty()) (void)io::formatForPath(args.preview);
         if (!parseKernel(args.kernel, kernel))

@@ -67,6 +67,9 @@ class TableReader {
     [[noreturn]] void fail(const toml::node& node, const std::string& key,
                            const std::string& message) const {
         const toml::source_region& r = node.source();
+        // Values that --set put in carry no position in the file.
+        if (r.begin.line == 0)
+            throw SceneError("--set " + qualified(key), 1, 1, qualified(key), message);
         throw SceneError(file(r), int(r.begin.line), int(r.begin.column), qualified(key), message);
     }
     [[noreturn]] void failTable(const std::string& message) const { fail(table_, "", message); }
