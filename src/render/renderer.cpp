@@ -59,6 +59,22 @@ Color palette(double t, const Color& tint) {
     return multiply(p * 0.6 + Color{0.4, 0.4, 0.4}, tint);
 }
 
+// Where a light is seen from a point: the unit direction toward it, how far it is, and its
+// inverse-square falloff (1 for directional lights, which are infinitely far).
+struct LightSample {
+    Vec3<double> direction;
+    double distance = std::numeric_limits<double>::infinity();
+    double falloff = 1;
+};
+
+LightSample sampleLight(const LightDesc& light, const Vec3<double>& point) {
+    if (light.type == LightType::Directional) return {normalize(-light.direction)};
+    const Vec3<double> toLight = light.position - point;
+    const double d2 = std::max(lengthSquared(toLight), 1e-12);
+    const double d = std::sqrt(d2);
+    return {toLight / d, d, 1 / std::max(d2, 1e-6)};
+}
+
 Color background(const BackgroundDesc& b, const Vec3<double>& direction) {
     const double u = std::clamp(0.5 * (direction.y + 1), 0.0, 1.0);
     return b.bottom * (1 - u) + b.top * u;
@@ -168,18 +184,10 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
                 const double e = (perspective ? pixelSize * result.t[hits[k]] : pixelSize) *
                                  scene.fractal.detail;
                 const Vec3<double> start = points[k] + normals[k] * (4 * e);
-                Vec3<double> toLight;
-                double limit = std::numeric_limits<double>::infinity();
-                if (light.type == LightType::Directional) {
-                    toLight = normalize(-light.direction);
-                } else {
-                    toLight = light.position - start;
-                    limit = length(toLight);
-                    toLight = toLight / limit;
-                }
+                const LightSample toLight = sampleLight(light, start);
                 double t0 = 0, t1 = -1;
-                if (!clipToSphere(start, toLight, center, radius, t0, t1)) t1 = -1;
-                shadow.add(start, toLight, t0, std::min(t1, limit), e, 0);
+                if (!clipToSphere(start, toLight.direction, center, radius, t0, t1)) t1 = -1;
+                shadow.add(start, toLight.direction, t0, std::min(t1, toLight.distance), e, 0);
             }
             c.marcher.march(shadow, shadowResult, &stats);
             for (std::size_t k = 0; k < h; ++k) lit[l][k] = !shadowResult.hit[k];
@@ -205,24 +213,15 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
                 const Vec3<double> toEye = -rays[i].direction;
                 Color shaded = base * scene.render.ambient;
                 for (std::size_t l = 0; l < scene.lights.size(); ++l) {
-                    const LightDesc& light = scene.lights[l];
-                    Vec3<double> toLight;
-                    double falloff = 1;
-                    if (light.type == LightType::Directional) {
-                        toLight = normalize(-light.direction);
-                    } else {
-                        toLight = light.position - points[k];
-                        const double d2 = lengthSquared(toLight);
-                        falloff = 1 / std::max(d2, 1e-6);
-                        toLight = toLight / std::sqrt(d2);
-                    }
                     if (!lit[l][k]) continue;
-                    const double lambert = std::max(0.0, dot(n, toLight));
+                    const LightDesc& light = scene.lights[l];
+                    const LightSample toLight = sampleLight(light, points[k]);
+                    const double lambert = std::max(0.0, dot(n, toLight.direction));
                     if (lambert <= 0) continue;
-                    const Vec3<double> half = normalize(toLight + toEye);
+                    const Vec3<double> half = normalize(toLight.direction + toEye);
                     const double specular =
                         m.specular * std::pow(std::max(0.0, dot(n, half)), m.shininess);
-                    const Color radiance = light.color * (light.intensity * falloff);
+                    const Color radiance = light.color * (light.intensity * toLight.falloff);
                     shaded +=
                         multiply(base * lambert + Color{specular, specular, specular}, radiance) *
                         (1.0 / 3.14159265358979);
