@@ -16,6 +16,7 @@ packages=(
     libtomlplusplus-dev
     libcli11-dev
     libfmt-dev
+    nlohmann-json3-dev
     libgtest-dev libgmock-dev
     libbenchmark-dev
 )

@@ -23,14 +23,17 @@ target_include_directories(qjulia_embree PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_embree PUBLIC embree PRIVATE fmt::fmt)
 
 # ---- Scene reader, renderer, image output ----------------------------------------------------
-add_library(qjulia_render STATIC scene/scene_loader.cpp render/marcher.cpp render/renderer.cpp
-                                 io/image_writer.cpp)
+add_library(qjulia_render STATIC scene/scene_loader.cpp scene/sequence_loader.cpp
+                                 render/marcher.cpp render/renderer.cpp io/image_writer.cpp
+                                 io/image_reader.cpp anim/track.cpp anim/frames.cpp
+                                 anim/manifest.cpp anim/contact_sheet.cpp)
 target_include_directories(qjulia_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_render PUBLIC qjulia_kernels OpenImageIO::OpenImageIO TBB::tbb
-                                    PRIVATE tomlplusplus::tomlplusplus fmt::fmt)
+                                    PRIVATE tomlplusplus::tomlplusplus fmt::fmt
+                                            nlohmann_json::nlohmann_json)
 
 # ---- Command line ----------------------------------------------------------------------------
-add_executable(qjulia cmd/main.cpp cmd/info.cpp cmd/render.cpp)
+add_executable(qjulia cmd/main.cpp cmd/info.cpp cmd/render.cpp cmd/animate.cpp)
 target_include_directories(qjulia PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(qjulia PRIVATE QJULIA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(qjulia PRIVATE qjulia_render qjulia_kernels qjulia_embree OpenImageIO::OpenImageIO

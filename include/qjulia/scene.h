@@ -77,7 +77,8 @@ struct RenderDesc {
 
 struct OutputDesc {
     std::string path = "out/render.exr";
-    std::vector<std::string> aovs;  // Z, N, P, id, iterations, steps
+    std::vector<std::string> aovs;    // Z, N, P, id, iterations, steps
+    std::string compression = "zip";  // EXR: zip, zip:1 .. zip:9, zips, piz, rle, none
 };
 
 struct Scene {

@@ -24,4 +24,19 @@ struct RenderArgs {
 
 int runRender(const RenderArgs& args);
 
+struct AnimateArgs {
+    std::string scenePath;
+    std::string output;  // the pattern; default: [output] path with _#### before the extension
+    std::string frames;  // A-B[:STEP]
+    std::string shard;   // I/N; default: from SLURM_ARRAY_TASK_ID / JOB_COMPLETION_INDEX
+    std::string contactSheet;
+    int width = 0, height = 0, samples = 0, threads = 0;
+    std::string kernel = "auto";
+    std::vector<std::string> sets;
+    bool resume = false, status = false, quiet = false;
+    bool discard = false;  // render, write nothing: the pure render time, for benchmarks
+};
+
+int runAnimate(const AnimateArgs& args);
+
 }  // namespace qjulia::cmd

@@ -38,6 +38,38 @@ int main(int argc, char** argv) {
         ->expected(4);
     renderCommand->add_flag("-q,--quiet", render.quiet, "No progress output");
 
+    AnimateArgs animate;
+    CLI::App* animateCommand = app.add_subcommand(
+        "animate", "Render an animation or a parameter sweep: resumable, sharded for job arrays");
+    animateCommand->add_option("scene", animate.scenePath, "Scene file with [animation] or [sweep]")
+        ->required();
+    animateCommand->add_option("-o,--output", animate.output,
+                               "Output pattern, #### = frame (default: [output] path + _####)");
+    animateCommand->add_option("--frames", animate.frames, "Frames or variants A-B[:STEP]");
+    animateCommand->add_option("--shard", animate.shard,
+                               "Render frames f with f mod N = I (default: from Slurm/k8s env)");
+    animateCommand->add_flag("--resume", animate.resume,
+                             "Skip frames whose file is complete and from this scene");
+    animateCommand->add_flag("--status", animate.status,
+                             "Report done, missing and stale frames; render nothing");
+    animateCommand->add_option("--contact-sheet", animate.contactSheet,
+                               "Assemble the frames into one labelled image (.png, .jpg)");
+    animateCommand->add_option("--width", animate.width, "Image width")
+        ->check(CLI::Range(1, 65535));
+    animateCommand->add_option("--height", animate.height, "Image height")
+        ->check(CLI::Range(1, 65535));
+    animateCommand->add_option("--spp", animate.samples, "Samples per pixel")
+        ->check(CLI::Range(1, 4096));
+    animateCommand->add_option("--threads", animate.threads, "Worker threads (default: all)")
+        ->check(CLI::Range(1, 4096));
+    animateCommand->add_option("--kernel", animate.kernel,
+                               "scalar, auto, or a SIMD target (qjulia info)");
+    animateCommand->add_option("--set", animate.sets,
+                               "Override a scene key: key.path=value (TOML value)");
+    animateCommand->add_flag("--discard", animate.discard,
+                             "Render but write nothing (measures pure render time)");
+    animateCommand->add_flag("-q,--quiet", animate.quiet, "No progress output");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -48,6 +80,7 @@ int main(int argc, char** argv) {
     try {
         if (info->parsed()) return runInfo();
         if (renderCommand->parsed()) return runRender(render);
+        if (animateCommand->parsed()) return runAnimate(animate);
     } catch (const std::exception& e) {
         fmt::print(stderr, "qjulia: error: {}\n", e.what());
         return kFailure;

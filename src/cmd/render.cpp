@@ -109,9 +109,15 @@ int runRender(const RenderArgs& args) {
     request.originX = options.crop.width() > 0 ? options.crop.x0 : 0;
     request.originY = options.crop.width() > 0 ? options.crop.y0 : 0;
     request.aovs = scene.output.aovs;
+    request.compression = scene.output.compression;
     request.exposure = scene.render.exposure;
-    request.metadata = {QJULIA_VERSION, io::hashText(scene.sourceText), scene.sourceText,
-                        stats.kernelName, stats.seconds};
+    request.metadata = {QJULIA_VERSION,
+                        io::hashText(scene.sourceText),
+                        scene.sourceText,
+                        stats.kernelName,
+                        stats.seconds,
+                        -1,
+                        ""};
     try {
         io::writeImage(scene.output.path, request);
         if (!args.preview.empty()) io::writeImage(args.preview, request);

@@ -1,6 +1,7 @@
 // src/io/image_writer.cpp
 #include "src/io/image_writer.h"
 
+#include <Imath/half.h>
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 #include <unistd.h>
@@ -8,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 namespace qjulia::io {
@@ -42,6 +44,12 @@ void writeWith(OIIO::ImageOutput& out, const std::string& path, const OIIO::Imag
     const std::string writeError = ok ? "" : out.geterror();
     if (!out.close() || !ok)
         throw IoError(fmt::format("cannot write {}: {}", path, ok ? out.geterror() : writeError));
+}
+
+void stampSequence(OIIO::ImageSpec& spec, const ImageMetadata& metadata) {
+    if (metadata.frame < 0) return;
+    spec.attribute("qjulia:frame", metadata.frame);
+    if (!metadata.label.empty()) spec.attribute("qjulia:label", metadata.label);
 }
 
 }  // namespace
@@ -102,12 +110,22 @@ void writeImage(const std::string& path, const WriteRequest& request) {
                 if (aov == "steps") names.push_back("steps"), sources.push_back({&fb.steps, 1});
             }
             const int channels = int(names.size());
-            std::vector<float> interleaved(pixels * channels);
+            // Packed in the file's own channel formats (half RGBA, then float AOVs): OpenImageIO's
+            // generic float-to-half conversion cost more than the ZIP compression.
+            const std::size_t pixelBytes = 4 * sizeof(Imath::half) + (channels - 4) * sizeof(float);
+            std::vector<unsigned char> packed(pixels * pixelBytes);
             for (std::size_t p = 0; p < pixels; ++p) {
-                int channel = 0;
-                for (const auto& [buffer, width] : sources)
-                    for (int a = 0; a < width; ++a)
-                        interleaved[p * channels + channel++] = (*buffer)[p * width + a];
+                unsigned char* pixel = packed.data() + p * pixelBytes;
+                for (int a = 0; a < 4; ++a) {
+                    const Imath::half h(fb.rgba[4 * p + a]);
+                    std::memcpy(pixel + a * sizeof(Imath::half), &h, sizeof h);
+                }
+                unsigned char* aov = pixel + 4 * sizeof(Imath::half);
+                for (std::size_t s = 1; s < sources.size(); ++s) {
+                    const auto& [buffer, width] = sources[s];
+                    std::memcpy(aov, buffer->data() + p * width, width * sizeof(float));
+                    aov += width * sizeof(float);
+                }
             }
             OIIO::ImageSpec spec(fb.width, fb.height, channels, OIIO::TypeDesc::FLOAT);
             spec.x = request.originX;
@@ -123,14 +141,15 @@ void writeImage(const std::string& path, const WriteRequest& request) {
                                  : -1;
             spec.channelformats.assign(channels, OIIO::TypeDesc::FLOAT);
             for (int a = 0; a < 4; ++a) spec.channelformats[a] = OIIO::TypeDesc::HALF;
-            spec.attribute("compression", "zip");
+            spec.attribute("compression", request.compression);
             spec.attribute("Software", "qjulia " + request.metadata.version);
             spec.attribute("qjulia:version", request.metadata.version);
             spec.attribute("qjulia:sceneHash", request.metadata.sceneHash);
             spec.attribute("qjulia:scene", request.metadata.sceneText);
             spec.attribute("qjulia:kernel", request.metadata.kernel);
             spec.attribute("qjulia:renderSeconds", float(request.metadata.renderSeconds));
-            writeWith(*out, temporary.string(), spec, interleaved.data(), OIIO::TypeDesc::FLOAT);
+            stampSequence(spec, request.metadata);
+            writeWith(*out, temporary.string(), spec, packed.data(), OIIO::TypeDesc::UNKNOWN);
         } else {
             const bool alpha = format != ImageFormat::Jpeg;
             const int channels = alpha ? 4 : 3;
@@ -147,6 +166,9 @@ void writeImage(const std::string& path, const WriteRequest& request) {
             OIIO::ImageSpec spec(fb.width, fb.height, channels, OIIO::TypeDesc::UINT8);
             spec.attribute("Software", "qjulia " + request.metadata.version);
             spec.attribute("oiio:ColorSpace", "sRGB");
+            // PNG and TIFF keep string metadata too, so --resume can check them.
+            spec.attribute("qjulia:sceneHash", request.metadata.sceneHash);
+            stampSequence(spec, request.metadata);
             if (format == ImageFormat::Jpeg) spec.attribute("CompressionQuality", 92);
             writeWith(*out, temporary.string(), spec, bytes.data(), OIIO::TypeDesc::UINT8);
         }

@@ -28,6 +28,8 @@ ImageFormat formatForPath(const std::string& path);
 struct ImageMetadata {
     std::string version, sceneHash, sceneText, kernel;
     double renderSeconds = 0;
+    int frame = -1;     // an animation frame or sweep variant: qjulia:frame
+    std::string label;  // what it is in its sequence ("fractal.c.x=0.25"): qjulia:label
 };
 
 struct WriteRequest {
@@ -35,6 +37,7 @@ struct WriteRequest {
     int fullWidth = 0, fullHeight = 0;  // the whole image; the framebuffer may be a crop of it
     int originX = 0, originY = 0;       // the crop's corner: the EXR data window's origin
     std::vector<std::string> aovs;      // for EXR
+    std::string compression = "zip";    // for EXR
     double exposure = 1;                // for 8-bit formats
     ImageMetadata metadata;
 };

@@ -11,6 +11,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "src/scene/table_reader.h"
+
 namespace qjulia::scene {
 
 // ---- Suggestions -----------------------------------------------------------------------------
@@ -49,168 +51,8 @@ std::string closestMatch(const std::string& word, const std::vector<std::string>
 
 namespace {
 
-std::string joinNames(const std::vector<std::string>& names) {
-    std::string out;
-    for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
-    return out;
-}
-
-// ---- Reading one table -----------------------------------------------------------------------
-
-// Reads the keys of one table, remembering which it knows, so that whatever is left over is
-// reported as unknown with the closest known key.
-class TableReader {
-  public:
-    TableReader(const toml::table& table, std::string prefix, const std::string& file)
-        : table_(table), prefix_(std::move(prefix)), file_(file) {}
-
-    [[noreturn]] void fail(const toml::node& node, const std::string& key,
-                           const std::string& message) const {
-        const toml::source_region& r = node.source();
-        // Values that --set put in carry no position in the file.
-        if (r.begin.line == 0)
-            throw SceneError("--set " + qualified(key), 1, 1, qualified(key), message);
-        throw SceneError(file(r), int(r.begin.line), int(r.begin.column), qualified(key), message);
-    }
-    [[noreturn]] void failTable(const std::string& message) const { fail(table_, "", message); }
-
-    const toml::node* get(const std::string& key) {
-        known_.push_back(key);
-        return table_.get(key);
-    }
-
-    double number(const std::string& key, double fallback) {
-        const toml::node* n = get(key);
-        return n ? toNumber(*n, key) : fallback;
-    }
-    double positive(const std::string& key, double fallback, bool allowZero = false) {
-        const toml::node* n = get(key);
-        if (!n) return fallback;
-        const double v = toNumber(*n, key);
-        if (allowZero ? v < 0 : v <= 0) fail(*n, key, allowZero ? "must be >= 0" : "must be > 0");
-        return v;
-    }
-    int integer(const std::string& key, int fallback, int64_t lo, int64_t hi) {
-        const toml::node* n = get(key);
-        if (!n) return fallback;
-        if (!n->is_integer()) fail(*n, key, "expected an integer");
-        const int64_t v = n->as_integer()->get();
-        if (v < lo || v > hi)
-            fail(*n, key,
-                 "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " +
-                     std::to_string(v));
-        return int(v);
-    }
-    bool boolean(const std::string& key, bool fallback) {
-        const toml::node* n = get(key);
-        if (!n) return fallback;
-        if (!n->is_boolean()) fail(*n, key, "expected true or false");
-        return n->as_boolean()->get();
-    }
-    std::string string(const std::string& key, const std::string& fallback) {
-        const toml::node* n = get(key);
-        if (!n) return fallback;
-        if (!n->is_string()) fail(*n, key, "expected a string");
-        return n->as_string()->get();
-    }
-    // One of `choices`, as a string.
-    int choice(const std::string& key, int fallback, const std::vector<std::string>& choices) {
-        const toml::node* n = get(key);
-        if (!n) return fallback;
-        if (!n->is_string()) fail(*n, key, "expected one of: " + joinNames(choices));
-        const std::string v = n->as_string()->get();
-        const auto it = std::find(choices.begin(), choices.end(), v);
-        if (it != choices.end()) return int(it - choices.begin());
-        const std::string guess = closestMatch(v, choices);
-        fail(*n, key,
-             "unknown value '" + v + "'; expected one of: " + joinNames(choices) +
-                 (guess.empty() ? "" : " (did you mean '" + guess + "'?)"));
-    }
-    std::vector<double> numbers(const toml::node& n, const std::string& key, std::size_t count) {
-        const toml::array* a = n.as_array();
-        if (!a || a->size() != count)
-            fail(n, key, "expected an array of " + std::to_string(count) + " numbers");
-        std::vector<double> out;
-        for (const toml::node& e : *a) out.push_back(toNumber(e, key));
-        return out;
-    }
-    Vec3<double> vec3(const std::string& key, const Vec3<double>& fallback) {
-        const toml::node* n = get(key);
-        if (!n) return fallback;
-        const std::vector<double> v = numbers(*n, key, 3);
-        return {v[0], v[1], v[2]};
-    }
-    // A direction: non-zero.
-    Vec3<double> direction(const std::string& key, const Vec3<double>& fallback) {
-        const Vec3<double> v = vec3(key, fallback);
-        if (const toml::node* n = table_.get(key); n && !(length(v) > 0))
-            fail(*n, key, "must be a non-zero vector");
-        return v;
-    }
-    Vec3<double> color(const std::string& key, const Vec3<double>& fallback) {
-        const Vec3<double> v = vec3(key, fallback);
-        if (const toml::node* n = table_.get(key); n && (v.x < 0 || v.y < 0 || v.z < 0))
-            fail(*n, key, "colour components must be >= 0");
-        return v;
-    }
-    Quaternion<double> quaternion(const toml::node& n, const std::string& key) {
-        const std::vector<double> v = numbers(n, key, 4);
-        return {v[0], v[1], v[2], v[3]};
-    }
-    Quaternion<double> quaternion(const std::string& key, const Quaternion<double>& fallback) {
-        const toml::node* n = get(key);
-        return n ? quaternion(*n, key) : fallback;
-    }
-    // A sub-table (a [section] or an inline table), or nothing.
-    std::optional<TableReader> table(const std::string& key) {
-        const toml::node* n = get(key);
-        if (!n) return std::nullopt;
-        if (!n->is_table()) fail(*n, key, "expected a table");
-        return TableReader(*n->as_table(), qualified(key), file_);
-    }
-    const toml::node* node(const std::string& key) const { return table_.get(key); }
-    const toml::table& raw() const { return table_; }
-
-    // Every key must have been asked for.
-    void finish() const {
-        for (auto&& [key, value] : table_) {
-            const std::string name(key.str());
-            if (std::find(known_.begin(), known_.end(), name) != known_.end()) continue;
-            const std::string guess = closestMatch(name, known_);
-            const toml::source_region& r = key.source();
-            throw SceneError(file(r), int(r.begin.line), int(r.begin.column), qualified(name),
-                             "unknown key" + (guess.empty() ? std::string("; known keys here: " +
-                                                                          joinNames(known_))
-                                                            : "; did you mean '" + guess + "'?"));
-        }
-    }
-
-    std::string qualified(const std::string& key) const {
-        if (key.empty()) return prefix_;
-        return prefix_.empty() ? key : prefix_ + "." + key;
-    }
-
-  private:
-    double toNumber(const toml::node& n, const std::string& key) const {
-        double v;
-        if (n.is_integer())
-            v = double(n.as_integer()->get());
-        else if (n.is_floating_point())
-            v = n.as_floating_point()->get();
-        else
-            fail(n, key, "expected a number");
-        if (!std::isfinite(v)) fail(n, key, "must be a finite number (not NaN or infinity)");
-        return v;
-    }
-    std::string file(const toml::source_region& r) const {
-        return r.path && !r.path->empty() ? *r.path : file_;
-    }
-
-    const toml::table& table_;
-    std::string prefix_;
-    const std::string& file_;
-    std::vector<std::string> known_;
-};
+using detail::joinNames;
+using detail::TableReader;
 
 // ---- Sections --------------------------------------------------------------------------------
 
@@ -362,6 +204,10 @@ void readRender(TableReader& t, RenderDesc& r) {
 void readOutput(TableReader& t, OutputDesc& o) {
     o.path = t.string("path", o.path);
     if (o.path.empty()) t.failTable("output.path must not be empty");
+    static const std::vector<std::string> compressions{"zip",   "zip:1", "zip:2", "zip:3", "zip:4",
+                                                       "zip:5", "zip:6", "zip:7", "zip:8", "zip:9",
+                                                       "zips",  "piz",   "rle",   "none"};
+    o.compression = compressions[t.choice("compression", 0, compressions)];
     if (const toml::node* n = t.get("aovs")) {
         const toml::array* a = n->as_array();
         if (!a) t.fail(*n, "aovs", "expected an array of names: " + joinNames(knownAovs()));
@@ -471,11 +317,15 @@ Scene parseScene(const std::string& text, const std::string& name,
     if (auto t = top.table("background")) readBackground(*t, scene.background);
     if (auto t = top.table("render")) readRender(*t, scene.render);
     if (auto t = top.table("output")) readOutput(*t, scene.output);
+    // [animation] and [sweep] belong to the sequence reader (sequence_loader.h); a still of an
+    // animated file is its keys' static values.
+    top.get("animation");
+    top.get("sweep");
     top.finish();
     return scene;
 }
 
-Scene loadScene(const std::string& path, const std::vector<Override>& overrides) {
+std::string readSceneText(const std::string& path) {
     std::error_code error;
     if (!std::filesystem::is_regular_file(path, error))
         throw std::runtime_error(
@@ -486,7 +336,11 @@ Scene loadScene(const std::string& path, const std::vector<Override>& overrides)
     std::stringstream text;
     text << in.rdbuf();
     if (in.bad()) throw std::runtime_error("cannot read scene file " + path);
-    return parseScene(text.str(), path, overrides);
+    return text.str();
+}
+
+Scene loadScene(const std::string& path, const std::vector<Override>& overrides) {
+    return parseScene(readSceneText(path), path, overrides);
 }
 
 }  // namespace qjulia::scene

@@ -19,12 +19,15 @@ class SceneError : public std::runtime_error {
           file_(std::move(file)),
           line_(line),
           column_(column),
-          key_(std::move(key)) {}
+          key_(std::move(key)),
+          message_(message) {}
 
     const std::string& file() const { return file_; }
     int line() const { return line_; }
     int column() const { return column_; }
     const std::string& key() const { return key_; }
+    // What is wrong, without the location.
+    const std::string& message() const { return message_; }
 
   private:
     static std::string format(const std::string& file, int line, int column, const std::string& key,
@@ -35,12 +38,16 @@ class SceneError : public std::runtime_error {
     std::string file_;
     int line_, column_;
     std::string key_;
+    std::string message_;
 };
 
 // An override from the command line: `key.path=value`, the value in TOML syntax.
 struct Override {
     std::string assignment;
 };
+
+// The text of a scene file. Throws std::runtime_error naming the file when it cannot be read.
+std::string readSceneText(const std::string& path);
 
 // Reads and validates a scene file. Throws SceneError for any problem with the file's content or
 // an override, std::runtime_error (naming the file) when it cannot be read.

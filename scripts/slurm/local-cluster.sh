@@ -1,0 +1,99 @@
+#!/usr/bin/env bash
+# local-cluster.sh: a private single-node Slurm cluster on localhost, for the integration test.
+#
+#   local-cluster.sh start DIR   writes DIR/slurm.conf, starts munged, slurmctld and slurmd
+#   local-cluster.sh stop DIR    stops them (and nothing else)
+#
+# Everything lives in DIR: the munge key and socket, the Slurm state, spool, logs and pid files,
+# on ports picked at random, so it neither needs nor touches /etc/slurm or a system munged.
+# Jobs see it through SLURM_CONF=DIR/slurm.conf. Runs as root (the daemons' user) or as any user
+# when run unprivileged with SlurmUser set to that user.
+set -euo pipefail
+
+command=${1:?usage: local-cluster.sh start|stop DIR}
+dir=${2:?usage: local-cluster.sh start|stop DIR}
+
+stop_pid_file() {
+    local file=$1
+    [ -f "$file" ] || return 0
+    local pid
+    pid=$(cat "$file")
+    kill "$pid" 2>/dev/null || true
+    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+    kill -9 "$pid" 2>/dev/null || true
+    rm -f "$file"
+}
+
+if [ "$command" = stop ]; then
+    stop_pid_file "$dir/slurmd.pid"
+    stop_pid_file "$dir/slurmctld.pid"
+    stop_pid_file "$dir/munged.pid"
+    exit 0
+fi
+[ "$command" = start ] || { echo "local-cluster: unknown command $command" >&2; exit 2; }
+
+# ---- Munge: a private key and socket -------------------------------------------------------
+mkdir -p "$dir"
+chmod 700 "$dir"
+dir=$(cd "$dir" && pwd)
+mkdir -p "$dir/munge" "$dir/state" "$dir/spool" "$dir/log"
+chmod 700 "$dir/munge"
+head -c 1024 /dev/urandom >"$dir/munge/munge.key"
+chmod 400 "$dir/munge/munge.key"
+munged --force --key-file="$dir/munge/munge.key" --socket="$dir/munge/socket" \
+    --pid-file="$dir/munged.pid" --log-file="$dir/log/munged.log" \
+    --seed-file="$dir/munge/seed"
+
+# ---- slurm.conf ----------------------------------------------------------------------------
+user=$(id -un)
+host=$(hostname -s)
+cpus=$(nproc)
+memory_mb=$(( $(awk '/MemTotal/ {print $2}' /proc/meminfo) / 1024 * 9 / 10 ))
+port=$(( 20000 + RANDOM % 20000 ))
+cat >"$dir/slurm.conf" <<CONF
+ClusterName=qjulia-local
+SlurmctldHost=$host
+SlurmUser=$user
+SlurmdUser=$user
+SlurmctldPort=$port
+SlurmdPort=$(( port + 1 ))
+AuthType=auth/munge
+CredType=cred/munge
+AuthInfo=socket=$dir/munge/socket
+StateSaveLocation=$dir/state
+SlurmdSpoolDir=$dir/spool
+SlurmctldPidFile=$dir/slurmctld.pid
+SlurmdPidFile=$dir/slurmd.pid
+SlurmctldLogFile=$dir/log/slurmctld.log
+SlurmdLogFile=$dir/log/slurmd.log
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+SwitchType=switch/none
+MpiDefault=none
+SchedulerType=sched/backfill
+SelectType=select/cons_tres
+SelectTypeParameters=CR_CPU
+JobAcctGatherType=jobacct_gather/none
+AccountingStorageType=accounting_storage/none
+ReturnToService=2
+SlurmdTimeout=30
+InactiveLimit=0
+KillWait=5
+NodeName=$host CPUs=$cpus RealMemory=$memory_mb State=UNKNOWN
+PartitionName=local Nodes=$host Default=YES MaxTime=INFINITE State=UP
+CONF
+
+# ---- Daemons -------------------------------------------------------------------------------
+export SLURM_CONF=$dir/slurm.conf
+slurmctld -i
+slurmd
+for _ in $(seq 100); do
+    if sinfo -h -o %t 2>/dev/null | grep -qE '^(idle|mix|alloc)'; then
+        echo "local-cluster: up (SLURM_CONF=$dir/slurm.conf)"
+        exit 0
+    fi
+    sleep 0.2
+done
+echo "local-cluster: the node did not come up; logs in $dir/log" >&2
+tail -n 20 "$dir"/log/*.log >&2 || true
+exit 1

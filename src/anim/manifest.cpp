@@ -1,0 +1,119 @@
+// src/anim/manifest.cpp
+#include "src/anim/manifest.h"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace qjulia::anim {
+
+namespace {
+
+using nlohmann::json;
+
+// Holds an exclusive flock on a file for its lifetime.
+class FileLock {
+  public:
+    explicit FileLock(const std::string& path) : fd_(::open(path.c_str(), O_RDWR | O_CREAT, 0644)) {
+        if (fd_ < 0) throw std::runtime_error(fmt::format("cannot open lock file {}", path));
+        while (::flock(fd_, LOCK_EX) != 0)
+            if (errno != EINTR) throw std::runtime_error(fmt::format("cannot lock {}", path));
+    }
+    ~FileLock() { ::close(fd_); }  // closing releases the lock
+    FileLock(const FileLock&) = delete;
+    FileLock& operator=(const FileLock&) = delete;
+
+  private:
+    int fd_;
+};
+
+json toJson(const FrameRecord& r) {
+    json j{{"frame", r.item},      {"status", r.status},  {"file", r.file},
+           {"host", r.host},       {"shard", r.shard},    {"sceneHash", r.sceneHash},
+           {"updated", r.updated}, {"seconds", r.seconds}};
+    if (!r.error.empty()) j["error"] = r.error;
+    return j;
+}
+
+FrameRecord fromJson(const json& j) {
+    FrameRecord r;
+    r.item = j.at("frame").get<int>();
+    r.status = j.value("status", "");
+    r.file = j.value("file", "");
+    r.host = j.value("host", "");
+    r.shard = j.value("shard", "");
+    r.sceneHash = j.value("sceneHash", "");
+    r.updated = j.value("updated", "");
+    r.seconds = j.value("seconds", 0.0);
+    r.error = j.value("error", "");
+    return r;
+}
+
+}  // namespace
+
+std::string utcNow() {
+    const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+    std::tm tm{};
+    gmtime_r(&now, &tm);
+    char text[32];
+    std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    return text;
+}
+
+std::map<int, FrameRecord> readManifest(const std::string& path) {
+    std::map<int, FrameRecord> records;
+    std::ifstream in(path);
+    if (!in) return records;
+    try {
+        const json manifest = json::parse(in);
+        for (const json& frame : manifest.at("frames")) {
+            FrameRecord r = fromJson(frame);
+            records[r.item] = r;
+        }
+    } catch (const json::exception&) {
+        records.clear();  // a damaged log is rebuilt from the frames' files
+    }
+    return records;
+}
+
+void updateManifest(const std::string& path, const ManifestInfo& info,
+                    const std::vector<FrameRecord>& records) {
+    FileLock lock(path + ".lock");
+    std::map<int, FrameRecord> merged = readManifest(path);
+    for (const FrameRecord& r : records) merged[r.item] = r;
+
+    json frames = json::array();
+    for (const auto& [item, record] : merged) frames.push_back(toJson(record));
+    const json manifest{{"scene", info.scene},
+                        {"pattern", info.pattern},
+                        {"count", info.count},
+                        {"frames", frames}};
+
+    const std::string temporary = fmt::format("{}.tmp-{}", path, ::getpid());
+    {
+        std::ofstream out(temporary, std::ios::trunc);
+        out << manifest.dump(1) << '\n';
+        out.flush();
+        if (!out) {
+            std::filesystem::remove(temporary);
+            throw std::runtime_error(fmt::format("cannot write manifest {}", path));
+        }
+    }
+    std::error_code error;
+    std::filesystem::rename(temporary, path, error);
+    if (error) {
+        std::filesystem::remove(temporary);
+        throw std::runtime_error(
+            fmt::format("cannot write manifest {}: {}", path, error.message()));
+    }
+}
+
+}  // namespace qjulia::anim

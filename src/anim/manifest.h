@@ -1,0 +1,45 @@
+// src/anim/manifest.h: the JSON record of a sequence's frames, shared by every shard.
+//
+// out/shot.manifest.json holds one record per frame: status, file, time, host, shard, scene hash.
+// Shards on many hosts update it at once, so every update takes an exclusive flock on a lock file
+// beside it, re-reads it, merges its own records in and renames a new version into place: a
+// reader always sees a whole manifest, and no writer's records are lost. The frames' files stay
+// the ground truth (--resume and --status read them); the manifest is the farm's log.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace qjulia::anim {
+
+struct FrameRecord {
+    int item = 0;
+    std::string status;  // rendering, done, failed
+    std::string file;
+    std::string host;
+    std::string shard;  // "I/N"
+    std::string sceneHash;
+    std::string updated;  // UTC, ISO 8601
+    double seconds = 0;   // render and write time
+    std::string error;    // for failed
+};
+
+struct ManifestInfo {
+    std::string scene;    // the scene file
+    std::string pattern;  // the output pattern
+    int count = 0;        // frames or variants in the sequence
+};
+
+// Merges `records` (replacing any earlier record of the same item). Throws io::IoError-like
+// std::runtime_error when the directory cannot be written.
+void updateManifest(const std::string& path, const ManifestInfo& info,
+                    const std::vector<FrameRecord>& records);
+
+// Every record, by item; empty when there is no manifest or it cannot be parsed.
+std::map<int, FrameRecord> readManifest(const std::string& path);
+
+// "2026-12-12T10:22:43Z"
+std::string utcNow();
+
+}  // namespace qjulia::anim

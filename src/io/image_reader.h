@@ -1,0 +1,18 @@
+// src/io/image_reader.h: what a finished image says about itself, for --resume and --status.
+#pragma once
+
+#include <string>
+
+namespace qjulia::io {
+
+struct ImageStamp {
+    bool complete = false;  // it opened and every pixel read back
+    std::string problem;    // why not, when not
+    std::string sceneHash;  // qjulia:sceneHash, or empty
+    int frame = -1;         // qjulia:frame, or -1
+};
+
+// Opens `path` with OpenImageIO and reads all of its pixels (a truncated EXR fails here).
+ImageStamp inspectImage(const std::string& path);
+
+}  // namespace qjulia::io
