@@ -19,6 +19,11 @@ packages=(
     nlohmann-json3-dev
     libgtest-dev libgmock-dev
     libbenchmark-dev
+    # qjulia animate: the Slurm integration test runs a private cluster; contact-sheet labels;
+    # scripts/encode-video.sh
+    slurm-wlm munge
+    fonts-dejavu-core
+    ffmpeg
 )
 
 # ---- Which packages are missing -------------------------------------------------------------

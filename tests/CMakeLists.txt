@@ -12,10 +12,11 @@ add_executable(qjulia_tests
     render_test.cpp
     io_test.cpp
     golden_test.cpp
-    exactness_test.cpp)
+    exactness_test.cpp
+    anim_test.cpp)
 target_include_directories(qjulia_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_tests PRIVATE qjulia_render qjulia_kernels qjulia_math GTest::gtest_main
-                                           hwy::hwy TBB::tbb)
+                                           hwy::hwy TBB::tbb fmt::fmt)
 target_compile_definitions(qjulia_tests PRIVATE QJULIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HWY_WANT_AVX3_DL
     "HWY_DISABLED_TARGETS=(HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128)")
 gtest_discover_tests(qjulia_tests DISCOVERY_TIMEOUT 60)
@@ -87,3 +88,18 @@ set_tests_properties(cli.render_crop PROPERTIES FIXTURES_SETUP cropped_exr)
 add_test(NAME cli.render_crop_data_window COMMAND ${IINFO} -v ${render_dir}/crop.exr)
 set_tests_properties(cli.render_crop_data_window PROPERTIES FIXTURES_REQUIRED cropped_exr
     PASS_REGULAR_EXPRESSION "16 x +16.*pixel data origin: x=8, y=4.*full/display size: 40 x 30")
+
+# ---- qjulia animate, for real ----------------------------------------------------------------
+find_program(IDIFF idiff REQUIRED)
+add_test(NAME cli.animate
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/animate_cli_test.sh $<TARGET_FILE:qjulia>
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_animate)
+set_tests_properties(cli.animate PROPERTIES PASS_REGULAR_EXPRESSION "all checks passed" TIMEOUT 300)
+
+# A job array on a real, private Slurm cluster (munged, slurmctld, slurmd on localhost):
+# `ctest -L slurm` runs it alone. scripts/install-deps.sh installs slurm-wlm and munge.
+add_test(NAME slurm.job_array
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:qjulia>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/slurm)
+set_tests_properties(slurm.job_array PROPERTIES LABELS slurm TIMEOUT 600 RUN_SERIAL TRUE
+    PASS_REGULAR_EXPRESSION "the --resume resubmission completed the sequence")
