@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
     int restCount = static_cast<int>(rest.size());
     qjulia::bench::registerTable1Benchmarks();
     qjulia::bench::registerKernelBenchmarks();
+    qjulia::bench::registerNormalBenchmarks();
+    qjulia::bench::registerRenderBenchmarks();
     benchmark::Initialize(&restCount, rest.data());
     if (benchmark::ReportUnrecognizedArguments(restCount, rest.data())) return 1;
     qjulia::bench::SummaryReporter reporter;

@@ -18,6 +18,8 @@ void setGridSize(int n);
 
 void registerTable1Benchmarks();
 void registerKernelBenchmarks();
+void registerNormalBenchmarks();
+void registerRenderBenchmarks();
 // After the run: Giter/s, useful-lane fraction and speed-up over scalar for each kernel case.
 void printKernelSummary();
 

@@ -255,7 +255,11 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
     }
 }
 
-PreparedFractal<float> floatFractal(const FractalParams<double>& p) {
+}  // namespace
+
+// ---- Entry -----------------------------------------------------------------------------------
+
+PreparedFractal<float> prepareFloatFractal(const FractalParams<double>& p) {
     auto narrow = [](const Quaternion<double>& q) {
         return Quaternion<float>{float(q.w), float(q.x), float(q.y), float(q.z)};
     };
@@ -273,10 +277,6 @@ PreparedFractal<float> floatFractal(const FractalParams<double>& p) {
     return prepareFractal(f);
 }
 
-}  // namespace
-
-// ---- Entry -----------------------------------------------------------------------------------
-
 Framebuffer renderScene(const Scene& scene, const RenderOptions& options, RenderStats& stats) {
     const auto start = std::chrono::steady_clock::now();
     Crop crop = options.crop;
@@ -284,7 +284,7 @@ Framebuffer renderScene(const Scene& scene, const RenderOptions& options, Render
         crop = {0, 0, scene.image.width, scene.image.height};
 
     const Camera camera(scene.camera, scene.image.width, scene.image.height);
-    const PreparedFractal<float> fractal = floatFractal(scene.fractal.params);
+    const PreparedFractal<float> fractal = prepareFloatFractal(scene.fractal.params);
     const Marcher marcher(fractal, scene.fractal.detail, scene.render.maxSteps, options.kernel);
 
     Framebuffer fb;

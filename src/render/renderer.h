@@ -49,6 +49,9 @@ struct RenderStats {
     std::string kernelName;
 };
 
+// The scene's fractal narrowed to float, the precision the renderer marches in.
+PreparedFractal<float> prepareFloatFractal(const FractalParams<double>& params);
+
 Framebuffer renderScene(const Scene& scene, const RenderOptions& options, RenderStats& stats);
 
 }  // namespace qjulia::render
