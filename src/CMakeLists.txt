@@ -33,7 +33,8 @@ target_link_libraries(qjulia_render PUBLIC qjulia_kernels OpenImageIO::OpenImage
                                             nlohmann_json::nlohmann_json)
 
 # ---- Command line ----------------------------------------------------------------------------
-add_executable(qjulia cmd/main.cpp cmd/info.cpp cmd/render.cpp cmd/animate.cpp)
+add_executable(qjulia cmd/main.cpp cmd/info.cpp cmd/render.cpp cmd/animate.cpp cmd/signals.cpp
+                      cmd/memory.cpp)
 target_include_directories(qjulia PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(qjulia PRIVATE QJULIA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(qjulia PRIVATE qjulia_render qjulia_kernels qjulia_embree OpenImageIO::OpenImageIO

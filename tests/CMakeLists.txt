@@ -45,7 +45,7 @@ add_test(NAME cli.render_writes_exr_and_png
                  -DEXPECTED=0 -DMUST_EXIST=${render_dir}/ok.exr|${render_dir}/ok.png
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
 set_tests_properties(cli.render_writes_exr_and_png PROPERTIES FIXTURES_SETUP rendered_exr
-    PASS_REGULAR_EXPRESSION "32x24 \\(1 spp\\) in [0-9.]+ s: [0-9.]+ Mpixel/s, [0-9.]+ Giter/s, kernel")
+    PASS_REGULAR_EXPRESSION "32x24 \\(1 spp\\) in [0-9.]+ s \\(\\+[0-9.]+ s writing\\): [0-9.]+ Mpixel/s, [0-9.]+ Giter/s, kernel")
 foreach(case bad_key bad_value garbage)
     add_test(NAME cli.render_rejects_${case}
              COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:qjulia>
@@ -102,4 +102,83 @@ add_test(NAME slurm.job_array
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:qjulia>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/slurm)
 set_tests_properties(slurm.job_array PROPERTIES LABELS slurm TIMEOUT 600 RUN_SERIAL TRUE
+    SKIP_RETURN_CODE 77
     PASS_REGULAR_EXPRESSION "the --resume resubmission completed the sequence")
+
+# ---- Bad input, class by class ---------------------------------------------------------------
+# Each case: a scene file's content (or a path), the exit code, and what stderr must say. The
+# output file must not exist afterwards. Mesh files come with the Embree scene (issue 5).
+set(bad_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_bad)
+file(MAKE_DIRECTORY ${bad_dir} ${bad_dir}/a_directory.toml ${bad_dir}/out_is_a_dir.exr)
+file(WRITE ${bad_dir}/empty.toml "")
+file(WRITE ${bad_dir}/huge_float.toml "[fractal]\nbailout = 1e400\n")
+file(WRITE ${bad_dir}/huge_integer.toml "[image]\nwidth = 99999999999999999999\n")
+file(WRITE ${bad_dir}/nan.toml "[fractal]\nbailout = nan\n")
+file(WRITE ${bad_dir}/infinity.toml "[camera]\nfov = inf\n")
+file(WRITE ${bad_dir}/negative_size.toml "[image]\nwidth = -5\n")
+file(WRITE ${bad_dir}/zero_size.toml "[image]\nheight = 0\n")
+file(WRITE ${bad_dir}/samples_zero.toml "[image]\nsamples = 0\n")
+file(WRITE ${bad_dir}/iterations_zero.toml "[fractal]\nmax_iterations = 0\n")
+file(WRITE ${bad_dir}/iterations_huge.toml "[fractal]\nmax_iterations = 1000000000\n")
+file(WRITE ${bad_dir}/wrong_type.toml "[image]\nwidth = \"wide\"\n")
+file(WRITE ${bad_dir}/unknown_key.toml "[camera]\nlook_at = [0, 0, 0]\nfovv = 30\n")
+file(WRITE ${bad_dir}/duplicate_key.toml "[image]\nwidth = 64\nwidth = 32\n")
+file(WRITE ${bad_dir}/ok.toml "[image]\nwidth = 8\nheight = 8\n")
+# Binary garbage and invalid UTF-8, byte for byte.
+string(ASCII 255 254 1 2 200 201 xff_bytes)
+file(WRITE ${bad_dir}/garbage_binary.toml "${xff_bytes}[image]\n")
+string(ASCII 195 40 invalid_utf8)
+file(WRITE ${bad_dir}/invalid_utf8.toml "[output]\npath = \"out/${invalid_utf8}.exr\"\n")
+
+# name | scene | extra args, comma-separated | exit code | stderr regex
+set(bad_cases
+    "missing_file|${bad_dir}/no_such_scene.toml||2|no_such_scene.toml: no such file"
+    "a_directory|${bad_dir}/a_directory.toml||2|a_directory.toml: not a regular file"
+    "garbage_binary|${bad_dir}/garbage_binary.toml||2|garbage_binary.toml:1:[0-9]+: "
+    "empty_file|${bad_dir}/empty.toml||2|empty.toml:1:1: the scene file is empty"
+    "invalid_utf8|${bad_dir}/invalid_utf8.toml||2|invalid_utf8.toml:2:[0-9]+: .*utf-8"
+    "huge_float|${bad_dir}/huge_float.toml||2|huge_float.toml:2:[0-9]+: .*1e400"
+    "huge_integer|${bad_dir}/huge_integer.toml||2|huge_integer.toml:2:[0-9]+: .*not representable"
+    "nan|${bad_dir}/nan.toml||2|nan.toml:2:11: 'fractal.bailout': must be a finite number"
+    "infinity|${bad_dir}/infinity.toml||2|infinity.toml:2:7: 'camera.fov': must be a finite number"
+    "negative_size|${bad_dir}/negative_size.toml||2|negative_size.toml:2:9: 'image.width': must be in 1..65535"
+    "zero_size|${bad_dir}/zero_size.toml||2|zero_size.toml:2:10: 'image.height': must be in 1..65535"
+    "samples_zero|${bad_dir}/samples_zero.toml||2|samples_zero.toml:2:11: 'image.samples': must be in 1..4096"
+    "iterations_zero|${bad_dir}/iterations_zero.toml||2|iterations_zero.toml:2:18: 'fractal.max_iterations': must be in 1..100000"
+    "iterations_huge|${bad_dir}/iterations_huge.toml||2|iterations_huge.toml:2:18: 'fractal.max_iterations': must be in 1..100000, got 1000000000"
+    "wrong_type|${bad_dir}/wrong_type.toml||2|wrong_type.toml:2:9: 'image.width': expected an integer"
+    "unknown_key|${bad_dir}/unknown_key.toml||2|unknown_key.toml:3:1: 'camera.fovv': unknown key. did you mean 'fov'"
+    "duplicate_key|${bad_dir}/duplicate_key.toml||2|duplicate_key.toml:3:[0-9]+: .*redefine.*width"
+    "unwritable_directory|${bad_dir}/ok.toml|-o,/proc/qjulia_cannot.exr|1|cannot write /proc/qjulia_cannot.exr"
+    "output_is_a_directory|${bad_dir}/ok.toml|-o,${bad_dir}/out_is_a_dir.exr|1|out_is_a_dir.exr: it is a directory"
+    "output_under_a_file|${bad_dir}/ok.toml|-o,${bad_dir}/ok.toml/x.exr|1|cannot write .*ok.toml/x.exr"
+    "unknown_extension|${bad_dir}/ok.toml|-o,${bad_dir}/x.webpx|2|unknown extension '.webpx'"
+    "bad_memory_limit|${bad_dir}/ok.toml|--memory-limit,lots|2|--memory-limit lots: expected a size"
+    "over_memory_limit|${bad_dir}/ok.toml|--width,4000,--height,4000,--memory-limit,1M|2|needs about .* over the memory limit of 1.0 MiB")
+foreach(case ${bad_cases})
+    string(REPLACE "|" ";" fields "${case}")
+    list(GET fields 0 name)
+    list(GET fields 1 scene)
+    list(GET fields 2 extra)
+    list(GET fields 3 code)
+    list(GET fields 4 regex)
+    string(REPLACE "," "|" extra "${extra}")
+    set(out ${bad_dir}/${name}.exr)
+    if(extra MATCHES "^-o\\|([^|]+)")
+        set(out "${CMAKE_MATCH_1}")
+        string(REGEX REPLACE "^-o\\|[^|]+\\|?" "" extra "${extra}")
+    endif()
+    set(must_not_exist ${out})
+    if(name STREQUAL "output_is_a_directory")
+        set(must_not_exist ${bad_dir}/out_is_a_dir.exr/x)  # the directory stays a directory
+    endif()
+    set(args "render|${scene}|-o|${out}|-q")
+    if(extra)
+        set(args "${args}|${extra}")
+    endif()
+    add_test(NAME cli.bad_input.${name}
+             COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:qjulia> "-DARGS=${args}"
+                     -DEXPECTED=${code} "-DSTDERR_REGEX=${regex}"
+                     -DMUST_NOT_EXIST=${must_not_exist}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+endforeach()

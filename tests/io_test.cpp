@@ -41,7 +41,7 @@ TEST(ImageWriter, ExrChannelsMetadataAndDataWindow) {
     r.originX = 10;
     r.originY = 6;
     r.aovs = {"Z", "N", "P", "id", "iterations", "steps"};
-    r.metadata = {"0.1.0", "0123456789abcdef", "[image]\n", "AVX3", 1.5};
+    r.metadata = {"0.1.0", "0123456789abcdef", "[image]\n", "AVX3", 1.5, -1, ""};
     const std::string path = scratch("aovs.exr").string();
     writeImage(path, r);
 
@@ -124,6 +124,64 @@ TEST(ImageWriter, FailuresLeaveNothingBehind) {
     }
     EXPECT_EQ(entries, 2);
     EXPECT_EQ(std::filesystem::file_size(keep), size);
+}
+
+TEST(ImageStream, BandsMakeTheSameFileAsAWholeWrite) {
+    render::Framebuffer fb = smallFramebuffer(8, 10);
+    for (std::size_t i = 0; i < fb.rgba.size(); ++i) fb.rgba[i] = float(i % 97) / 97;
+    for (std::size_t i = 0; i < fb.depth.size(); ++i) fb.depth[i] = float(i);
+    WriteRequest r;
+    r.framebuffer = &fb;
+    r.fullWidth = 8;
+    r.fullHeight = 10;
+    r.aovs = {"Z", "N"};
+    const std::filesystem::path whole = scratch("whole.exr"), banded = scratch("banded.exr");
+    writeImage(whole.string(), r);
+    {
+        ImageStream stream(banded.string(), r, 8, 10);
+        for (int y0 = 0; y0 < 10; y0 += 3) {
+            render::Framebuffer band;
+            band.width = 8;
+            band.height = std::min(3, 10 - y0);
+            auto rows = [&](const std::vector<float>& v, int channels) {
+                return std::vector<float>(v.begin() + std::size_t(y0) * 8 * channels,
+                                          v.begin() + std::size_t(y0 + band.height) * 8 * channels);
+            };
+            band.rgba = rows(fb.rgba, 4);
+            band.depth = rows(fb.depth, 1);
+            band.normal = rows(fb.normal, 3);
+            stream.write(band, y0);
+        }
+        stream.commit();
+    }
+    auto pixels = [](const std::filesystem::path& path) {
+        auto in = OIIO::ImageInput::open(path.string());
+        std::vector<float> v(std::size_t(in->spec().image_pixels()) * in->spec().nchannels);
+        in->read_image(0, 0, 0, in->spec().nchannels, OIIO::TypeDesc::FLOAT, v.data());
+        return v;
+    };
+    EXPECT_EQ(pixels(whole), pixels(banded));
+}
+
+TEST(ImageStream, AnAbandonedStreamLeavesNothingAndKeepsTheOldFile) {
+    const render::Framebuffer fb = smallFramebuffer(4, 4);
+    WriteRequest r;
+    r.framebuffer = &fb;
+    r.fullWidth = r.fullHeight = 4;
+    const std::filesystem::path dir = scratch("abandoned");
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const std::filesystem::path target = dir / "poster.exr";
+    writeImage(target.string(), r);
+    const auto size = std::filesystem::file_size(target);
+    {
+        ImageStream stream(target.string(), r, 4, 8);  // half written, then interrupted
+        stream.write(fb, 0);
+    }
+    int entries = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) ++entries, (void)e;
+    EXPECT_EQ(entries, 1) << "the temporary file is gone";
+    EXPECT_EQ(std::filesystem::file_size(target), size) << "the old image is untouched";
 }
 
 }  // namespace

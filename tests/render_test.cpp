@@ -77,6 +77,53 @@ TEST(Renderer, CropRendersTheSamePixels) {
                 << x << "," << y;
 }
 
+TEST(Renderer, BandsRenderTheSamePixels) {
+    const Scene s = smallScene();
+    RenderOptions options;
+    options.allAovs = true;
+    RenderStats stats;
+    const Framebuffer whole = renderScene(s, options, stats);
+    for (const int rows : {32, 13, 1}) {
+        options.bandRows = rows;
+        std::vector<float> rgba, depth, normal;
+        int next = 0;
+        renderBands(s, options, stats, [&](Framebuffer& band, int y) {
+            ASSERT_EQ(y, next) << "bands arrive in order";
+            ASSERT_EQ(band.height, std::min(rows, 32 - y));
+            next += band.height;
+            rgba.insert(rgba.end(), band.rgba.begin(), band.rgba.end());
+            depth.insert(depth.end(), band.depth.begin(), band.depth.end());
+            normal.insert(normal.end(), band.normal.begin(), band.normal.end());
+        });
+        EXPECT_EQ(next, 32);
+        EXPECT_EQ(rgba, whole.rgba) << rows << " rows per band";
+        EXPECT_EQ(depth, whole.depth) << rows << " rows per band";
+        EXPECT_EQ(normal, whole.normal) << rows << " rows per band";
+    }
+}
+
+TEST(Renderer, BandsStayWithinTheirBudget) {
+    Scene s = smallScene();
+    s.image.width = 16384;
+    s.image.height = 16384;
+    s.output.aovs = {"Z", "N", "P"};
+    const int rows = bandRows(s, RenderOptions{}, 16384, 16384);
+    EXPECT_EQ(rows % 32, 0);
+    EXPECT_LE(std::size_t(rows) * 16384 * bytesPerPixel(s, RenderOptions{}), kBandBytes);
+    EXPECT_EQ(bandRows(smallScene(), RenderOptions{}, 48, 32), 32) << "small frames: one band";
+}
+
+TEST(Renderer, CancelStopsTheWorkers) {
+    const Scene s = smallScene();
+    std::atomic<int> cancel{2};  // as if SIGINT had arrived before the first tile
+    RenderOptions options;
+    options.cancel = &cancel;
+    RenderStats stats;
+    int bands = 0;
+    EXPECT_THROW(renderBands(s, options, stats, [&](Framebuffer&, int) { ++bands; }), Interrupted);
+    EXPECT_EQ(bands, 0) << "no band reaches the writer after a cancel";
+}
+
 TEST(Marcher, HitsASolidSetAndSkipsAGraze) {
     FractalParams<float> params;
     params.c = {0.1f, 0, 0, 0};  // a real c: a solid, nearly round set

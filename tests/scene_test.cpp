@@ -20,7 +20,7 @@ SceneError errorOf(const std::string& text, const std::vector<Override>& overrid
 }
 
 TEST(SceneReader, DefaultsForAnEmptyFile) {
-    const Scene s = parseScene("", "empty.toml");
+    const Scene s = parseScene("[image]\n", "empty.toml");
     EXPECT_EQ(s.image.width, 640);
     EXPECT_EQ(s.image.height, 360);
     EXPECT_EQ(s.image.samples, 1);

@@ -26,7 +26,14 @@ fail() {
     exit 1
 }
 trap 'bash "$source_dir/scripts/slurm/local-cluster.sh" stop "$cluster"' EXIT
-bash "$source_dir/scripts/slurm/local-cluster.sh" start "$cluster"
+status=0
+bash "$source_dir/scripts/slurm/local-cluster.sh" start "$cluster" || status=$?
+if [ "$status" -eq 77 ]; then
+    # A chroot (../shared/tools/fresh-debian-check) has no /sys; real machines and CI do.
+    echo "SKIPPED: slurmd needs a mounted cgroup filesystem, which this environment lacks"
+    exit 77
+fi
+[ "$status" -eq 0 ] || fail "the local Slurm cluster did not start"
 export SLURM_CONF="$cluster/slurm.conf"
 export QJULIA="$qjulia"
 cd "$work"

@@ -32,6 +32,14 @@ if [ "$command" = stop ]; then
 fi
 [ "$command" = start ] || { echo "local-cluster: unknown command $command" >&2; exit 2; }
 
+# slurmd 22.05 (Debian 12) cannot start without a mounted cgroup filesystem, whatever the
+# plugins; a chroot or a bare container lacks one. Say so, with a distinct exit code.
+if ! [ -e /sys/fs/cgroup/cgroup.controllers ] && ! [ -d /sys/fs/cgroup/cpu ] &&
+    ! [ -d /sys/fs/cgroup/memory ]; then
+    echo "local-cluster: no cgroup filesystem at /sys/fs/cgroup; slurmd cannot run here" >&2
+    exit 77
+fi
+
 # ---- Munge: a private key and socket -------------------------------------------------------
 mkdir -p "$dir"
 chmod 700 "$dir"
@@ -52,7 +60,7 @@ memory_mb=$(( $(awk '/MemTotal/ {print $2}' /proc/meminfo) / 1024 * 9 / 10 ))
 port=$(( 20000 + RANDOM % 20000 ))
 cat >"$dir/slurm.conf" <<CONF
 ClusterName=qjulia-local
-SlurmctldHost=$host
+SlurmctldHost=$host(127.0.0.1)
 SlurmUser=$user
 SlurmdUser=$user
 SlurmctldPort=$port
@@ -79,7 +87,7 @@ ReturnToService=2
 SlurmdTimeout=30
 InactiveLimit=0
 KillWait=5
-NodeName=$host CPUs=$cpus RealMemory=$memory_mb State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$memory_mb State=UNKNOWN
 PartitionName=local Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
 

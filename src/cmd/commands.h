@@ -18,7 +18,8 @@ struct RenderArgs {
     int width = 0, height = 0, samples = 0, threads = 0;
     std::string kernel = "auto";
     std::vector<std::string> sets;
-    std::vector<int> crop;  // x0 y0 x1 y1
+    std::vector<int> crop;    // x0 y0 x1 y1
+    std::string memoryLimit;  // e.g. 8G; default: 75% of physical memory
     bool quiet = false;
 };
 
@@ -30,6 +31,7 @@ struct AnimateArgs {
     std::string frames;  // A-B[:STEP]
     std::string shard;   // I/N; default: from SLURM_ARRAY_TASK_ID / JOB_COMPLETION_INDEX
     std::string contactSheet;
+    std::string memoryLimit;
     int width = 0, height = 0, samples = 0, threads = 0;
     std::string kernel = "auto";
     std::vector<std::string> sets;

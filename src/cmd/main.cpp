@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
                               "Override a scene key: key.path=value (TOML value)");
     renderCommand->add_option("--crop", render.crop, "Render only X0 Y0 X1 Y1 (EXR data window)")
         ->expected(4);
+    renderCommand->add_option("--memory-limit", render.memoryLimit,
+                              "Refuse renders whose buffers exceed this (default: 75% of RAM)");
     renderCommand->add_flag("-q,--quiet", render.quiet, "No progress output");
 
     AnimateArgs animate;
@@ -66,6 +68,8 @@ int main(int argc, char** argv) {
                                "scalar, auto, or a SIMD target (qjulia info)");
     animateCommand->add_option("--set", animate.sets,
                                "Override a scene key: key.path=value (TOML value)");
+    animateCommand->add_option("--memory-limit", animate.memoryLimit,
+                               "Refuse frames whose buffers exceed this (default: 75% of RAM)");
     animateCommand->add_flag("--discard", animate.discard,
                              "Render but write nothing (measures pure render time)");
     animateCommand->add_flag("-q,--quiet", animate.quiet, "No progress output");

@@ -4,9 +4,13 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <memory>
 #include <mutex>
+#include <optional>
 
 #include "src/cmd/commands.h"
+#include "src/cmd/memory.h"
+#include "src/cmd/signals.h"
 #include "src/io/image_writer.h"
 #include "src/render/renderer.h"
 #include "src/scene/scene_loader.h"
@@ -14,6 +18,11 @@
 namespace qjulia::cmd {
 
 namespace {
+
+double secondsBetween(std::chrono::steady_clock::time_point a,
+                      std::chrono::steady_clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+}
 
 // Percentage lines on a pipe or file; a bar with an ETA on a terminal.
 class Progress {
@@ -92,18 +101,41 @@ int runRender(const RenderArgs& args) {
         }
     }
 
-    // ---- Render.
+    // ---- Memory: refuse up front what would not fit.
+    const int width = options.crop.width() > 0 ? options.crop.width() : scene.image.width;
+    const int height = options.crop.height() > 0 ? options.crop.height() : scene.image.height;
+    const int rows = render::bandRows(scene, options, width, height);
+    // The band's buffers and its packed copy per output file, plus per-thread tile scratch.
+    const std::size_t outputs = args.preview.empty() ? 1 : 2;
+    const double planned =
+        double(rows) * width * render::bytesPerPixel(scene, options) * double(1 + outputs) +
+        64.0 * (1 << 20);
+    std::size_t limit = 0;
+    try {
+        limit = args.memoryLimit.empty() ? defaultMemoryLimit() : parseByteSize(args.memoryLimit);
+    } catch (const std::invalid_argument& e) {
+        fmt::print(stderr, "qjulia: error: {}\n", e.what());
+        return kBadInput;
+    }
+    if (planned > double(limit)) {
+        fmt::print(stderr,
+                   "qjulia: error: this render needs about {} of buffers ({}x{} in bands of {} "
+                   "rows), over the memory limit of {}; raise --memory-limit or lower the size\n",
+                   formatBytes(planned), width, height, rows, formatBytes(double(limit)));
+        return kBadInput;
+    }
+
+    // ---- Render and write. An image of one band is written when complete, with its render
+    // time in the header; a larger one streams band by band into its file as the bands finish.
     std::optional<tbb::global_control> threads;
     if (args.threads > 0)
         threads.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(args.threads));
     Progress progress(args.quiet);
     options.progress = [&](int done, int total) { progress(done, total); };
-    render::RenderStats stats;
-    const render::Framebuffer fb = render::renderScene(scene, options, stats);
+    options.cancel = &installStopSignals();
+    const bool streaming = rows < height;
 
-    // ---- Output.
     io::WriteRequest request;
-    request.framebuffer = &fb;
     request.fullWidth = scene.image.width;
     request.fullHeight = scene.image.height;
     request.originX = options.crop.width() > 0 ? options.crop.x0 : 0;
@@ -111,31 +143,58 @@ int runRender(const RenderArgs& args) {
     request.aovs = scene.output.aovs;
     request.compression = scene.output.compression;
     request.exposure = scene.render.exposure;
-    request.metadata = {QJULIA_VERSION,
-                        io::hashText(scene.sourceText),
-                        scene.sourceText,
-                        stats.kernelName,
-                        stats.seconds,
-                        -1,
-                        ""};
+    const std::string kernelUsed =
+        kernelName(kernel.target == Kernel::kAuto ? bestSimdKernel() : kernel);
+    request.metadata = {
+        QJULIA_VERSION, io::hashText(scene.sourceText), scene.sourceText, kernelUsed, -1, -1, ""};
+    std::vector<std::unique_ptr<io::ImageStream>> files;
+    std::vector<std::string> paths{scene.output.path};
+    if (!args.preview.empty()) paths.push_back(args.preview);
+    auto openFiles = [&] {
+        for (const std::string& path : paths)
+            files.push_back(std::make_unique<io::ImageStream>(path, request, width, height));
+    };
+
+    render::RenderStats stats;
+    const auto start = std::chrono::steady_clock::now();
+    double writeSeconds = 0;  // inside renderBands' sink, so not the render's time
     try {
-        io::writeImage(scene.output.path, request);
-        if (!args.preview.empty()) io::writeImage(args.preview, request);
+        if (streaming) openFiles();  // before any pixel: an unwritable path fails at once
+        render::renderBands(scene, options, stats, [&](render::Framebuffer& band, int y) {
+            const auto sinkStart = std::chrono::steady_clock::now();
+            if (!streaming) {
+                request.metadata.renderSeconds = secondsBetween(start, sinkStart);
+                openFiles();
+            }
+            for (auto& file : files) file->write(band, y);
+            writeSeconds += secondsBetween(sinkStart, std::chrono::steady_clock::now());
+        });
+        if (options.cancel->load()) throw render::Interrupted();
+        const auto commitStart = std::chrono::steady_clock::now();
+        for (auto& file : files) file->commit();
+        writeSeconds += secondsBetween(commitStart, std::chrono::steady_clock::now());
+    } catch (const render::Interrupted&) {
+        files.clear();  // removes the temporary files
+        fmt::print(stderr, "\nqjulia: interrupted; {} was not written\n", scene.output.path);
+        return exitCodeForSignal();
     } catch (const io::IoError& e) {
+        files.clear();
         fmt::print(stderr, "qjulia: error: {}\n", e.what());
         return kFailure;
     }
-    const double megapixels = double(fb.width) * fb.height * 1e-6;
+    // Rendering and writing, separately: the Mpixel/s figure is the renderer's.
+    const double renderSeconds = stats.seconds - writeSeconds;
+    const double megapixels = double(width) * height * 1e-6;
     const int threadCount =
         args.threads > 0
             ? args.threads
             : int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
     fmt::print(
-        "qjulia: {} {}x{} ({} spp) in {:.3f} s: {:.2f} Mpixel/s, {:.2f} Giter/s, kernel {}, "
-        "{} threads\n",
-        scene.output.path, fb.width, fb.height, scene.image.samples, stats.seconds,
-        megapixels / stats.seconds,
-        double(stats.kernel.usefulLaneIterations) * 1e-9 / stats.seconds, stats.kernelName,
+        "qjulia: {} {}x{} ({} spp) in {:.3f} s (+{:.3f} s writing): {:.2f} Mpixel/s, {:.2f} "
+        "Giter/s, kernel {}, {} threads\n",
+        scene.output.path, width, height, scene.image.samples, renderSeconds, writeSeconds,
+        megapixels / renderSeconds,
+        double(stats.kernel.usefulLaneIterations) * 1e-9 / renderSeconds, stats.kernelName,
         threadCount);
     return kOk;
 }

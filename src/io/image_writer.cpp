@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -28,31 +29,43 @@ float toSrgb(float linear) {
     return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1 / 2.4f) - 0.055f;
 }
 
-// A name beside the target that keeps its extension (OpenImageIO picks the format by it) and is
-// unique to this process.
-std::filesystem::path temporaryBeside(const std::filesystem::path& target) {
-    const std::string name = fmt::format(".{}.tmp-{}{}", target.stem().string(), ::getpid(),
-                                         target.extension().string());
-    return target.parent_path() / name;
-}
-
-void writeWith(OIIO::ImageOutput& out, const std::string& path, const OIIO::ImageSpec& spec,
-               const void* pixels, OIIO::TypeDesc type) {
-    if (!out.open(path, spec))
-        throw IoError(fmt::format("cannot write {}: {}", path, out.geterror()));
-    const bool ok = out.write_image(type, pixels);
-    const std::string writeError = ok ? "" : out.geterror();
-    if (!out.close() || !ok)
-        throw IoError(fmt::format("cannot write {}: {}", path, ok ? out.geterror() : writeError));
-}
-
 void stampSequence(OIIO::ImageSpec& spec, const ImageMetadata& metadata) {
     if (metadata.frame < 0) return;
     spec.attribute("qjulia:frame", metadata.frame);
     if (!metadata.label.empty()) spec.attribute("qjulia:label", metadata.label);
 }
 
+// EXR channels: RGBA, then each requested AOV under its conventional names, with the band
+// buffer each comes from.
+struct Channels {
+    std::vector<std::string> names{"R", "G", "B", "A"};
+    std::vector<std::pair<std::vector<float> render::Framebuffer::*, int>> aovs;
+};
+
+Channels exrChannels(const std::vector<std::string>& aovs) {
+    using FB = render::Framebuffer;
+    Channels c;
+    for (const std::string& aov : aovs) {
+        if (aov == "Z") c.names.push_back("Z"), c.aovs.push_back({&FB::depth, 1});
+        if (aov == "N") {
+            for (const char* n : {"N.X", "N.Y", "N.Z"}) c.names.push_back(n);
+            c.aovs.push_back({&FB::normal, 3});
+        }
+        if (aov == "P") {
+            for (const char* n : {"P.X", "P.Y", "P.Z"}) c.names.push_back(n);
+            c.aovs.push_back({&FB::position, 3});
+        }
+        if (aov == "id") c.names.push_back("id"), c.aovs.push_back({&FB::id, 1});
+        if (aov == "iterations")
+            c.names.push_back("iterations"), c.aovs.push_back({&FB::iterations, 1});
+        if (aov == "steps") c.names.push_back("steps"), c.aovs.push_back({&FB::steps, 1});
+    }
+    return c;
+}
+
 }  // namespace
+
+// ---- Names -----------------------------------------------------------------------------------
 
 ImageFormat formatForPath(const std::string& path) {
     const std::string ext = lowerExtension(path);
@@ -71,9 +84,34 @@ std::string hashText(const std::string& text) {
     return fmt::format("{:016x}", h);
 }
 
-void writeImage(const std::string& path, const WriteRequest& request) {
-    const render::Framebuffer& fb = *request.framebuffer;
-    const ImageFormat format = formatForPath(path);
+std::string temporaryPathFor(const std::string& path) {
+    // Unique across the hosts of a farm writing to one shared folder, and across threads: host,
+    // process and a counter. The extension stays, since OpenImageIO picks the format by it.
+    static std::atomic<unsigned> counter{0};
+    char host[64] = {};
+    if (::gethostname(host, sizeof host - 1) != 0) std::strcpy(host, "host");
+    const std::filesystem::path target(path);
+    const std::string name = fmt::format(".{}.tmp-{}-{}-{}{}", target.stem().string(), host,
+                                         ::getpid(), counter++, target.extension().string());
+    return (target.parent_path() / name).string();
+}
+
+// ---- Streaming -------------------------------------------------------------------------------
+
+struct ImageStream::State {
+    std::unique_ptr<OIIO::ImageOutput> out;
+    Channels channels;
+    std::vector<unsigned char> packed;  // one band in the file's channel formats
+};
+
+ImageStream::ImageStream(const std::string& path, const WriteRequest& request, int width,
+                         int height)
+    : path_(path),
+      format_(formatForPath(path)),
+      width_(width),
+      height_(height),
+      exposure_(request.exposure),
+      state_(std::make_unique<State>()) {
     const std::filesystem::path target(path);
     const std::filesystem::path directory =
         target.parent_path().empty() ? std::filesystem::path(".") : target.parent_path();
@@ -84,102 +122,122 @@ void writeImage(const std::string& path, const WriteRequest& request) {
     if (std::filesystem::is_directory(target, error))
         throw IoError(fmt::format("cannot write {}: it is a directory", path));
 
-    const std::filesystem::path temporary = temporaryBeside(target);
-    std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(temporary.string());
-    if (!out) throw IoError(fmt::format("cannot write {}: {}", path, OIIO::geterror()));
-    const std::size_t pixels = std::size_t(fb.width) * fb.height;
+    temporary_ = temporaryPathFor(path);
+    state_->out = OIIO::ImageOutput::create(temporary_);
+    if (!state_->out) throw IoError(fmt::format("cannot write {}: {}", path, OIIO::geterror()));
 
-    try {
-        if (format == ImageFormat::Exr) {
-            // Channels: RGBA, then each requested AOV in its conventional names.
-            std::vector<std::string> names{"R", "G", "B", "A"};
-            std::vector<std::pair<const std::vector<float>*, int>> sources{{&fb.rgba, 4}};
-            for (const std::string& aov : request.aovs) {
-                if (aov == "Z") names.push_back("Z"), sources.push_back({&fb.depth, 1});
-                if (aov == "N") {
-                    for (const char* n : {"N.X", "N.Y", "N.Z"}) names.push_back(n);
-                    sources.push_back({&fb.normal, 3});
-                }
-                if (aov == "P") {
-                    for (const char* n : {"P.X", "P.Y", "P.Z"}) names.push_back(n);
-                    sources.push_back({&fb.position, 3});
-                }
-                if (aov == "id") names.push_back("id"), sources.push_back({&fb.id, 1});
-                if (aov == "iterations")
-                    names.push_back("iterations"), sources.push_back({&fb.iterations, 1});
-                if (aov == "steps") names.push_back("steps"), sources.push_back({&fb.steps, 1});
-            }
-            const int channels = int(names.size());
-            // Packed in the file's own channel formats (half RGBA, then float AOVs): OpenImageIO's
-            // generic float-to-half conversion cost more than the ZIP compression.
-            const std::size_t pixelBytes = 4 * sizeof(Imath::half) + (channels - 4) * sizeof(float);
-            std::vector<unsigned char> packed(pixels * pixelBytes);
-            for (std::size_t p = 0; p < pixels; ++p) {
-                unsigned char* pixel = packed.data() + p * pixelBytes;
-                for (int a = 0; a < 4; ++a) {
-                    const Imath::half h(fb.rgba[4 * p + a]);
-                    std::memcpy(pixel + a * sizeof(Imath::half), &h, sizeof h);
-                }
-                unsigned char* aov = pixel + 4 * sizeof(Imath::half);
-                for (std::size_t s = 1; s < sources.size(); ++s) {
-                    const auto& [buffer, width] = sources[s];
-                    std::memcpy(aov, buffer->data() + p * width, width * sizeof(float));
-                    aov += width * sizeof(float);
-                }
-            }
-            OIIO::ImageSpec spec(fb.width, fb.height, channels, OIIO::TypeDesc::FLOAT);
-            spec.x = request.originX;
-            spec.y = request.originY;
-            spec.full_x = 0;
-            spec.full_y = 0;
-            spec.full_width = request.fullWidth;
-            spec.full_height = request.fullHeight;
-            spec.channelnames = names;
-            spec.alpha_channel = 3;
-            spec.z_channel = std::find(names.begin(), names.end(), "Z") != names.end()
-                                 ? int(std::find(names.begin(), names.end(), "Z") - names.begin())
-                                 : -1;
-            spec.channelformats.assign(channels, OIIO::TypeDesc::FLOAT);
-            for (int a = 0; a < 4; ++a) spec.channelformats[a] = OIIO::TypeDesc::HALF;
-            spec.attribute("compression", request.compression);
-            spec.attribute("Software", "qjulia " + request.metadata.version);
-            spec.attribute("qjulia:version", request.metadata.version);
-            spec.attribute("qjulia:sceneHash", request.metadata.sceneHash);
-            spec.attribute("qjulia:scene", request.metadata.sceneText);
-            spec.attribute("qjulia:kernel", request.metadata.kernel);
+    OIIO::ImageSpec spec;
+    if (format_ == ImageFormat::Exr) {
+        state_->channels = exrChannels(request.aovs);
+        const std::vector<std::string>& names = state_->channels.names;
+        const int channels = int(names.size());
+        spec = OIIO::ImageSpec(width, height, channels, OIIO::TypeDesc::FLOAT);
+        spec.x = request.originX;
+        spec.y = request.originY;
+        spec.full_x = 0;
+        spec.full_y = 0;
+        spec.full_width = request.fullWidth;
+        spec.full_height = request.fullHeight;
+        spec.channelnames = names;
+        spec.alpha_channel = 3;
+        const auto z = std::find(names.begin(), names.end(), "Z");
+        spec.z_channel = z != names.end() ? int(z - names.begin()) : -1;
+        spec.channelformats.assign(channels, OIIO::TypeDesc::FLOAT);
+        for (int a = 0; a < 4; ++a) spec.channelformats[a] = OIIO::TypeDesc::HALF;
+        spec.attribute("compression", request.compression);
+        spec.attribute("Software", "qjulia " + request.metadata.version);
+        spec.attribute("qjulia:version", request.metadata.version);
+        spec.attribute("qjulia:sceneHash", request.metadata.sceneHash);
+        spec.attribute("qjulia:scene", request.metadata.sceneText);
+        spec.attribute("qjulia:kernel", request.metadata.kernel);
+        if (request.metadata.renderSeconds >= 0)  // streamed images start before it is known
             spec.attribute("qjulia:renderSeconds", float(request.metadata.renderSeconds));
-            stampSequence(spec, request.metadata);
-            writeWith(*out, temporary.string(), spec, packed.data(), OIIO::TypeDesc::UNKNOWN);
-        } else {
-            const bool alpha = format != ImageFormat::Jpeg;
-            const int channels = alpha ? 4 : 3;
-            std::vector<unsigned char> bytes(pixels * channels);
-            for (std::size_t p = 0; p < pixels; ++p) {
-                for (int a = 0; a < 3; ++a) {
-                    const float v = toSrgb(fb.rgba[4 * p + a] * float(request.exposure));
-                    bytes[p * channels + a] = static_cast<unsigned char>(std::lround(v * 255));
-                }
-                if (alpha)
-                    bytes[p * channels + 3] = static_cast<unsigned char>(
-                        std::lround(std::clamp(fb.rgba[4 * p + 3], 0.f, 1.f) * 255));
-            }
-            OIIO::ImageSpec spec(fb.width, fb.height, channels, OIIO::TypeDesc::UINT8);
-            spec.attribute("Software", "qjulia " + request.metadata.version);
-            spec.attribute("oiio:ColorSpace", "sRGB");
-            // PNG and TIFF keep string metadata too, so --resume can check them.
-            spec.attribute("qjulia:sceneHash", request.metadata.sceneHash);
-            stampSequence(spec, request.metadata);
-            if (format == ImageFormat::Jpeg) spec.attribute("CompressionQuality", 92);
-            writeWith(*out, temporary.string(), spec, bytes.data(), OIIO::TypeDesc::UINT8);
-        }
-        out.reset();
-        std::filesystem::rename(temporary, target, error);
-        if (error) throw IoError(fmt::format("cannot write {}: {}", path, error.message()));
-    } catch (...) {
-        out.reset();
-        std::filesystem::remove(temporary, error);
-        throw;
+        stampSequence(spec, request.metadata);
+    } else {
+        const int channels = format_ == ImageFormat::Jpeg ? 3 : 4;
+        spec = OIIO::ImageSpec(width, height, channels, OIIO::TypeDesc::UINT8);
+        spec.attribute("Software", "qjulia " + request.metadata.version);
+        spec.attribute("oiio:ColorSpace", "sRGB");
+        // PNG and TIFF keep string metadata too, so --resume can check them.
+        spec.attribute("qjulia:sceneHash", request.metadata.sceneHash);
+        stampSequence(spec, request.metadata);
+        if (format_ == ImageFormat::Jpeg) spec.attribute("CompressionQuality", 92);
     }
+    if (!state_->out->open(temporary_, spec)) {
+        const std::string why = state_->out->geterror();
+        abandon();
+        throw IoError(fmt::format("cannot write {}: {}", path, why));
+    }
+}
+
+ImageStream::~ImageStream() {
+    if (!committed_) abandon();
+}
+
+void ImageStream::abandon() {
+    if (state_->out) state_->out.reset();  // closes the file
+    std::error_code ignored;
+    if (!temporary_.empty()) std::filesystem::remove(temporary_, ignored);
+}
+
+void ImageStream::write(const render::Framebuffer& band, int y) {
+    const std::size_t pixels = std::size_t(band.width) * band.height;
+    const int y0 = state_->out->spec().y + y;
+    bool ok;
+    if (format_ == ImageFormat::Exr) {
+        // Packed in the file's own channel formats (half RGBA, then float AOVs): OpenImageIO's
+        // generic float-to-half conversion cost more than the ZIP compression.
+        const Channels& c = state_->channels;
+        const std::size_t pixelBytes =
+            4 * sizeof(Imath::half) + (c.names.size() - 4) * sizeof(float);
+        state_->packed.resize(pixels * pixelBytes);
+        for (std::size_t p = 0; p < pixels; ++p) {
+            unsigned char* pixel = state_->packed.data() + p * pixelBytes;
+            for (int a = 0; a < 4; ++a) {
+                const Imath::half h(band.rgba[4 * p + a]);
+                std::memcpy(pixel + a * sizeof(Imath::half), &h, sizeof h);
+            }
+            unsigned char* aov = pixel + 4 * sizeof(Imath::half);
+            for (const auto& [buffer, width] : c.aovs) {
+                std::memcpy(aov, (band.*buffer).data() + p * width, width * sizeof(float));
+                aov += width * sizeof(float);
+            }
+        }
+        ok = state_->out->write_scanlines(y0, y0 + band.height, 0, OIIO::TypeDesc::UNKNOWN,
+                                          state_->packed.data());
+    } else {
+        const int channels = format_ == ImageFormat::Jpeg ? 3 : 4;
+        state_->packed.resize(pixels * channels);
+        unsigned char* bytes = state_->packed.data();
+        for (std::size_t p = 0; p < pixels; ++p) {
+            for (int a = 0; a < 3; ++a) {
+                const float v = toSrgb(band.rgba[4 * p + a] * float(exposure_));
+                bytes[p * channels + a] = static_cast<unsigned char>(std::lround(v * 255));
+            }
+            if (channels == 4)
+                bytes[p * channels + 3] = static_cast<unsigned char>(
+                    std::lround(std::clamp(band.rgba[4 * p + 3], 0.f, 1.f) * 255));
+        }
+        ok = state_->out->write_scanlines(y0, y0 + band.height, 0, OIIO::TypeDesc::UINT8, bytes);
+    }
+    if (!ok) throw IoError(fmt::format("cannot write {}: {}", path_, state_->out->geterror()));
+}
+
+void ImageStream::commit() {
+    if (!state_->out->close())
+        throw IoError(fmt::format("cannot write {}: {}", path_, state_->out->geterror()));
+    state_->out.reset();
+    std::error_code error;
+    std::filesystem::rename(temporary_, path_, error);
+    if (error) throw IoError(fmt::format("cannot write {}: {}", path_, error.message()));
+    committed_ = true;
+}
+
+void writeImage(const std::string& path, const WriteRequest& request) {
+    const render::Framebuffer& fb = *request.framebuffer;
+    ImageStream stream(path, request, fb.width, fb.height);
+    stream.write(fb, 0);
+    stream.commit();
 }
 
 }  // namespace qjulia::io

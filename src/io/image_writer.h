@@ -6,6 +6,7 @@
 // renamed into place when complete, so the final name never holds a partial image.
 #pragma once
 
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -42,7 +43,39 @@ struct WriteRequest {
     ImageMetadata metadata;
 };
 
+// The whole framebuffer, at once.
 void writeImage(const std::string& path, const WriteRequest& request);
+
+// An image written band by band as it renders (scanline EXR, PNG, JPEG, TIFF), so memory stays
+// O(band) for any size. The file grows under a temporary name beside `path`; commit() renames it
+// into place. A stream destroyed before commit() (an error, an interruption) removes it: the
+// final name never holds a partial image, and an existing file there is left as it was.
+class ImageStream {
+  public:
+    // `request` gives everything but the pixels; width x height is the crop it will receive.
+    ImageStream(const std::string& path, const WriteRequest& request, int width, int height);
+    ~ImageStream();
+    ImageStream(const ImageStream&) = delete;
+    ImageStream& operator=(const ImageStream&) = delete;
+
+    // Rows [y, y + band.height) of the crop, in order from the top.
+    void write(const render::Framebuffer& band, int y);
+    void commit();
+
+  private:
+    void abandon();
+    struct State;
+    std::string path_, temporary_;
+    ImageFormat format_;
+    int width_, height_;
+    double exposure_;
+    bool committed_ = false;
+    std::unique_ptr<State> state_;
+};
+
+// `.name.tmp-HOST-PID-N.ext` beside `path`: unique across the hosts of a farm and the threads of a
+// process.
+std::string temporaryPathFor(const std::string& path);
 
 // FNV-1a, as 16 hex digits: the scene hash in image metadata.
 std::string hashText(const std::string& text);

@@ -88,7 +88,8 @@ struct Context {
     const PreparedFractal<float>& fractal;
     const Marcher& marcher;
     Kernel kernel;
-    Crop crop;
+    Crop crop;  // the pixels `fb` holds: the band being rendered
+    const std::atomic<int>* cancel;
 };
 
 void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffer& fb,
@@ -113,6 +114,7 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
     sum.assign(tilePixels, Color{0, 0, 0});
 
     for (int s = 0; s < samples; ++s) {
+        if (c.cancel && c.cancel->load(std::memory_order_relaxed)) return;
         rays.clear();
         rayPixel.clear();
         request.clear();
@@ -277,7 +279,30 @@ PreparedFractal<float> prepareFloatFractal(const FractalParams<double>& p) {
     return prepareFractal(f);
 }
 
-Framebuffer renderScene(const Scene& scene, const RenderOptions& options, RenderStats& stats) {
+std::size_t bytesPerPixel(const Scene& scene, const RenderOptions& options) {
+    std::size_t floats = 4 + 1;  // RGBA, id
+    for (const auto& [name, channels] : {std::pair<const char*, int>{"Z", 1},
+                                         {"N", 3},
+                                         {"P", 3},
+                                         {"iterations", 1},
+                                         {"steps", 1}}) {
+        const auto& aovs = scene.output.aovs;
+        if (options.allAovs || std::find(aovs.begin(), aovs.end(), name) != aovs.end())
+            floats += channels;
+    }
+    return floats * sizeof(float);
+}
+
+int bandRows(const Scene& scene, const RenderOptions& options, int cropWidth, int cropHeight) {
+    if (options.bandRows > 0) return std::min(options.bandRows, cropHeight);
+    // Whole tile rows up to kBandBytes: one band for ordinary frames, thin bands for posters.
+    const std::size_t rowBytes = std::size_t(cropWidth) * bytesPerPixel(scene, options);
+    const std::size_t tileRows = std::max<std::size_t>(1, kBandBytes / (rowBytes * kTileSize));
+    return int(std::min<std::size_t>(std::size_t(cropHeight), tileRows * kTileSize));
+}
+
+void renderBands(const Scene& scene, const RenderOptions& options, RenderStats& stats,
+                 const BandSink& sink) {
     const auto start = std::chrono::steady_clock::now();
     Crop crop = options.crop;
     if (crop.width() <= 0 || crop.height() <= 0)
@@ -286,47 +311,64 @@ Framebuffer renderScene(const Scene& scene, const RenderOptions& options, Render
     const Camera camera(scene.camera, scene.image.width, scene.image.height);
     const PreparedFractal<float> fractal = prepareFloatFractal(scene.fractal.params);
     const Marcher marcher(fractal, scene.fractal.detail, scene.render.maxSteps, options.kernel);
-
-    Framebuffer fb;
-    fb.width = crop.width();
-    fb.height = crop.height();
-    const std::size_t pixels = std::size_t(fb.width) * fb.height;
     // Only the AOVs the scene asks for (id is always kept: tests and masks use it).
     auto wanted = [&](const char* name) {
         const auto& aovs = scene.output.aovs;
         return options.allAovs || std::find(aovs.begin(), aovs.end(), name) != aovs.end();
     };
-    fb.rgba.assign(4 * pixels, 0);
-    fb.id.assign(pixels, 0);
-    if (wanted("Z")) fb.depth.assign(pixels, std::numeric_limits<float>::infinity());
-    if (wanted("N")) fb.normal.assign(3 * pixels, 0);
-    if (wanted("P")) fb.position.assign(3 * pixels, 0);
-    if (wanted("iterations")) fb.iterations.assign(pixels, 0);
-    if (wanted("steps")) fb.steps.assign(pixels, 0);
 
+    const int rowsPerBand = bandRows(scene, options, crop.width(), crop.height());
     const int tilesX = (crop.width() + kTileSize - 1) / kTileSize;
-    const int tilesY = (crop.height() + kTileSize - 1) / kTileSize;
-    const int tiles = tilesX * tilesY;
+    const int tiles = tilesX * ((crop.height() + kTileSize - 1) / kTileSize);
     std::atomic<int> done{0};
     std::mutex statsMutex;
-    const Context context{scene, camera, fractal, marcher, options.kernel, crop};
-    tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& r) {
-        KernelStats local;
-        for (int tile = r.begin(); tile != r.end(); ++tile) {
-            const int tx0 = crop.x0 + (tile % tilesX) * kTileSize;
-            const int ty0 = crop.y0 + (tile / tilesX) * kTileSize;
-            renderTile(context, tx0, ty0, std::min(tx0 + kTileSize, crop.x1),
-                       std::min(ty0 + kTileSize, crop.y1), fb, local);
-            const int finished = ++done;
-            if (options.progress) options.progress(finished, tiles);
-        }
-        std::lock_guard<std::mutex> lock(statsMutex);
-        stats.kernel += local;
-    });
+    Framebuffer fb;
+    for (int bandY0 = crop.y0; bandY0 < crop.y1; bandY0 += rowsPerBand) {
+        const int bandY1 = std::min(bandY0 + rowsPerBand, crop.y1);
+        fb.width = crop.width();
+        fb.height = bandY1 - bandY0;
+        const std::size_t pixels = std::size_t(fb.width) * fb.height;
+        fb.rgba.assign(4 * pixels, 0);
+        fb.id.assign(pixels, 0);
+        if (wanted("Z")) fb.depth.assign(pixels, std::numeric_limits<float>::infinity());
+        if (wanted("N")) fb.normal.assign(3 * pixels, 0);
+        if (wanted("P")) fb.position.assign(3 * pixels, 0);
+        if (wanted("iterations")) fb.iterations.assign(pixels, 0);
+        if (wanted("steps")) fb.steps.assign(pixels, 0);
+
+        const Crop band{crop.x0, bandY0, crop.x1, bandY1};
+        const int bandTilesY = (band.height() + kTileSize - 1) / kTileSize;
+        const Context context{scene,          camera, fractal,       marcher,
+                              options.kernel, band,   options.cancel};
+        tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * bandTilesY, 1),
+                          [&](const tbb::blocked_range<int>& r) {
+                              KernelStats local;
+                              for (int tile = r.begin(); tile != r.end(); ++tile) {
+                                  if (options.cancel && options.cancel->load()) break;
+                                  const int tx0 = band.x0 + (tile % tilesX) * kTileSize;
+                                  const int ty0 = band.y0 + (tile / tilesX) * kTileSize;
+                                  renderTile(context, tx0, ty0, std::min(tx0 + kTileSize, band.x1),
+                                             std::min(ty0 + kTileSize, band.y1), fb, local);
+                                  const int finished = ++done;
+                                  if (options.progress) options.progress(finished, tiles);
+                              }
+                              std::lock_guard<std::mutex> lock(statsMutex);
+                              stats.kernel += local;
+                          });
+        if (options.cancel && options.cancel->load()) throw Interrupted();
+        sink(fb, bandY0 - crop.y0);
+    }
     stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     stats.kernelName =
         kernelName(options.kernel.target == Kernel::kAuto ? bestSimdKernel() : options.kernel);
-    return fb;
+}
+
+Framebuffer renderScene(const Scene& scene, const RenderOptions& options, RenderStats& stats) {
+    RenderOptions whole = options;
+    whole.bandRows = std::numeric_limits<int>::max();  // one band: the whole frame
+    Framebuffer frame;
+    renderBands(scene, whole, stats, [&](Framebuffer& band, int) { frame = std::move(band); });
+    return frame;
 }
 
 }  // namespace qjulia::render

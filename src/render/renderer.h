@@ -8,7 +8,9 @@
 #include <qjulia/kernels.h>
 #include <qjulia/scene.h>
 
+#include <atomic>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -28,7 +30,22 @@ struct RenderOptions {
     bool allAovs = false;
     // Called after each tile with (tiles done, tiles in all), from any thread.
     std::function<void(int, int)> progress;
+    // When it becomes non-zero (a signal handler sets it), the workers stop within a tile's
+    // sample pass and the render throws Interrupted.
+    const std::atomic<int>* cancel = nullptr;
+    // Rows per band for renderBands; 0 picks whole tile rows up to kBandBytes of buffers.
+    int bandRows = 0;
 };
+
+// The render was cancelled through RenderOptions::cancel.
+class Interrupted : public std::runtime_error {
+  public:
+    Interrupted() : std::runtime_error("interrupted") {}
+};
+
+// Buffer budget of one band: a 16384-pixel-wide poster renders in bands of 64 rows, so memory
+// stays O(band x width) for any image size.
+constexpr std::size_t kBandBytes = std::size_t(64) << 20;
 
 // Channel-interleaved float buffers over the crop. AOV buffers that were not asked for are
 // empty.
@@ -49,9 +66,25 @@ struct RenderStats {
     std::string kernelName;
 };
 
+// Framebuffer bytes per pixel for the scene's AOVs.
+std::size_t bytesPerPixel(const Scene& scene, const RenderOptions& options);
+// The rows of each band renderBands renders for a crop of this size.
+int bandRows(const Scene& scene, const RenderOptions& options, int cropWidth, int cropHeight);
+
+// Receives the bands of an image in order, top to bottom, on the calling thread: `band` holds
+// rows [cropY, cropY + band.height) of the crop, all of its width. The sink may keep the buffers
+// (move them out); the next band is allocated afresh.
+using BandSink = std::function<void(Framebuffer& band, int cropY)>;
+
+// Renders band after band (tiles of each band in parallel) and hands each to `sink` as it
+// completes, so a writer can stream it out. Pixels are the same as renderScene's.
+void renderBands(const Scene& scene, const RenderOptions& options, RenderStats& stats,
+                 const BandSink& sink);
+
 // The scene's fractal narrowed to float, the precision the renderer marches in.
 PreparedFractal<float> prepareFloatFractal(const FractalParams<double>& params);
 
+// The whole crop in one framebuffer.
 Framebuffer renderScene(const Scene& scene, const RenderOptions& options, RenderStats& stats);
 
 }  // namespace qjulia::render

@@ -291,6 +291,12 @@ Scene parseScene(const std::string& text, const std::string& name,
         throw SceneError(name, int(e.source().begin.line), int(e.source().begin.column), "",
                          std::string(e.description()));
     }
+    // An empty file is almost always a mistake (a truncated copy, the wrong path): say so, rather
+    // than render the defaults. `[image]` alone is the way to ask for them.
+    if (root.empty() && overrides.empty())
+        throw SceneError(name, 1, 1, "",
+                         "the scene file is empty: give at least one table, e.g. [image] for the "
+                         "defaults (docs/scene-format.md)");
     for (const Override& o : overrides) applyOverride(root, o);
 
     Scene scene;

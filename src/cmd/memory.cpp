@@ -1,0 +1,53 @@
+// src/cmd/memory.cpp
+#include "src/cmd/memory.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace qjulia::cmd {
+
+std::size_t parseByteSize(const std::string& text) {
+    std::size_t used = 0;
+    double value = 0;
+    try {
+        value = std::stod(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    std::string suffix = text.substr(used);
+    if (!suffix.empty() && (suffix.back() == 'B' || suffix.back() == 'b')) suffix.pop_back();
+    if (!suffix.empty() && (suffix.back() == 'i')) suffix.pop_back();
+    double scale = 1;
+    if (suffix == "K" || suffix == "k")
+        scale = 1024.0;
+    else if (suffix == "M" || suffix == "m")
+        scale = 1024.0 * 1024;
+    else if (suffix == "G" || suffix == "g")
+        scale = 1024.0 * 1024 * 1024;
+    else if (suffix == "T" || suffix == "t")
+        scale = 1024.0 * 1024 * 1024 * 1024;
+    else if (!suffix.empty())
+        used = 0;
+    if (used == 0 || !(value > 0) || !std::isfinite(value * scale))
+        throw std::invalid_argument(
+            fmt::format("--memory-limit {}: expected a size such as 512M, 8G or 1.5G", text));
+    return std::size_t(value * scale);
+}
+
+std::size_t defaultMemoryLimit() {
+    const long pages = ::sysconf(_SC_PHYS_PAGES), pageSize = ::sysconf(_SC_PAGESIZE);
+    if (pages <= 0 || pageSize <= 0) return std::size_t(8) << 30;
+    return std::size_t(double(pages) * double(pageSize) * 0.75);
+}
+
+std::string formatBytes(double bytes) {
+    const char* units[] = {"bytes", "KiB", "MiB", "GiB", "TiB"};
+    int u = 0;
+    while (bytes >= 1024 && u < 4) bytes /= 1024, ++u;
+    return u == 0 ? fmt::format("{:.0f} bytes", bytes) : fmt::format("{:.1f} {}", bytes, units[u]);
+}
+
+}  // namespace qjulia::cmd
