@@ -13,7 +13,8 @@ add_executable(qjulia_tests
     io_test.cpp
     golden_test.cpp
     exactness_test.cpp
-    anim_test.cpp)
+    anim_test.cpp
+    robustness_test.cpp)
 target_include_directories(qjulia_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_tests PRIVATE qjulia_render qjulia_kernels qjulia_math GTest::gtest_main
                                            hwy::hwy TBB::tbb fmt::fmt)
@@ -95,6 +96,13 @@ add_test(NAME cli.animate
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/animate_cli_test.sh $<TARGET_FILE:qjulia>
                  ${CMAKE_CURRENT_BINARY_DIR}/cli_animate)
 set_tests_properties(cli.animate PROPERTIES PASS_REGULAR_EXPRESSION "all checks passed" TIMEOUT 300)
+
+# Interruption and faults: SIGINT/SIGTERM, two writers of one path, a full disk.
+add_test(NAME cli.reliability
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_cli_test.sh $<TARGET_FILE:qjulia>
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_reliability)
+set_tests_properties(cli.reliability PROPERTIES PASS_REGULAR_EXPRESSION "all checks passed"
+    TIMEOUT 300)
 
 # A job array on a real, private Slurm cluster (munged, slurmctld, slurmd on localhost):
 # `ctest -L slurm` runs it alone. scripts/install-deps.sh installs slurm-wlm and munge.

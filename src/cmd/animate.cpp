@@ -16,6 +16,8 @@
 #include "src/anim/manifest.h"
 #include "src/anim/serial_worker.h"
 #include "src/cmd/commands.h"
+#include "src/cmd/memory.h"
+#include "src/cmd/signals.h"
 #include "src/io/image_reader.h"
 #include "src/io/image_writer.h"
 #include "src/render/renderer.h"
@@ -82,9 +84,23 @@ Plan makePlan(const AnimateArgs& args) {
     if (!parseKernel(args.kernel, plan.kernel))
         throw std::invalid_argument(fmt::format("--kernel {}: unknown; available: {}", args.kernel,
                                                 fmt::join(availableKernelNames(), ", ")));
-    // The kernels' own checks for every frame of this run, before any work.
-    for (int item : plan.items)
-        (void)prepareFractal(scene::sceneFor(plan.sequence, item).fractal.params);
+    // The kernels' own checks for every frame of this run, and the memory each needs (the frame
+    // rendering plus two waiting for the writer), before any work.
+    const std::size_t limit =
+        args.memoryLimit.empty() ? defaultMemoryLimit() : parseByteSize(args.memoryLimit);
+    for (int item : plan.items) {
+        const Scene scene = scene::sceneFor(plan.sequence, item);
+        (void)prepareFractal(scene.fractal.params);
+        const double planned = 3.0 * scene.image.width * scene.image.height *
+                                   render::bytesPerPixel(scene, render::RenderOptions{}) +
+                               64.0 * (1 << 20);
+        if (planned > double(limit))
+            throw anim::UsageError(fmt::format(
+                "frame {} ({}x{}) needs about {} of buffers, over the memory limit of {}; raise "
+                "--memory-limit or render it as a still, which streams",
+                item, scene.image.width, scene.image.height, formatBytes(planned),
+                formatBytes(double(limit))));
+    }
     return plan;
 }
 
@@ -236,6 +252,7 @@ int renderItems(const Plan& plan, const AnimateArgs& args) {
 
             render::RenderOptions options;
             options.kernel = plan.kernel;
+            options.cancel = &installStopSignals();
             auto stats = std::make_shared<render::RenderStats>();
             auto fb = std::make_shared<const render::Framebuffer>(
                 render::renderScene(*scene, options, *stats));
@@ -350,6 +367,10 @@ int runAnimate(const AnimateArgs& args) {
         int code = renderItems(plan, args);
         if (code == kOk && !args.contactSheet.empty()) code = assembleSheet(plan, args);
         return code;
+    } catch (const render::Interrupted&) {
+        // The frame being rendered is dropped; frames already handed to the writer were finished.
+        fmt::print(stderr, "\nqjulia: interrupted; --resume carries on from here\n");
+        return exitCodeForSignal();
     } catch (const std::runtime_error& e) {  // manifest or contact sheet I/O
         fmt::print(stderr, "qjulia: error: {}\n", e.what());
         return kFailure;
