@@ -50,6 +50,12 @@ target_compile_features(qjulia_math INTERFACE cxx_std_20)
 
 add_subdirectory(src)
 
+# ---- Fuzzing (clang's libFuzzer; the `fuzz` preset) -------------------------------------------
+option(QJULIA_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(QJULIA_FUZZ)
+    add_subdirectory(tests/fuzz)
+endif()
+
 # ---- Tests and benchmarks --------------------------------------------------------------------
 include(CTest)
 if(BUILD_TESTING)

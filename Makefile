@@ -6,7 +6,7 @@ PRESET ?= release
 JOBS   ?= $(shell nproc 2>/dev/null || echo 2)
 BUILD  := build/$(PRESET)
 
-.PHONY: all deps configure build render test bench info golden contact-sheet clean format
+.PHONY: all deps configure build render test bench info golden contact-sheet clean format fuzz
 
 all: build
 
@@ -30,6 +30,11 @@ test: build
 
 bench: build
 	$(BUILD)/qjulia-bench $(BENCH_ARGS)
+
+# The libFuzzer targets (clang), FUZZ_SECONDS each (default 60).
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	bash scripts/fuzz.sh $(FUZZ_SECONDS)
 
 # Regenerate the golden-image references (only when a change to the images is intended).
 golden: build

@@ -24,6 +24,8 @@ packages=(
     slurm-wlm munge
     fonts-dejavu-core
     ffmpeg
+    # Fuzzing (scripts/fuzz.sh): clang with libFuzzer's runtime
+    clang libclang-rt-14-dev
 )
 
 # ---- Which packages are missing -------------------------------------------------------------

@@ -247,9 +247,9 @@ TEST(Manifest, ConcurrentWritersLoseNoRecord) {
     for (int w = 0; w < 4; ++w)
         writers.emplace_back([&, w] {
             for (int f = w; f < 200; f += 4)
-                updateManifest(path, info,
-                               {{f, "done", "x", "host", fmt::format("{}/4", w), "h", utcNow(), 0.5,
-                                 ""}});
+                updateManifest(
+                    path, info,
+                    {{f, "done", "x", "host", fmt::format("{}/4", w), "h", utcNow(), 0.5, ""}});
         });
     for (std::thread& t : writers) t.join();
     const std::map<int, FrameRecord> records = readManifest(path);

@@ -69,7 +69,7 @@ sed -e 's/frames = 8/frames = 40/' -e 's/width = 48/width = 160/' -e 's/height =
 echo '[render]' >>long.toml
 "$qjulia" animate long.toml --spp 4 -q &
 pid=$!
-for _ in $(seq 200); do
+for _ in $(seq 1200); do
     [ "$(ls killed/*.exr 2>/dev/null | wc -l)" -ge 3 ] && break
     sleep 0.05
 done

@@ -53,7 +53,8 @@ keys = [{ frame = 0, value = 0.0 }, { frame = 50, value = 90.0 }]
 TOML
 "$qjulia" animate anim.toml 2>progress.txt &
 pid=$!
-for _ in $(seq 200); do grep -q "\[1/50\]" progress.txt 2>/dev/null && break; sleep 0.05; done
+for _ in $(seq 1200); do grep -q "\[1/50\]" progress.txt 2>/dev/null && break; sleep 0.05; done
+grep -q "\[1/50\]" progress.txt || fail "animate wrote no frame in 60 s: $(cat progress.txt)"
 sent=$(now)
 kill -INT "$pid"
 code=0

@@ -48,9 +48,8 @@ const Extreme kExtremes[] = {
 class Robustness : public ::testing::TestWithParam<Extreme> {};
 
 TEST_P(Robustness, EveryChannelIsFinite) {
-    Scene scene = scene::parseScene(std::string("[image]\nwidth = 48\nheight = 32\n") +
-                                        GetParam().toml,
-                                    GetParam().name);
+    Scene scene = scene::parseScene(
+        std::string("[image]\nwidth = 48\nheight = 32\n") + GetParam().toml, GetParam().name);
     scene.output.aovs = knownAovs();
     render::RenderOptions options;
     render::RenderStats stats;
@@ -85,9 +84,8 @@ TEST_P(Robustness, EveryChannelIsFinite) {
                 ASSERT_EQ(v, std::numeric_limits<float>::infinity()) << "pixel " << p;
                 continue;
             }
-            ASSERT_TRUE(std::isfinite(v))
-                << GetParam().name << ": channel " << spec.channelnames[c] << " pixel " << p
-                << " is " << v;
+            ASSERT_TRUE(std::isfinite(v)) << GetParam().name << ": channel " << spec.channelnames[c]
+                                          << " pixel " << p << " is " << v;
         }
     }
     RecordProperty("hits", hits);

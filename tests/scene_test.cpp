@@ -1,9 +1,13 @@
 // tests/scene_test.cpp: the scene reader: defaults, every validation rule, and error locations.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "src/scene/scene_loader.h"
+#include "src/scene/sequence_loader.h"
 
 namespace qjulia::scene {
 namespace {
@@ -177,6 +181,29 @@ TEST(SceneReader, OverridesGoThroughTheSameValidation) {
 TEST(SceneReader, MissingFileIsAnIoStyleError) {
     EXPECT_THROW(loadScene("/no/such/scene.toml"), std::runtime_error);
     EXPECT_THROW(loadScene("/tmp"), std::runtime_error);
+}
+
+// Every seed and every input a fuzzer once crashed on: each parses, or fails with a SceneError.
+TEST(SceneFuzz, CorpusAndRegressions) {
+    int inputs = 0;
+    for (const char* folder : {"tests/fuzz/corpus/scene", "tests/fuzz/regressions"}) {
+        for (const auto& entry :
+             std::filesystem::directory_iterator(std::string(QJULIA_SOURCE_DIR) + "/" + folder)) {
+            std::ifstream in(entry.path(), std::ios::binary);
+            std::stringstream text;
+            text << in.rdbuf();
+            ++inputs;
+            try {
+                (void)parseScene(text.str(), entry.path().string());
+            } catch (const SceneError&) {
+            }
+            try {
+                (void)parseSequence(text.str(), entry.path().string(), {}, 8);
+            } catch (const SceneError&) {
+            }
+        }
+    }
+    EXPECT_GT(inputs, 10);
 }
 
 }  // namespace

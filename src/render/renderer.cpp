@@ -14,6 +14,7 @@
 #include <mutex>
 
 #include "src/render/marcher.h"
+#include "src/render/thread_edges.h"
 
 namespace qjulia::render {
 
@@ -257,6 +258,31 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
     }
 }
 
+// ---- Tile jobs -------------------------------------------------------------------------------
+
+// What every tile of a band shares.
+struct BandWork {
+    const Context* context;
+    Framebuffer* fb;
+    const RenderOptions* options;
+    std::atomic<int>* done;
+    int tiles;  // in the whole image, for progress
+};
+
+struct TileJob {
+    const BandWork* work;
+    int x0, y0, x1, y1;
+    KernelStats stats;  // this tile's, summed by the caller after the loop
+};
+
+void runTile(TileJob& job) {
+    const BandWork& w = *job.work;
+    if (w.options->cancel && w.options->cancel->load()) return;
+    renderTile(*w.context, job.x0, job.y0, job.x1, job.y1, *w.fb, job.stats);
+    const int finished = ++*w.done;
+    if (w.options->progress) w.options->progress(finished, w.tiles);
+}
+
 }  // namespace
 
 // ---- Entry -----------------------------------------------------------------------------------
@@ -321,7 +347,7 @@ void renderBands(const Scene& scene, const RenderOptions& options, RenderStats& 
     const int tilesX = (crop.width() + kTileSize - 1) / kTileSize;
     const int tiles = tilesX * ((crop.height() + kTileSize - 1) / kTileSize);
     std::atomic<int> done{0};
-    std::mutex statsMutex;
+    std::vector<TileJob> jobs;
     Framebuffer fb;
     for (int bandY0 = crop.y0; bandY0 < crop.y1; bandY0 += rowsPerBand) {
         const int bandY1 = std::min(bandY0 + rowsPerBand, crop.y1);
@@ -340,21 +366,29 @@ void renderBands(const Scene& scene, const RenderOptions& options, RenderStats& 
         const int bandTilesY = (band.height() + kTileSize - 1) / kTileSize;
         const Context context{scene,          camera, fractal,       marcher,
                               options.kernel, band,   options.cancel};
-        tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * bandTilesY, 1),
-                          [&](const tbb::blocked_range<int>& r) {
-                              KernelStats local;
-                              for (int tile = r.begin(); tile != r.end(); ++tile) {
-                                  if (options.cancel && options.cancel->load()) break;
-                                  const int tx0 = band.x0 + (tile % tilesX) * kTileSize;
-                                  const int ty0 = band.y0 + (tile / tilesX) * kTileSize;
-                                  renderTile(context, tx0, ty0, std::min(tx0 + kTileSize, band.x1),
-                                             std::min(ty0 + kTileSize, band.y1), fb, local);
-                                  const int finished = ++done;
-                                  if (options.progress) options.progress(finished, tiles);
-                              }
-                              std::lock_guard<std::mutex> lock(statsMutex);
-                              stats.kernel += local;
+        // One job per tile, each with its own stats slot. The loop body captures nothing: all it
+        // reads comes through the jobs, written before the loop (see thread_edges.h).
+        const BandWork work{&context, &fb, &options, &done, tiles};
+        jobs.resize(std::size_t(tilesX) * bandTilesY);
+        for (std::size_t t = 0; t < jobs.size(); ++t) {
+            const int tx0 = band.x0 + int(t % tilesX) * kTileSize;
+            const int ty0 = band.y0 + int(t / tilesX) * kTileSize;
+            jobs[t] = {&work,
+                       tx0,
+                       ty0,
+                       std::min(tx0 + kTileSize, band.x1),
+                       std::min(ty0 + kTileSize, band.y1),
+                       KernelStats{}};
+        }
+        ParallelForEdges::beforeLoop();
+        tbb::parallel_for(tbb::blocked_range<TileJob*>(jobs.data(), jobs.data() + jobs.size(), 1),
+                          [](const tbb::blocked_range<TileJob*>& r) {
+                              ParallelForEdges::bodyStarts();
+                              for (TileJob* job = r.begin(); job != r.end(); ++job) runTile(*job);
+                              ParallelForEdges::bodyEnds();
                           });
+        ParallelForEdges::afterLoop();
+        for (const TileJob& job : jobs) stats.kernel += job.stats;
         if (options.cancel && options.cancel->load()) throw Interrupted();
         sink(fb, bandY0 - crop.y0);
     }

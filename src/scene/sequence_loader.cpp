@@ -409,7 +409,7 @@ Scene sceneFor(const Sequence& sequence, int item) {
 }
 
 Sequence parseSequence(const std::string& text, const std::string& name,
-                       const std::vector<Override>& sets) {
+                       const std::vector<Override>& sets, int validateItems) {
     Sequence sequence;
     sequence.path = name;
     sequence.text = text;
@@ -447,7 +447,15 @@ Sequence parseSequence(const std::string& text, const std::string& name,
                              "a component takes a list of numbers");
 
     // Every item through the full validation, before anything is rendered.
-    for (int item = 0; item < sequence.count(); ++item) (void)sceneFor(sequence, item);
+    const int count = sequence.count();
+    if (validateItems < 0 || validateItems >= count) {
+        for (int item = 0; item < count; ++item) (void)sceneFor(sequence, item);
+    } else {
+        for (int k = 0; k < validateItems; ++k)
+            (void)sceneFor(sequence, validateItems > 1
+                                         ? int(int64_t(k) * (count - 1) / (validateItems - 1))
+                                         : 0);
+    }
     return sequence;
 }
 
