@@ -183,6 +183,15 @@ TEST(SceneReader, MissingFileIsAnIoStyleError) {
     EXPECT_THROW(loadScene("/tmp"), std::runtime_error);
 }
 
+// Found by the fuzzer: a numeric key part under a missing table created that many [[tables]].
+TEST(SceneReader, OverridesCreateOnlyAFewArrayElements) {
+    const Scene s = parseScene("[image]\n", "t.toml", {{"light.2.intensity=5"}});
+    ASSERT_EQ(s.lights.size(), 3u);
+    EXPECT_EQ(s.lights[2].intensity, 5);
+    const SceneError e = errorOf("[image]\n", {{"light.99999999999.intensity=1"}});
+    EXPECT_NE(std::string(e.what()).find("no element 99999999999"), std::string::npos) << e.what();
+}
+
 // Every seed and every input a fuzzer once crashed on: each parses, or fails with a SceneError.
 TEST(SceneFuzz, CorpusAndRegressions) {
     int inputs = 0;

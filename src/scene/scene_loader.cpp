@@ -229,6 +229,9 @@ void readOutput(TableReader& t, OutputDesc& o) {
 
 // ---- Overrides -------------------------------------------------------------------------------
 
+// `--set light.3.intensity=2` may create [[light]] tables up to index 3; no further.
+constexpr std::size_t kMaxCreatedElements = 64;
+
 void applyOverride(toml::table& root, const Override& o) {
     const std::string origin = "--set " + o.assignment;
     const std::size_t equals = o.assignment.find('=');
@@ -252,11 +255,15 @@ void applyOverride(toml::table& root, const Override& o) {
                 parts[i + 1].find_first_not_of("0123456789") == std::string::npos;
             if (!t->contains(parts[i])) {
                 if (nextIsIndex) {  // light.0.x with no [[light]] yet: the default light, made
-                                    // explicit
+                                    // explicit. A handful at most: the index is user input.
+                    const std::string& digits = parts[i + 1];
+                    const std::size_t index =
+                        digits.size() <= 3 ? std::strtoul(digits.c_str(), nullptr, 10) : 1000;
+                    if (index >= kMaxCreatedElements)
+                        throw SceneError(origin, 1, 1, path,
+                                         "no element " + digits + " of '" + parts[i] + "' here");
                     toml::array tables;
-                    for (std::size_t k = 0; k <= std::strtoul(parts[i + 1].c_str(), nullptr, 10);
-                         ++k)
-                        tables.push_back(toml::table{});
+                    for (std::size_t k = 0; k <= index; ++k) tables.push_back(toml::table{});
                     t->insert(parts[i], std::move(tables));
                 } else {
                     t->insert(parts[i], toml::table{});
