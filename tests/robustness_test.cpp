@@ -45,6 +45,9 @@ const Extreme kExtremes[] = {
      "[[light]]\ntype = \"point\"\nposition = [0.0, 0.0, 0.0]\nintensity = 10.0\n"},
 };
 
+// gtest prints the parameter in test listings; by name rather than as bytes.
+void PrintTo(const Extreme& extreme, std::ostream* os) { *os << extreme.name; }
+
 class Robustness : public ::testing::TestWithParam<Extreme> {};
 
 TEST_P(Robustness, EveryChannelIsFinite) {
