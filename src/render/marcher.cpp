@@ -52,6 +52,22 @@ void evaluate(const PreparedFractal<float>& f, Kernel kernel, Batch& b, std::siz
 
 constexpr int kBisectionSteps = 6;
 
+// p = o + t d for every live ray. A function of its own, because GCC honours __restrict on
+// parameters: with it the loop vectorises, without it (or on locals) it stayed scalar. (Cloned
+// for AVX2, GCC contracted it into FMAs in the vector body but not the remainder, so a ray's
+// position depended on its place in the batch: the crop and band tests caught it.)
+void positionsAlong(const float* __restrict ox, const float* __restrict oy,
+                    const float* __restrict oz, const float* __restrict dx,
+                    const float* __restrict dy, const float* __restrict dz,
+                    const float* __restrict t, std::size_t m, float* __restrict x,
+                    float* __restrict y, float* __restrict z) {
+    for (std::size_t k = 0; k < m; ++k) {
+        x[k] = ox[k] + t[k] * dx[k];
+        y[k] = oy[k] + t[k] * dy[k];
+        z[k] = oz[k] + t[k] * dz[k];
+    }
+}
+
 }  // namespace
 
 // The rays still marching, structure-of-arrays.
@@ -79,12 +95,6 @@ struct LiveRays {
         epsBase.push_back(float(r.epsBase[i]) * detail);
         epsSlope.push_back(float(r.epsSlope[i]) * detail);
         index.push_back(uint32_t(i));
-    }
-    void move(std::size_t from, std::size_t to) {
-        if (from == to) return;
-        for (auto* v : {&ox, &oy, &oz, &dx, &dy, &dz, &tFar, &epsBase, &epsSlope})
-            (*v)[to] = (*v)[from];
-        index[to] = index[from];
     }
 };
 
@@ -124,47 +134,62 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
     while (live.size() > 0) {
         const std::size_t m = live.size();
         b.resize(m);
-        for (std::size_t k = 0; k < m; ++k) {
-            b.x[k] = live.ox[k] + live.t[k] * live.dx[k];
-            b.y[k] = live.oy[k] + live.t[k] * live.dy[k];
-            b.z[k] = live.oz[k] + live.t[k] * live.dz[k];
-        }
+        positionsAlong(live.ox.data(), live.oy.data(), live.oz.data(), live.dx.data(),
+                       live.dy.data(), live.dz.data(), live.t.data(), m, b.x.data(), b.y.data(),
+                       b.z.data());
         evaluate(fractal_, kernel_, b, m, stats);
 
-        // Update and compact in one pass: ray k moves to slot `kept` if it goes on.
+        // Update and compact in one pass: ray k moves to slot `kept` if it goes on. Raw pointers,
+        // hoisted: through the thread-local vectors every access re-derived their addresses.
         std::size_t kept = 0;
-        entered.clear();
-        enteredLo.clear();
-        enteredHi.clear();
+        std::vector<uint32_t>& enteredRays = entered;
+        std::vector<float>& enteredFrom = enteredLo;
+        std::vector<float>& enteredTo = enteredHi;
+        enteredRays.clear();
+        enteredFrom.clear();
+        enteredTo.clear();
+        float *ox = live.ox.data(), *oy = live.oy.data(), *oz = live.oz.data();
+        float *dx = live.dx.data(), *dy = live.dy.data(), *dz = live.dz.data();
+        float *tLive = live.t.data(), *previous = live.previous.data(), *tFar = live.tFar.data();
+        float *epsBase = live.epsBase.data(), *epsSlope = live.epsSlope.data();
+        uint32_t* index = live.index.data();
+        const float* distance = b.distance.data();
+        int32_t* stepsOf = result.steps.data();
+        const int maxSteps = maxSteps_;
         for (std::size_t k = 0; k < m; ++k) {
-            const uint32_t i = live.index[k];
-            const int32_t steps = ++result.steps[i];
-            const float t = live.t[k];
-            const float de = b.distance[k];
+            const uint32_t i = index[k];
+            const int32_t steps = ++stepsOf[i];
+            const float t = tLive[k];
+            const float de = distance[k];
             if (de == 0) {  // inside the escape-time set: the ray has entered it
                 if (steps == 1) {
                     result.hit[i] = 1;  // it starts inside
                     result.t[i] = t;
                 } else {
-                    entered.push_back(i);
-                    enteredLo.push_back(live.previous[k]);
-                    enteredHi.push_back(t);
+                    enteredRays.push_back(i);
+                    enteredFrom.push_back(previous[k]);
+                    enteredTo.push_back(t);
                 }
                 continue;
             }
             // Within eps of the set the estimate alone cannot tell a surface from a graze past a
             // thin sheet: probe in quarter thresholds (or the estimate, if larger, which is safe)
             // until the ray enters the set or the estimate grows again.
-            const float e = live.epsBase[k] + live.epsSlope[k] * t;
+            const float e = epsBase[k] + epsSlope[k] * t;
             const float step = de >= e ? de : std::max(de, 0.25f * e);
             const float next = t + step;
-            if (!(next <= live.tFar[k] && steps < maxSteps_)) {
+            if (!(next <= tFar[k] && steps < maxSteps)) {
                 result.t[i] = next;
                 continue;
             }
-            live.move(k, kept);
-            live.previous[kept] = t;
-            live.t[kept] = next;
+            if (kept != k) {
+                ox[kept] = ox[k], oy[kept] = oy[k], oz[kept] = oz[k];
+                dx[kept] = dx[k], dy[kept] = dy[k], dz[kept] = dz[k];
+                tFar[kept] = tFar[k], epsBase[kept] = epsBase[k], epsSlope[kept] = epsSlope[k];
+                index[kept] = i;
+            }
+            previous[kept] = t;
+            tLive[kept] = next;
             ++kept;
         }
         live.resize(kept);
