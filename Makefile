@@ -2,6 +2,7 @@
 #   make render   install deps, build Release, render scenes/default.toml to out/
 #   make test     install deps, build, run every test through ctest
 #   make bench    build Release and run qjulia-bench
+#   make fuzz     build the libFuzzer targets with clang and run each FUZZ_SECONDS (default 60)
 PRESET ?= release
 JOBS   ?= $(shell nproc 2>/dev/null || echo 2)
 BUILD  := build/$(PRESET)
