@@ -16,6 +16,7 @@
 #include "src/anim/manifest.h"
 #include "src/anim/serial_worker.h"
 #include "src/cmd/commands.h"
+#include "src/cmd/input_errors.h"
 #include "src/cmd/memory.h"
 #include "src/cmd/signals.h"
 #include "src/io/image_reader.h"
@@ -343,21 +344,7 @@ int assembleSheet(const Plan& plan, const AnimateArgs& args) {
 
 int runAnimate(const AnimateArgs& args) {
     Plan plan;
-    try {
-        plan = makePlan(args);
-    } catch (const scene::SceneError& e) {
-        fmt::print(stderr, "qjulia: error: {}\n", e.what());
-        return kBadInput;
-    } catch (const std::invalid_argument& e) {  // UsageError, bad extension, bad kernel
-        fmt::print(stderr, "qjulia: error: {}\n", e.what());
-        return kBadInput;
-    } catch (const MathError& e) {
-        fmt::print(stderr, "qjulia: error: {}: {}\n", args.scenePath, e.what());
-        return kBadInput;
-    } catch (const std::runtime_error& e) {  // the scene file cannot be read
-        fmt::print(stderr, "qjulia: error: {}\n", e.what());
-        return kBadInput;
-    }
+    if (readInput(args.scenePath, [&] { plan = makePlan(args); }) != kOk) return kBadInput;
     if (args.status) return reportStatus(plan);
 
     std::optional<tbb::global_control> threads;

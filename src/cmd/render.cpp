@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "src/cmd/commands.h"
+#include "src/cmd/input_errors.h"
 #include "src/cmd/memory.h"
 #include "src/cmd/signals.h"
 #include "src/io/image_writer.h"
@@ -60,7 +61,7 @@ int runRender(const RenderArgs& args) {
     // ---- Input: everything is checked before any pixel is computed.
     Scene scene;
     Kernel kernel;
-    try {
+    const int input = readInput(args.scenePath, [&] {
         std::vector<scene::Override> overrides;
         for (const std::string& s : args.sets) overrides.push_back({s});
         scene = scene::loadScene(args.scenePath, overrides);
@@ -75,19 +76,8 @@ int runRender(const RenderArgs& args) {
             throw std::invalid_argument(fmt::format("--kernel {}: unknown; available: {}",
                                                     args.kernel,
                                                     fmt::join(availableKernelNames(), ", ")));
-    } catch (const scene::SceneError& e) {
-        fmt::print(stderr, "qjulia: error: {}\n", e.what());
-        return kBadInput;
-    } catch (const std::invalid_argument& e) {
-        fmt::print(stderr, "qjulia: error: {}\n", e.what());
-        return kBadInput;
-    } catch (const MathError& e) {
-        fmt::print(stderr, "qjulia: error: {}: {}\n", args.scenePath, e.what());
-        return kBadInput;
-    } catch (const std::runtime_error& e) {  // the scene file cannot be read
-        fmt::print(stderr, "qjulia: error: {}\n", e.what());
-        return kBadInput;
-    }
+    });
+    if (input != kOk) return input;
     render::RenderOptions options;
     options.kernel = kernel;
     if (!args.crop.empty()) {
