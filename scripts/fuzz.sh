@@ -18,7 +18,7 @@ cmake --build --preset fuzz -j "$(nproc)"
 
 mkdir -p build/fuzz/artifacts
 status=0
-for target in scene; do
+for target in scene mesh; do
     binary=build/fuzz/qjulia_fuzz_$target
     work=$(mktemp -d)
     cp tests/fuzz/corpus/$target/* "$work"/

@@ -23,7 +23,7 @@ target_include_directories(qjulia_embree PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_embree PUBLIC embree PRIVATE fmt::fmt)
 
 # ---- Scene reader, renderer, image output ----------------------------------------------------
-add_library(qjulia_render STATIC scene/scene_loader.cpp scene/sequence_loader.cpp
+add_library(qjulia_render STATIC scene/scene_loader.cpp scene/sequence_loader.cpp scene/mesh_loader.cpp
                                  render/marcher.cpp render/renderer.cpp io/image_writer.cpp
                                  io/image_reader.cpp anim/track.cpp anim/frames.cpp
                                  anim/manifest.cpp anim/contact_sheet.cpp)

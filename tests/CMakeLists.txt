@@ -14,7 +14,8 @@ add_executable(qjulia_tests
     golden_test.cpp
     exactness_test.cpp
     anim_test.cpp
-    robustness_test.cpp)
+    robustness_test.cpp
+    mesh_test.cpp)
 target_include_directories(qjulia_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_tests PRIVATE qjulia_render qjulia_kernels qjulia_math GTest::gtest_main
                                            hwy::hwy TBB::tbb fmt::fmt)

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 
+#include "src/scene/mesh_loader.h"
 #include "src/scene/scene_loader.h"
 #include "src/scene/sequence_loader.h"
 
@@ -192,10 +193,12 @@ TEST(SceneReader, OverridesCreateOnlyAFewArrayElements) {
     EXPECT_NE(std::string(e.what()).find("no element 99999999999"), std::string::npos) << e.what();
 }
 
-// Every seed and every input a fuzzer once crashed on: each parses, or fails with a SceneError.
+// Every seed and every input a fuzzer once crashed on, through the scene and the mesh readers:
+// each parses, or fails with a SceneError or a MeshError.
 TEST(SceneFuzz, CorpusAndRegressions) {
     int inputs = 0;
-    for (const char* folder : {"tests/fuzz/corpus/scene", "tests/fuzz/regressions"}) {
+    for (const char* folder :
+         {"tests/fuzz/corpus/scene", "tests/fuzz/corpus/mesh", "tests/fuzz/regressions"}) {
         for (const auto& entry :
              std::filesystem::directory_iterator(std::string(QJULIA_SOURCE_DIR) + "/" + folder)) {
             std::ifstream in(entry.path(), std::ios::binary);
@@ -209,6 +212,12 @@ TEST(SceneFuzz, CorpusAndRegressions) {
             try {
                 (void)parseSequence(text.str(), entry.path().string(), {}, 8);
             } catch (const SceneError&) {
+            }
+            for (auto parse : {parseObj, parsePly}) {
+                try {
+                    (void)parse(text.str(), entry.path().string());
+                } catch (const MeshError&) {
+                }
             }
         }
     }

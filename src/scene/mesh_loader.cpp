@@ -1,0 +1,404 @@
+// src/scene/mesh_loader.cpp: the OBJ and PLY readers.
+#include "src/scene/mesh_loader.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <bit>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace qjulia::scene {
+
+namespace {
+
+constexpr std::size_t kMaxElements = std::size_t(1) << 30;
+
+std::vector<std::string_view> splitWords(std::string_view line) {
+    std::vector<std::string_view> words;
+    std::size_t i = 0;
+    while (i < line.size()) {
+        while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+        const std::size_t start = i;
+        while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
+        if (i > start) words.push_back(line.substr(start, i - start));
+    }
+    return words;
+}
+
+// The next line of `text` from `pos`, without its \n or \r\n.
+bool nextLine(std::string_view text, std::size_t& pos, std::string_view& line) {
+    if (pos >= text.size()) return false;
+    const std::size_t end = std::min(text.find('\n', pos), text.size());
+    line = text.substr(pos, end - pos);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    pos = end < text.size() ? end + 1 : text.size();  // a last line without \n ends the text
+    return true;
+}
+
+template <typename T>
+bool parseNumber(std::string_view word, T& value) {
+    const auto [ptr, error] = std::from_chars(word.data(), word.data() + word.size(), value);
+    return error == std::errc() && ptr == word.data() + word.size();
+}
+
+void addPolygon(TriangleMesh& mesh, const std::vector<uint32_t>& polygon) {
+    for (std::size_t k = 1; k + 1 < polygon.size(); ++k) {
+        const std::array<uint32_t, 3> t{polygon[0], polygon[k], polygon[k + 1]};
+        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;  // no area
+        mesh.triangles.push_back(t);
+    }
+}
+
+}  // namespace
+
+// ---- OBJ -------------------------------------------------------------------------------------
+
+TriangleMesh parseObj(std::string_view text, const std::string& name) {
+    static const std::vector<std::string_view> ignored{"vt", "vn", "vp", "o",      "g",
+                                                       "s",  "l",  "p",  "usemtl", "mtllib"};
+    TriangleMesh mesh;
+    std::size_t pos = 0;
+    std::string_view line;
+    int lineNumber = 0;
+    std::vector<uint32_t> polygon;
+    while (nextLine(text, pos, line)) {
+        ++lineNumber;
+        const std::vector<std::string_view> words = splitWords(line);
+        if (words.empty() || words[0].front() == '#') continue;
+        auto fail = [&](const std::string& message) { throw MeshError(name, lineNumber, message); };
+        if (words[0] == "v") {
+            if (words.size() < 4 || words.size() > 5)
+                fail("a vertex is 'v x y z' (with an optional w)");
+            float p[3];
+            for (int a = 0; a < 3; ++a)
+                if (!parseNumber(words[a + 1], p[a]) || !std::isfinite(p[a]))
+                    fail(fmt::format("'{}' is not a finite number", words[a + 1]));
+            if (mesh.positions.size() >= kMaxElements) fail("too many vertices");
+            mesh.positions.push_back({p[0], p[1], p[2]});
+        } else if (words[0] == "f") {
+            if (words.size() < 4) fail("a face needs at least three vertices");
+            polygon.clear();
+            for (std::size_t k = 1; k < words.size(); ++k) {
+                const std::string_view ref = words[k].substr(0, words[k].find('/'));
+                long long index = 0;
+                if (!parseNumber(ref, index) || index == 0)
+                    fail(fmt::format("'{}' is not a vertex reference (1-based)", words[k]));
+                const long long count = static_cast<long long>(mesh.positions.size());
+                const long long resolved = index > 0 ? index - 1 : count + index;
+                if (resolved < 0 || resolved >= count)
+                    fail("vertex " + std::to_string(index) +
+                         " is not defined: " + std::to_string(count) + " vertices so far");
+                polygon.push_back(uint32_t(resolved));
+            }
+            if (mesh.triangles.size() + polygon.size() >= kMaxElements) fail("too many faces");
+            addPolygon(mesh, polygon);
+        } else if (std::find(ignored.begin(), ignored.end(), words[0]) == ignored.end()) {
+            fail(fmt::format("unknown OBJ statement '{}'", words[0]));
+        }
+    }
+    if (mesh.triangles.empty()) throw MeshError(name, std::max(1, lineNumber), "no faces");
+    return mesh;
+}
+
+// ---- PLY -------------------------------------------------------------------------------------
+
+namespace {
+
+enum class PlyFormat { Ascii, BinaryLittle, BinaryBig };
+
+struct PlyProperty {
+    std::string name;
+    int size = 0;  // bytes of the value (binary)
+    bool isFloat = false, isSigned = false;
+    bool isList = false;
+    int countSize = 0;  // bytes of a list's count
+    bool countSigned = false;
+};
+
+struct PlyElement {
+    std::string name;
+    std::size_t count = 0;
+    std::vector<PlyProperty> properties;
+    int line = 0;  // of its header line
+};
+
+bool plyType(std::string_view word, int& size, bool& isFloat, bool& isSigned) {
+    struct Type {
+        std::string_view a, b;
+        int size;
+        bool isFloat, isSigned;
+    };
+    static const Type types[] = {
+        {"char", "int8", 1, false, true},    {"uchar", "uint8", 1, false, false},
+        {"short", "int16", 2, false, true},  {"ushort", "uint16", 2, false, false},
+        {"int", "int32", 4, false, true},    {"uint", "uint32", 4, false, false},
+        {"float", "float32", 4, true, true}, {"double", "float64", 8, true, true}};
+    for (const Type& t : types)
+        if (word == t.a || word == t.b) {
+            size = t.size, isFloat = t.isFloat, isSigned = t.isSigned;
+            return true;
+        }
+    return false;
+}
+
+// Reads the values of a PLY body, ASCII or binary, one at a time.
+class PlyReader {
+  public:
+    PlyReader(std::string_view body, PlyFormat format, const std::string& name, int firstLine)
+        : body_(body), format_(format), name_(name), line_(firstLine) {}
+
+    std::size_t remaining() const { return body_.size() - pos_; }
+    bool ascii() const { return format_ == PlyFormat::Ascii; }
+
+    // One value of the given type, as a double.
+    double value(int size, bool isFloat, bool isSigned, const std::string& where) {
+        if (ascii()) {
+            const std::string_view word = nextWord(where);
+            double v = 0;
+            if (!parseNumber(word, v) || !std::isfinite(v))
+                fail(fmt::format("{}: '{}' is not a finite number", where, word));
+            return v;
+        }
+        if (remaining() < std::size_t(size)) fail(where + ": the file ends here");
+        unsigned char bytes[8];
+        std::memcpy(bytes, body_.data() + pos_, size);
+        pos_ += size;
+        const bool little = format_ == PlyFormat::BinaryLittle;
+        if (little != (std::endian::native == std::endian::little))
+            std::reverse(bytes, bytes + size);
+        double v;
+        switch (size) {
+            case 1:
+                v = isSigned ? double(int8_t(bytes[0])) : double(bytes[0]);
+                break;
+            case 2: {
+                uint16_t u;
+                std::memcpy(&u, bytes, 2);
+                v = isSigned ? double(int16_t(u)) : double(u);
+                break;
+            }
+            case 4: {
+                uint32_t u;
+                std::memcpy(&u, bytes, 4);
+                if (isFloat) {
+                    float f;
+                    std::memcpy(&f, bytes, 4);
+                    v = f;
+                } else {
+                    v = isSigned ? double(int32_t(u)) : double(u);
+                }
+                break;
+            }
+            default:
+                std::memcpy(&v, bytes, 8);
+                break;
+        }
+        if (!std::isfinite(v)) fail(where + ": not a finite number");
+        return v;
+    }
+    // ASCII elements end with their line.
+    void endItem(const std::string& where) {
+        if (!ascii()) return;
+        if (!words_.empty() && wordIndex_ < words_.size())
+            fail(where + ": extra values on the line");
+        words_.clear();
+        wordIndex_ = 0;
+    }
+    [[noreturn]] void fail(const std::string& message) const {
+        throw MeshError(name_, line_, message);
+    }
+
+  private:
+    std::string_view nextWord(const std::string& where) {
+        while (wordIndex_ >= words_.size()) {
+            std::string_view line;
+            if (!nextLine(body_, pos_, line)) fail(where + ": the file ends here");
+            ++line_;
+            words_ = splitWords(line);
+            wordIndex_ = 0;
+            if (words_.empty()) continue;
+        }
+        return words_[wordIndex_++];
+    }
+
+    std::string_view body_;
+    std::size_t pos_ = 0;
+    PlyFormat format_;
+    const std::string& name_;
+    int line_;
+    std::vector<std::string_view> words_;
+    std::size_t wordIndex_ = 0;
+};
+
+}  // namespace
+
+TriangleMesh parsePly(std::string_view bytes, const std::string& name) {
+    // ---- Header
+    std::size_t pos = 0;
+    std::string_view line;
+    int lineNumber = 0;
+    std::vector<PlyElement> elements;
+    PlyFormat format = PlyFormat::Ascii;
+    bool sawFormat = false, ended = false;
+    while (!ended && nextLine(bytes, pos, line)) {
+        ++lineNumber;
+        auto fail = [&](const std::string& message) { throw MeshError(name, lineNumber, message); };
+        const std::vector<std::string_view> w = splitWords(line);
+        if (lineNumber == 1) {
+            if (w.size() != 1 || w[0] != "ply") fail("not a PLY file: it must start with 'ply'");
+            continue;
+        }
+        if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
+        if (w[0] == "format") {
+            if (w.size() != 3 || w[2] != "1.0") fail("expected 'format <kind> 1.0'");
+            if (w[1] == "ascii")
+                format = PlyFormat::Ascii;
+            else if (w[1] == "binary_little_endian")
+                format = PlyFormat::BinaryLittle;
+            else if (w[1] == "binary_big_endian")
+                format = PlyFormat::BinaryBig;
+            else
+                fail("unknown PLY format '" + std::string(w[1]) + "'");
+            sawFormat = true;
+        } else if (w[0] == "element") {
+            std::size_t count = 0;
+            if (w.size() != 3 || !parseNumber(w[2], count))
+                fail("expected 'element <name> <count>'");
+            if (count > kMaxElements) fail("too many " + std::string(w[1]) + " elements");
+            elements.push_back({std::string(w[1]), count, {}, lineNumber});
+        } else if (w[0] == "property") {
+            if (elements.empty()) fail("a property before any element");
+            PlyProperty p;
+            if (w.size() == 5 && w[1] == "list") {
+                bool countFloat;
+                int valueSize;
+                bool valueFloat, valueSigned;
+                if (!plyType(w[2], p.countSize, countFloat, p.countSigned) || countFloat ||
+                    !plyType(w[3], valueSize, valueFloat, valueSigned))
+                    fail("unknown list types '" + std::string(w[2]) + " " + std::string(w[3]) +
+                         "'");
+                p.isList = true;
+                p.size = valueSize, p.isFloat = valueFloat, p.isSigned = valueSigned;
+                p.name = std::string(w[4]);
+            } else if (w.size() == 3) {
+                if (!plyType(w[1], p.size, p.isFloat, p.isSigned))
+                    fail("unknown property type '" + std::string(w[1]) + "'");
+                p.name = std::string(w[2]);
+            } else {
+                fail("expected 'property <type> <name>' or 'property list <type> <type> <name>'");
+            }
+            elements.back().properties.push_back(p);
+        } else if (w[0] == "end_header") {
+            ended = true;
+        } else {
+            fail("unknown PLY header line '" + std::string(w[0]) + "'");
+        }
+    }
+    if (!ended) throw MeshError(name, std::max(1, lineNumber), "the header has no end_header");
+    if (!sawFormat) throw MeshError(name, lineNumber, "the header has no format line");
+
+    const auto vertexIt = std::find_if(elements.begin(), elements.end(),
+                                       [](const PlyElement& e) { return e.name == "vertex"; });
+    const auto faceIt = std::find_if(elements.begin(), elements.end(),
+                                     [](const PlyElement& e) { return e.name == "face"; });
+    if (vertexIt == elements.end() || faceIt == elements.end())
+        throw MeshError(name, lineNumber, "a mesh needs 'element vertex' and 'element face'");
+    int axis[3] = {-1, -1, -1};
+    for (std::size_t k = 0; k < vertexIt->properties.size(); ++k)
+        for (int a = 0; a < 3; ++a)
+            if (vertexIt->properties[k].name == std::string(1, char('x' + a)) &&
+                !vertexIt->properties[k].isList)
+                axis[a] = int(k);
+    if (axis[0] < 0 || axis[1] < 0 || axis[2] < 0)
+        throw MeshError(name, vertexIt->line, "vertices need x, y and z properties");
+    int indices = -1;
+    for (std::size_t k = 0; k < faceIt->properties.size(); ++k) {
+        const PlyProperty& p = faceIt->properties[k];
+        if (p.isList && !p.isFloat && (p.name == "vertex_indices" || p.name == "vertex_index"))
+            indices = int(k);
+    }
+    if (indices < 0)
+        throw MeshError(name, faceIt->line, "faces need an integer list 'vertex_indices'");
+
+    // ---- Body: every element in header order; only vertices and faces are kept.
+    PlyReader reader(bytes.substr(pos), format, name, lineNumber);
+    TriangleMesh mesh;
+    std::vector<uint32_t> polygon;
+    for (const PlyElement& element : elements) {
+        // A corrupt count must not allocate: each item takes at least a byte per property.
+        std::size_t minimum = 0;
+        for (const PlyProperty& p : element.properties)
+            minimum += reader.ascii() ? 2 : std::size_t(p.isList ? p.countSize : p.size);
+        if (minimum > 0 && element.count > reader.remaining() / minimum)
+            reader.fail("the header promises " + std::to_string(element.count) + " " +
+                        element.name + " elements, more than the file holds");
+        const bool isVertex = &element == &*vertexIt, isFace = &element == &*faceIt;
+        for (std::size_t item = 0; item < element.count; ++item) {
+            const std::string where = element.name + " " + std::to_string(item);
+            float p[3] = {0, 0, 0};
+            for (std::size_t k = 0; k < element.properties.size(); ++k) {
+                const PlyProperty& prop = element.properties[k];
+                if (!prop.isList) {
+                    const double v = reader.value(prop.size, prop.isFloat, prop.isSigned, where);
+                    for (int a = 0; a < 3; ++a)
+                        if (isVertex && int(k) == axis[a]) p[a] = float(v);
+                    continue;
+                }
+                const double n = reader.value(prop.countSize, false, prop.countSigned, where);
+                if (n < 0 || n > 1e6 || n != std::floor(n))
+                    reader.fail(where + ": a list of " + std::to_string(n) + " values");
+                const bool keep = isFace && int(k) == indices;
+                if (keep) polygon.clear();
+                for (std::size_t j = 0; j < std::size_t(n); ++j) {
+                    const double v = reader.value(prop.size, prop.isFloat, prop.isSigned, where);
+                    if (!keep) continue;
+                    if (v < 0 || v >= double(vertexIt->count))
+                        reader.fail(where + ": vertex " + std::to_string(int64_t(v)) +
+                                    " does not exist (" + std::to_string(vertexIt->count) +
+                                    " vertices)");
+                    polygon.push_back(uint32_t(v));
+                }
+                if (keep) {
+                    if (polygon.size() < 3) reader.fail(where + ": a face needs three vertices");
+                    addPolygon(mesh, polygon);
+                }
+            }
+            if (isVertex) {
+                if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+                    reader.fail(where + ": the position does not fit a float");
+                mesh.positions.push_back({p[0], p[1], p[2]});
+            }
+            reader.endItem(where);
+        }
+    }
+    if (mesh.triangles.empty()) throw MeshError(name, faceIt->line, "no faces");
+    return mesh;
+}
+
+// ---- Files -----------------------------------------------------------------------------------
+
+TriangleMesh loadMesh(const std::string& path) {
+    std::string extension = std::filesystem::path(path).extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
+    if (extension != ".obj" && extension != ".ply")
+        throw MeshError(path, 1, "unknown mesh format '" + extension + "'; use .obj or .ply");
+    std::error_code error;
+    if (!std::filesystem::is_regular_file(path, error))
+        throw MeshError(
+            path, 1, std::filesystem::exists(path, error) ? "not a regular file" : "no such file");
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream data;
+    data << in.rdbuf();
+    if (!in && !in.eof()) throw MeshError(path, 1, "cannot be read");
+    const std::string bytes = data.str();
+    return extension == ".obj" ? parseObj(bytes, path) : parsePly(bytes, path);
+}
+
+}  // namespace qjulia::scene
