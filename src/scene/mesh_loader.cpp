@@ -276,9 +276,8 @@ TriangleMesh parsePly(std::string_view bytes, const std::string& name) {
             if (elements.empty()) fail("a property before any element");
             PlyProperty p;
             if (w.size() == 5 && w[1] == "list") {
-                bool countFloat;
-                int valueSize;
-                bool valueFloat, valueSigned;
+                bool countFloat = false, valueFloat = false, valueSigned = false;
+                int valueSize = 0;
                 if (!plyType(w[2], p.countSize, countFloat, p.countSigned) || countFloat ||
                     !plyType(w[3], valueSize, valueFloat, valueSigned))
                     fail("unknown list types '" + std::string(w[2]) + " " + std::string(w[3]) +
