@@ -220,19 +220,19 @@ int renderItems(const Plan& plan, const AnimateArgs& args) {
 
     // --resume: what is finished already is skipped; the rest is queued in the manifest at once
     // (one update, not one per frame), so a farm's --status shows who holds what.
-    std::vector<int> todo;
+    std::vector<int> toRender;
     for (const int item : plan.items) {
         const std::string path = plan.pattern->pathFor(plan.sequence.indices(item));
         if (args.resume && inspectItem(plan, item) == FrameState::Done) {
             ++totals.skipped;
             report(path + " done already");
         } else {
-            todo.push_back(item);
+            toRender.push_back(item);
         }
     }
-    if (!todo.empty() && !args.discard) {
+    if (!toRender.empty() && !args.discard) {
         std::vector<anim::FrameRecord> queued;
-        for (const int item : todo)
+        for (const int item : toRender)
             queued.push_back({item, "queued", plan.pattern->pathFor(plan.sequence.indices(item)),
                               host, shard, "", anim::utcNow(), 0, ""});
         anim::updateManifest(manifest, info, queued);
@@ -240,7 +240,7 @@ int renderItems(const Plan& plan, const AnimateArgs& args) {
 
     {
         anim::SerialWorker writer;  // frame f is written while f+1 renders
-        for (const int item : todo) {
+        for (const int item : toRender) {
             const std::string path = plan.pattern->pathFor(plan.sequence.indices(item));
             const Clock::time_point frameStart = Clock::now();
             auto scene = std::make_shared<const Scene>(scene::sceneFor(plan.sequence, item));
