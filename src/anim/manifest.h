@@ -15,7 +15,7 @@ namespace qjulia::anim {
 
 struct FrameRecord {
     int item = 0;
-    std::string status;  // rendering, done, failed
+    std::string status;  // queued (by a run that has not finished it), done, failed
     std::string file;
     std::string host;
     std::string shard;  // "I/N"

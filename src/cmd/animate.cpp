@@ -155,14 +155,16 @@ int reportStatus(const Plan& plan) {
     const std::map<int, anim::FrameRecord> log = anim::readManifest(plan.pattern->manifestPath());
     std::vector<std::string> inFlight;
     for (int item : missing)
-        if (auto it = log.find(item); it != log.end() && it->second.status == "rendering")
+        if (auto it = log.find(item); it != log.end() && it->second.status == "queued")
             inFlight.push_back(
                 fmt::format("{} ({} shard {})", item, it->second.host, it->second.shard));
     fmt::print("{}: {} of {} done\n", plan.pattern->pattern(), done.size(), plan.range.size());
     if (!done.empty()) fmt::print("done:    {}\n", compressRanges(done));
     if (!missing.empty()) fmt::print("missing: {}\n", compressRanges(missing));
     if (!stale.empty()) fmt::print("stale:   {}\n", compressRanges(stale));
-    if (!inFlight.empty()) fmt::print("rendering now (manifest): {}\n", fmt::join(inFlight, ", "));
+    if (!inFlight.empty())
+        fmt::print("queued by a run that has not finished them (manifest): {}\n",
+                   fmt::join(inFlight, ", "));
     return missing.empty() && stale.empty() ? kOk : kFailure;
 }
 
