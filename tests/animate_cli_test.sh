@@ -80,6 +80,9 @@ finished=$(ls killed/f_*.exr 2>/dev/null | wc -l)
 for f in killed/f_*.exr; do
     iinfo "$f" >/dev/null 2>&1 || fail "$f is a partial file under its final name"
 done
+"$qjulia" animate long.toml --spp 4 --status >status.txt && fail "--status of a killed run should exit 1"
+grep -q "queued by a run that has not finished them (manifest): .*shard 0/1" status.txt ||
+    fail "--status does not show the killed run's frames: $(cat status.txt)"
 "$qjulia" animate long.toml --spp 4 --resume -q >resume.txt 2>&1
 grep -q "skipped" resume.txt || fail "resume: $(cat resume.txt)"
 "$qjulia" animate long.toml --spp 4 --status >status.txt || fail "after kill + resume: $(cat status.txt)"
