@@ -37,6 +37,22 @@ for signal in INT TERM; do
     echo "SIG$signal: stopped in $took ms, exit $code, keep.exr untouched"
 done
 
+# ---- Signals: a poster streamed band by band ------------------------------------------------
+# 6000x6000 with every AOV renders in bands of 160 rows, streamed into a temporary file that
+# exists while it renders; an interrupt must remove it.
+"$qjulia" render "$scene" -o poster.exr --width 6000 --height 6000 2>progress.txt &
+pid=$!
+for _ in $(seq 400); do ls .poster.tmp-* >/dev/null 2>&1 && break; sleep 0.05; done
+ls .poster.tmp-* >/dev/null 2>&1 || fail "the streamed poster has no temporary file while rendering"
+sleep 0.3
+kill -INT "$pid"
+code=0
+wait "$pid" || code=$?
+[ "$code" -eq 130 ] || fail "poster SIGINT: exit $code"
+! ls .poster.tmp-* >/dev/null 2>&1 || fail "poster SIGINT left its temporary file"
+[ ! -e poster.exr ] || fail "poster SIGINT left poster.exr"
+echo "poster SIGINT: exit 130, the streamed temporary file removed"
+
 # ---- Signals: animate ---------------------------------------------------------------------
 cat >anim.toml <<'TOML'
 [image]
