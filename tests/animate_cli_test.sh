@@ -37,6 +37,11 @@ for f in 0 1 2 3 4 5 6 7; do
     idiff -fail 0 -warn 0 "full/$name" "sharded/$name" >/dev/null ||
         fail "frame $f differs between the full run and its shard"
 done
+# Shards started at once race to create the output folder: each must carry on.
+pids=()
+for i in 0 1 2 3; do "$qjulia" animate anim.toml -o "parallel/new/f_####.exr" --shard "$i/4" -q >/dev/null & pids+=($!); done
+for pid in "${pids[@]}"; do wait "$pid" || fail "a shard started alongside others failed"; done
+[ "$(ls parallel/new/f_*.exr | wc -l)" -eq 8 ] || fail "parallel shards left $(ls parallel/new)"
 SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=3 "$qjulia" animate anim.toml -o 'env/f_####.exr' -q
 [ "$(ls env/*.exr | wc -l)" -eq 3 ] || fail "SLURM_ARRAY_TASK_ID 1 of 3 should render frames 1, 4, 7"
 grep -q '"status": "done"' full/f.manifest.json || fail "manifest has no done frames"

@@ -189,11 +189,15 @@ int renderItems(const Plan& plan, const AnimateArgs& args) {
 
     // A sequence gets its own folder (out/shot/frame_####.exr): make it, as a farm job would.
     const std::filesystem::path directory = std::filesystem::path(manifest).parent_path();
-    std::error_code error;
-    if (!args.discard && !directory.empty() && !std::filesystem::is_directory(directory, error) &&
-        !std::filesystem::create_directories(directory, error))
-        throw std::runtime_error(
-            fmt::format("cannot create {}: {}", directory.string(), error.message()));
+    // Shards start at once: another may create it between our check and our call, which then
+    // returns false without an error. What matters is that it exists afterwards.
+    if (!args.discard && !directory.empty()) {
+        std::error_code error;
+        std::filesystem::create_directories(directory, error);
+        if (!std::filesystem::is_directory(directory))
+            throw std::runtime_error(
+                fmt::format("cannot create {}: {}", directory.string(), error.message()));
+    }
 
     Totals totals;
     std::mutex totalsMutex;  // the writer thread adds its part
