@@ -32,6 +32,14 @@ std::filesystem::path scratch(const std::string& name) {
     return dir / name;
 }
 
+// A scratch folder emptied for one test.
+std::filesystem::path emptyFolder(const std::string& name) {
+    const std::filesystem::path dir = scratch(name);
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
 TEST(ImageWriter, ExrChannelsMetadataAndDataWindow) {
     const render::Framebuffer fb = smallFramebuffer(8, 4);
     WriteRequest r;
@@ -104,9 +112,7 @@ TEST(ImageWriter, FailuresLeaveNothingBehind) {
     WriteRequest r;
     r.framebuffer = &fb;
     r.fullWidth = r.fullHeight = 4;
-    const std::filesystem::path dir = scratch("failures");
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
+    const std::filesystem::path dir = emptyFolder("failures");
     // An existing image is only ever replaced whole.
     const std::filesystem::path keep = dir / "keep.exr";
     writeImage(keep.string(), r);
@@ -168,9 +174,7 @@ TEST(ImageStream, AnAbandonedStreamLeavesNothingAndKeepsTheOldFile) {
     WriteRequest r;
     r.framebuffer = &fb;
     r.fullWidth = r.fullHeight = 4;
-    const std::filesystem::path dir = scratch("abandoned");
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
+    const std::filesystem::path dir = emptyFolder("abandoned");
     const std::filesystem::path target = dir / "poster.exr";
     writeImage(target.string(), r);
     const auto size = std::filesystem::file_size(target);
