@@ -18,17 +18,20 @@ target_compile_definitions(qjulia_kernels PRIVATE
     "HWY_DISABLED_TARGETS=(HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128)")
 
 # ---- Embree room -----------------------------------------------------------------------------
+# The device here; the scene (src/embree/scene.cpp) holds the fractal's marcher, so it is built
+# with the renderer below.
 add_library(qjulia_embree STATIC embree/device.cpp)
 target_include_directories(qjulia_embree PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_embree PUBLIC embree PRIVATE fmt::fmt)
 
 # ---- Scene reader, renderer, image output ----------------------------------------------------
 add_library(qjulia_render STATIC scene/scene_loader.cpp scene/sequence_loader.cpp scene/mesh_loader.cpp
-                                 render/marcher.cpp render/renderer.cpp io/image_writer.cpp
+                                 render/marcher.cpp render/renderer.cpp render/tile.cpp
+                                 embree/scene.cpp io/image_writer.cpp
                                  io/image_reader.cpp anim/track.cpp anim/frames.cpp
                                  anim/manifest.cpp anim/contact_sheet.cpp)
 target_include_directories(qjulia_render PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(qjulia_render PUBLIC qjulia_kernels OpenImageIO::OpenImageIO TBB::tbb
+target_link_libraries(qjulia_render PUBLIC qjulia_kernels qjulia_embree OpenImageIO::OpenImageIO TBB::tbb
                                     PRIVATE tomlplusplus::tomlplusplus fmt::fmt
                                             nlohmann_json::nlohmann_json)
 

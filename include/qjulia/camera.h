@@ -8,6 +8,7 @@
 #include <qjulia/scene.h>
 #include <qjulia/vec.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -24,7 +25,8 @@ class Camera {
         : projection_(desc.projection),
           position_(desc.position),
           width_(imageWidth),
-          height_(imageHeight) {
+          height_(imageHeight),
+          lensRadius_(0.5 * desc.aperture) {
         const Quaternion<double> orientation =
             desc.orientation ? *desc.orientation
                              : lookRotation(desc.lookAt - desc.position, desc.up);
@@ -35,6 +37,28 @@ class Camera {
                                       ? 2 * std::tan(desc.fov * std::numbers::pi / 360)
                                       : desc.height;
         pixelSize_ = viewHeight / imageHeight;  // radians (perspective) or world units
+        focusDistance_ = desc.focusDistance > 0
+                             ? desc.focusDistance
+                             : std::max(dot(desc.lookAt - desc.position, forward_), 1e-6);
+    }
+
+    bool hasLens() const { return lensRadius_ > 0; }
+
+    // The thin-lens ray through image position (px, py) and lens point (lensX, lensY) of the
+    // unit disc: every ray through the same pixel meets at the focus plane, so objects there
+    // stay sharp and the rest blur with distance from it.
+    Ray ray(double px, double py, double lensX, double lensY) const {
+        const Ray pinhole = ray(px, py);
+        if (lensRadius_ <= 0) return pinhole;
+        const Vec3<double> offset = (right_ * lensX + up_ * lensY) * lensRadius_;
+        if (projection_ == Projection::Orthographic) {
+            const Vec3<double> focus = pinhole.origin + pinhole.direction * focusDistance_;
+            return {pinhole.origin + offset, normalize(focus - (pinhole.origin + offset))};
+        }
+        const Vec3<double> focus =
+            pinhole.origin +
+            pinhole.direction * (focusDistance_ / dot(pinhole.direction, forward_));
+        return {pinhole.origin + offset, normalize(focus - pinhole.origin - offset)};
     }
 
     // The ray through image position (px, py), in pixels from the top-left corner.
@@ -59,6 +83,7 @@ class Camera {
     Vec3<double> position_, right_, up_, forward_;
     int width_, height_;
     double pixelSize_;
+    double lensRadius_, focusDistance_ = 1;
 };
 
 }  // namespace qjulia

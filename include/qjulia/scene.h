@@ -9,7 +9,9 @@
 #include <qjulia/quaternion.h>
 #include <qjulia/vec.h>
 
+#include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,21 +37,70 @@ struct CameraDesc {
     std::optional<Quaternion<double>> orientation;  // instead of look_at / up
     double fov = 40;                                // vertical, degrees (perspective)
     double height = 3;                              // view height (orthographic)
+    double aperture = 0;                            // thin-lens diameter; 0 = pinhole
+    double focusDistance = 0;                       // along the view axis; 0 = to look_at
+};
+
+// Object to world: p -> rotation (scale p) + translate. Uniform scale keeps distance estimates
+// exact (they scale by the same factor) and normals unchanged.
+struct Transform {
+    Vec3<double> translate{0, 0, 0};
+    Quaternion<double> rotation{1, 0, 0, 0};  // unit
+    double scale = 1;
 };
 
 enum class Coloring { Flat, Trap, Iterations };
+
+// Colour stops spread evenly over [0, 1] and repeated: a palette is cyclic, so orbit traps and
+// iteration counts beyond 1 wrap around smoothly. Empty = the built-in cosine palette.
+struct PaletteDesc {
+    std::string name = "cosine";  // cosine, fire, ice, viridis, or "custom" for `stops`
+    std::vector<Vec3<double>> stops;
+};
 
 struct MaterialDesc {
     Vec3<double> color{0.9, 0.55, 0.3};
     double specular = 0.4;
     double shininess = 40;
-    Coloring coloring = Coloring::Trap;
+    Coloring coloring = Coloring::Trap;  // fractals only
+    PaletteDesc palette;                 // fractals only
+    double reflectivity = 0;             // one mirror bounce; planes, boxes, spheres and meshes
+    // A 3D checker of `checkerSize` cells in object space, alternating color and checkerColor.
+    std::optional<Vec3<double>> checkerColor;
+    double checkerSize = 1;
+};
+
+// ---- Auxiliary objects ([[object]]), traced by Embree ---------------------------------------
+
+struct TriangleMesh {
+    std::vector<Vec3<float>> positions;
+    std::vector<std::array<uint32_t, 3>> triangles;
+};
+
+enum class ObjectType { Plane, Sphere, Box, Mesh };
+
+struct ObjectDesc {
+    ObjectType type = ObjectType::Plane;
+    Transform transform;
+    MaterialDesc material;
+    // Plane, in object space: through `point`, facing `normal`; size > 0 makes it a size x size
+    // square centred on the point.
+    Vec3<double> point{0, 0, 0};
+    Vec3<double> normal{0, 1, 0};
+    double size = 0;
+    // Sphere: centre `point`, radius. Box: centre `point`, edge lengths `extent`.
+    double radius = 1;
+    Vec3<double> extent{1, 1, 1};
+    // Mesh: the file (as written in the scene) and its triangles, read with the scene.
+    std::string path;
+    std::shared_ptr<const TriangleMesh> mesh;
 };
 
 struct FractalDesc {
     FractalParams<double> params;  // formula, power, c, z0, iterations, bailout, slice, rotation
     double detail = 1;             // hit threshold in pixel footprints
     MaterialDesc material;
+    Transform transform;  // where the fractal's object space sits in the world
 };
 
 enum class LightType { Directional, Point };
@@ -61,6 +112,12 @@ struct LightDesc {
     Vec3<double> color{1, 0.97, 0.9};
     double intensity = 3;
     bool shadows = true;
+    // Soft shadows: the light is a disc of `radius` (point) or subtends `angle` degrees
+    // (directional). Surfaces sample it with `samples` shadow rays; the fractal's penumbra
+    // follows from the same angular size.
+    double radius = 0;
+    double angle = 0;
+    int samples = 1;
 };
 
 struct BackgroundDesc {
@@ -73,11 +130,16 @@ struct RenderDesc {
     double fogDensity = 0;  // exp(-density * distance) toward the background colour
     double ambient = 0.08;
     double exposure = 1;  // multiplies linear RGB before the 8-bit previews
+    bool filmic = false;  // tone curve for the 8-bit previews (the EXR stays linear)
+    // Ambient occlusion: hemisphere rays of this length (and, on the fractal, distance-estimate
+    // probes along the normal). 0 samples = off.
+    int aoSamples = 0;
+    double aoRadius = 0.5;
 };
 
 struct OutputDesc {
     std::string path = "out/render.exr";
-    std::vector<std::string> aovs;    // Z, N, P, id, iterations, steps
+    std::vector<std::string> aovs;    // knownAovs()
     std::string compression = "zip";  // EXR: zip, zip:1 .. zip:9, zips, piz, rle, none
 };
 
@@ -87,6 +149,7 @@ struct Scene {
     ImageDesc image;
     CameraDesc camera;
     FractalDesc fractal;
+    std::vector<ObjectDesc> objects;
     std::vector<LightDesc> lights;
     BackgroundDesc background;
     RenderDesc render;
@@ -95,8 +158,13 @@ struct Scene {
 
 // The AOV names a scene may ask for, in channel order.
 inline const std::vector<std::string>& knownAovs() {
-    static const std::vector<std::string> names{"Z", "N", "P", "id", "iterations", "steps"};
+    static const std::vector<std::string> names{"Z",     "N",      "P",      "id", "iterations",
+                                                "steps", "albedo", "shadow", "ao"};
     return names;
 }
+
+// The `id` AOV: 0 for the background, 1 for the fractal, 2 + i for [[object]] number i.
+constexpr int kFractalId = 1;
+constexpr int kFirstObjectId = 2;
 
 }  // namespace qjulia

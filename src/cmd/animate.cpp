@@ -274,6 +274,7 @@ int renderItems(const Plan& plan, const AnimateArgs& args) {
                 request.aovs = scene->output.aovs;
                 request.compression = scene->output.compression;
                 request.exposure = scene->render.exposure;
+                request.filmic = scene->render.filmic;
                 request.metadata = {QJULIA_VERSION,           record.sceneHash, scene->sourceText,
                                     stats->kernelName,        stats->seconds,   item,
                                     plan.sequence.label(item)};

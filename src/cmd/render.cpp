@@ -133,6 +133,7 @@ int runRender(const RenderArgs& args) {
     request.aovs = scene.output.aovs;
     request.compression = scene.output.compression;
     request.exposure = scene.render.exposure;
+    request.filmic = scene.render.filmic;
     const std::string kernelUsed =
         kernelName(kernel.target == Kernel::kAuto ? bestSimdKernel() : kernel);
     request.metadata = {

@@ -24,6 +24,12 @@ std::string lowerExtension(const std::string& path) {
     return ext;
 }
 
+// Narkowicz's fit of the ACES filmic curve: highlights roll off instead of clipping.
+float filmic(float x) {
+    x = std::max(x, 0.0f);
+    return std::clamp((x * (2.51f * x + 0.03f)) / (x * (2.43f * x + 0.59f) + 0.14f), 0.0f, 1.0f);
+}
+
 float toSrgb(float linear) {
     const float c = std::clamp(linear, 0.0f, 1.0f);
     return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1 / 2.4f) - 0.055f;
@@ -59,6 +65,12 @@ Channels exrChannels(const std::vector<std::string>& aovs) {
         if (aov == "iterations")
             c.names.push_back("iterations"), c.aovs.push_back({&FB::iterations, 1});
         if (aov == "steps") c.names.push_back("steps"), c.aovs.push_back({&FB::steps, 1});
+        if (aov == "albedo") {
+            for (const char* n : {"albedo.R", "albedo.G", "albedo.B"}) c.names.push_back(n);
+            c.aovs.push_back({&FB::albedo, 3});
+        }
+        if (aov == "shadow") c.names.push_back("shadow"), c.aovs.push_back({&FB::shadow, 1});
+        if (aov == "ao") c.names.push_back("ao"), c.aovs.push_back({&FB::ao, 1});
     }
     return c;
 }
@@ -111,6 +123,7 @@ ImageStream::ImageStream(const std::string& path, const WriteRequest& request, i
       width_(width),
       height_(height),
       exposure_(request.exposure),
+      filmic_(request.filmic),
       state_(std::make_unique<State>()) {
     const std::filesystem::path target(path);
     const std::filesystem::path directory =
@@ -211,7 +224,8 @@ void ImageStream::write(const render::Framebuffer& band, int y) {
         unsigned char* bytes = state_->packed.data();
         for (std::size_t p = 0; p < pixels; ++p) {
             for (int a = 0; a < 3; ++a) {
-                const float v = toSrgb(band.rgba[4 * p + a] * float(exposure_));
+                const float exposed = band.rgba[4 * p + a] * float(exposure_);
+                const float v = toSrgb(filmic_ ? filmic(exposed) : exposed);
                 bytes[p * channels + a] = static_cast<unsigned char>(std::lround(v * 255));
             }
             if (channels == 4)

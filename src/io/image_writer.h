@@ -40,6 +40,7 @@ struct WriteRequest {
     std::vector<std::string> aovs;      // for EXR
     std::string compression = "zip";    // for EXR
     double exposure = 1;                // for 8-bit formats
+    bool filmic = false;                // 8-bit formats: the filmic curve before sRGB
     ImageMetadata metadata;
 };
 
@@ -69,6 +70,7 @@ class ImageStream {
     ImageFormat format_;
     int width_, height_;
     double exposure_;
+    bool filmic_;
     bool committed_ = false;
     std::unique_ptr<State> state_;
 };

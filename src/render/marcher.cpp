@@ -72,7 +72,7 @@ void positionsAlong(const float* __restrict ox, const float* __restrict oy,
 
 // The rays still marching, structure-of-arrays.
 struct LiveRays {
-    std::vector<float> ox, oy, oz, dx, dy, dz, t, previous, tFar, epsBase, epsSlope;
+    std::vector<float> ox, oy, oz, dx, dy, dz, t, previous, tFar, epsBase, epsSlope, softness;
     std::vector<uint32_t> index;
 
     std::size_t size() const { return index.size(); }
@@ -80,6 +80,7 @@ struct LiveRays {
     void resize(std::size_t n) {
         for (auto* v : {&ox, &oy, &oz, &dx, &dy, &dz, &t, &previous, &tFar, &epsBase, &epsSlope})
             v->resize(n);
+        if (!softness.empty() || n == 0) softness.resize(n);
         index.resize(n);
     }
     void push(const MarchRequest& r, std::size_t i, float detail) {
@@ -94,6 +95,7 @@ struct LiveRays {
         tFar.push_back(float(r.tFar[i]));
         epsBase.push_back(float(r.epsBase[i]) * detail);
         epsSlope.push_back(float(r.epsSlope[i]) * detail);
+        if (!r.softness.empty()) softness.push_back(r.softness[i]);
         index.push_back(uint32_t(i));
     }
 };
@@ -117,6 +119,11 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
     result.hit.assign(n, 0);
     result.t = rays.tNear;
     result.steps.assign(n, 0);
+    const bool penumbra = !rays.softness.empty();
+    if (penumbra)
+        result.visibility.assign(n, 1.0f);
+    else
+        result.visibility.clear();
 
     // The live rays' state, structure-of-arrays and compacted every round, so that computing the
     // positions is one vectorisable loop and the update one pass without indirection. Float is
@@ -152,6 +159,8 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
         float *dx = live.dx.data(), *dy = live.dy.data(), *dz = live.dz.data();
         float *tLive = live.t.data(), *previous = live.previous.data(), *tFar = live.tFar.data();
         float *epsBase = live.epsBase.data(), *epsSlope = live.epsSlope.data();
+        float* softness = live.softness.data();
+        float* visibility = result.visibility.data();
         uint32_t* index = live.index.data();
         const float* distance = b.distance.data();
         int32_t* stepsOf = result.steps.data();
@@ -176,6 +185,7 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
             // thin sheet: probe in quarter thresholds (or the estimate, if larger, which is safe)
             // until the ray enters the set or the estimate grows again.
             const float e = epsBase[k] + epsSlope[k] * t;
+            if (penumbra && t > 0) visibility[i] = std::min(visibility[i], softness[k] * de / t);
             const float step = de >= e ? de : std::max(de, 0.25f * e);
             const float next = t + step;
             if (!(next <= tFar[k] && steps < maxSteps)) {
@@ -187,6 +197,7 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
                 dx[kept] = dx[k], dy[kept] = dy[k], dz[kept] = dz[k];
                 tFar[kept] = tFar[k], epsBase[kept] = epsBase[k], epsSlope[kept] = epsSlope[k];
                 index[kept] = i;
+                if (penumbra) softness[kept] = softness[k];
             }
             previous[kept] = t;
             tLive[kept] = next;
@@ -220,6 +231,11 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
             }
         }
     }
+    if (penumbra)
+        for (std::size_t i = 0; i < n; ++i) {
+            const float v = result.hit[i] ? 0.0f : std::clamp(result.visibility[i], 0.0f, 1.0f);
+            result.visibility[i] = v * v * (3 - 2 * v);  // smoothstep: no kink at the umbra's edge
+        }
 }
 
 }  // namespace qjulia::render

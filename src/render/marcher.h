@@ -8,6 +8,10 @@
 //   really enters the set within 2 eps (otherwise it only grazed a thin sheet and marches on,
 //   so silhouettes are the set's and not the set dilated by a pixel);
 // - it leaves its interval [tNear, tFar] (the bounding sphere), or uses up maxSteps.
+//
+// Shadow rays may ask for a penumbra (Quilez's distance-estimate soft shadows): along a ray that
+// misses, min over its steps of k DE / t is how much of a light of angular radius atan(1/k)
+// the nearest approach left uncovered.
 #pragma once
 
 #include <qjulia/kernels.h>
@@ -22,6 +26,8 @@ struct MarchRequest {
     std::vector<Vec3<double>> origin, direction;
     std::vector<double> tNear, tFar;
     std::vector<double> epsBase, epsSlope;
+    // Penumbra sharpness k per ray, or empty for none (then MarchResult::visibility is empty).
+    std::vector<float> softness;
 
     std::size_t size() const { return origin.size(); }
     void add(const Vec3<double>& o, const Vec3<double>& d, double t0, double t1, double base,
@@ -42,13 +48,15 @@ struct MarchRequest {
         tFar.clear();
         epsBase.clear();
         epsSlope.clear();
+        softness.clear();
     }
 };
 
 struct MarchResult {
     std::vector<uint8_t> hit;
     std::vector<double> t;
-    std::vector<int32_t> steps;  // distance evaluations spent on the ray
+    std::vector<int32_t> steps;     // distance evaluations spent on the ray
+    std::vector<float> visibility;  // with softness: 0 for hits, else the penumbra in [0, 1]
 };
 
 class Marcher {

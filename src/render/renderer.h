@@ -35,6 +35,9 @@ struct RenderOptions {
     const std::atomic<int>* cancel = nullptr;
     // Rows per band for renderBands; 0 picks whole tile rows up to kBandBytes of buffers.
     int bandRows = 0;
+    // Primary rays find the fractal through Embree (as user geometry) instead of the wavefront
+    // marcher: the same image, for measuring what Embree costs (README, performance).
+    bool fractalThroughEmbree = false;
 };
 
 // The render was cancelled through RenderOptions::cancel.
@@ -55,9 +58,12 @@ struct Framebuffer {
     std::vector<float> depth;       // Z: distance along the ray; +inf for misses
     std::vector<float> normal;      // 3 per pixel, world space
     std::vector<float> position;    // 3 per pixel, world space
-    std::vector<float> id;          // 0 background, 1 fractal
+    std::vector<float> id;          // 0 background, 1 fractal, 2 + i [[object]] i
     std::vector<float> iterations;  // smooth iteration count at the hit
     std::vector<float> steps;       // march steps of the pixel's first sample
+    std::vector<float> albedo;      // 3 per pixel: the surface colour before lighting
+    std::vector<float> shadow;      // intensity-weighted visibility of the lights, 1 = lit
+    std::vector<float> ao;          // ambient occlusion, 1 = open
 };
 
 struct RenderStats {

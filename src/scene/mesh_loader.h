@@ -6,7 +6,7 @@
 // against the file's size before anything is allocated.
 #pragma once
 
-#include <qjulia/vec.h>
+#include <qjulia/scene.h>
 
 #include <array>
 #include <cstdint>
@@ -17,10 +17,7 @@
 
 namespace qjulia::scene {
 
-struct TriangleMesh {
-    std::vector<Vec3<float>> positions;
-    std::vector<std::array<uint32_t, 3>> triangles;
-};
+using qjulia::TriangleMesh;  // in scene.h: a scene's mesh objects carry theirs
 
 class MeshError : public std::runtime_error {
   public:

@@ -11,6 +11,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "src/scene/mesh_loader.h"
 #include "src/scene/table_reader.h"
 
 namespace qjulia::scene {
@@ -84,6 +85,8 @@ void readCamera(TableReader& t, CameraDesc& camera) {
         t.get("fov");
     }
     camera.height = t.positive("height", camera.height);
+    camera.aperture = t.positive("aperture", camera.aperture, true);
+    camera.focusDistance = t.positive("focus_distance", camera.focusDistance, true);
     if (!camera.orientation) {
         const Vec3<double> forward = camera.lookAt - camera.position;
         if (!(length(forward) > 0)) {
@@ -102,11 +105,111 @@ void readCamera(TableReader& t, CameraDesc& camera) {
     t.finish();
 }
 
-void readMaterial(TableReader& t, MaterialDesc& m) {
+const std::vector<std::string>& paletteNames() {
+    static const std::vector<std::string> names{"cosine", "fire", "ice", "viridis"};
+    return names;
+}
+
+// `fractal` materials colour by orbit trap or iteration through a palette; the others may be
+// mirrors or checkered.
+void readMaterial(TableReader& t, MaterialDesc& m, bool fractal) {
     m.color = t.color("color", m.color);
     m.specular = t.positive("specular", m.specular, true);
     m.shininess = t.positive("shininess", m.shininess);
-    m.coloring = Coloring(t.choice("coloring", int(m.coloring), {"flat", "trap", "iterations"}));
+    if (fractal) {
+        m.coloring =
+            Coloring(t.choice("coloring", int(m.coloring), {"flat", "trap", "iterations"}));
+        if (const toml::node* n = t.node("palette"); n && n->is_array()) {
+            t.get("palette");
+            const toml::array& stops = *n->as_array();
+            if (stops.size() < 2)
+                t.fail(*n, "palette", "a custom palette needs at least two [r, g, b] stops");
+            m.palette.name = "custom";
+            for (const toml::node& stop : stops) {
+                const std::vector<double> c = t.numbers(stop, "palette", 3);
+                if (c[0] < 0 || c[1] < 0 || c[2] < 0)
+                    t.fail(stop, "palette", "colour components must be >= 0");
+                m.palette.stops.push_back({c[0], c[1], c[2]});
+            }
+        } else {
+            m.palette.name = paletteNames()[t.choice("palette", 0, paletteNames())];
+        }
+    } else {
+        if (const toml::node* n = t.node("reflectivity")) {
+            m.reflectivity = t.number("reflectivity", 0);
+            if (!(m.reflectivity >= 0 && m.reflectivity <= 1))
+                t.fail(*n, "reflectivity", "must be in [0, 1]");
+        } else {
+            t.get("reflectivity");
+        }
+        if (t.node("checker"))
+            m.checkerColor = t.color("checker", {0, 0, 0});
+        else
+            t.get("checker");
+        m.checkerSize = t.positive("checker_size", m.checkerSize);
+    }
+    t.finish();
+}
+
+// translate, then a rotation as a quaternion or as axis and degrees, and a uniform scale.
+void readTransformKeys(TableReader& t, Transform& transform) {
+    transform.translate = t.vec3("translate", transform.translate);
+    const toml::node* quaternion = t.get("rotation");
+    const toml::node* axis = t.get("axis");
+    const toml::node* degrees = t.get("degrees");
+    if (quaternion && (axis || degrees))
+        t.fail(*quaternion, "rotation", "give rotation, or axis and degrees, not both");
+    if (quaternion) {
+        const Quaternion<double> q = t.quaternion(*quaternion, "rotation");
+        if (!(norm(q) > 0)) t.fail(*quaternion, "rotation", "must be a non-zero quaternion");
+        transform.rotation = normalize(q);
+    } else if (axis || degrees) {
+        if (!axis) t.fail(*degrees, "degrees", "needs an axis = [x, y, z]");
+        const Vec3<double> a = t.direction("axis", {0, 1, 0});
+        const double angle = t.number("degrees", 0) * std::numbers::pi / 180;
+        transform.rotation = fromAxisAngle(normalize(a), angle);
+    }
+    transform.scale = t.positive("scale", transform.scale);
+}
+
+void readObject(TableReader& t, ObjectDesc& o, const std::string& sceneFile) {
+    o.type = ObjectType(t.choice("type", -1, {"plane", "sphere", "box", "mesh"}));
+    if (int(o.type) < 0) t.failTable("every [[object]] needs a type: plane, sphere, box or mesh");
+    readTransformKeys(t, o.transform);
+    const char* centreKey = o.type == ObjectType::Plane ? "point" : "center";
+    o.point = t.vec3(centreKey, o.point);
+    switch (o.type) {
+        case ObjectType::Plane:
+            o.normal = t.direction("normal", o.normal);
+            o.size = t.positive("size", o.size, true);
+            break;
+        case ObjectType::Sphere:
+            o.radius = t.positive("radius", o.radius);
+            break;
+        case ObjectType::Box:
+            o.extent = t.vec3("size", o.extent);
+            if (const toml::node* n = t.node("size");
+                n && !(o.extent.x > 0 && o.extent.y > 0 && o.extent.z > 0))
+                t.fail(*n, "size", "edge lengths must be > 0");
+            break;
+        case ObjectType::Mesh: {
+            const toml::node* n = t.get("path");
+            if (!n) t.failTable("a mesh needs path = \"file.obj\" (or .ply)");
+            o.path = t.string("path", "");
+            std::filesystem::path file(o.path);
+            // Relative to the scene file, so scenes and their meshes move together.
+            if (file.is_relative()) file = std::filesystem::path(sceneFile).parent_path() / file;
+            try {
+                o.mesh = std::make_shared<const TriangleMesh>(loadMesh(file.string()));
+            } catch (const MeshError& e) {
+                t.fail(*n, "path", std::string("cannot use the mesh: ") + e.what());
+            }
+            if (o.mesh->triangles.empty())
+                t.fail(*n, "path", "the mesh " + file.string() + " has no faces");
+            break;
+        }
+    }
+    if (auto material = t.table("material")) readMaterial(*material, o.material, false);
     t.finish();
 }
 
@@ -166,7 +269,11 @@ void readFractal(TableReader& t, FractalDesc& f) {
         }
         rotation->finish();
     }
-    if (auto material = t.table("material")) readMaterial(*material, f.material);
+    if (auto material = t.table("material")) readMaterial(*material, f.material, true);
+    if (auto transform = t.table("transform")) {
+        readTransformKeys(*transform, f.transform);
+        transform->finish();
+    }
     t.finish();
     if (p.formula == FractalFormula::Mandelbrot && !(norm(p.z0) <= p.bailout)) {
         const toml::node* n = t.node("z0");
@@ -181,6 +288,21 @@ void readLight(TableReader& t, LightDesc& light) {
     light.color = t.color("color", light.color);
     light.intensity = t.positive("intensity", light.intensity, true);
     light.shadows = t.boolean("shadows", light.shadows);
+    if (light.type == LightType::Point) {
+        light.radius = t.positive("radius", light.radius, true);
+    } else if (const toml::node* n = t.node("angle")) {
+        light.angle = t.number("angle", 0);
+        if (!(light.angle >= 0 && light.angle < 90))
+            t.fail(*n, "angle", "must be in [0, 90) degrees");
+    }
+    for (const char* wrongKind : {"radius", "angle"})
+        if (const toml::node* n = t.get(wrongKind))
+            if ((light.type == LightType::Point) == (std::string(wrongKind) == "angle"))
+                t.fail(*n, wrongKind,
+                       light.type == LightType::Point
+                           ? "a point light's size is its radius"
+                           : "a directional light's size is its angle, in degrees");
+    light.samples = t.integer("samples", light.samples, 1, 1024);
     t.finish();
 }
 
@@ -198,6 +320,9 @@ void readRender(TableReader& t, RenderDesc& r) {
     r.fogDensity = t.positive("fog", r.fogDensity, true);
     r.ambient = t.positive("ambient", r.ambient, true);
     r.exposure = t.positive("exposure", r.exposure);
+    r.filmic = t.choice("tonemap", 0, {"clamp", "filmic"}) == 1;
+    r.aoSamples = t.integer("ao_samples", r.aoSamples, 0, 1024);
+    r.aoRadius = t.positive("ao_radius", r.aoRadius);
     t.finish();
 }
 
@@ -326,6 +451,17 @@ Scene parseScene(const std::string& text, const std::string& name,
         }
     } else {
         scene.lights.push_back(LightDesc{});
+    }
+    if (const toml::node* objects = top.get("object")) {
+        const toml::array* a = objects->as_array();
+        if (!a || !a->is_array_of_tables())
+            top.fail(*objects, "object", "expected [[object]] tables");
+        for (std::size_t i = 0; i < a->size(); ++i) {
+            TableReader t(*a->get(i)->as_table(), "object." + std::to_string(i), name);
+            ObjectDesc object;
+            readObject(t, object, name);
+            scene.objects.push_back(std::move(object));
+        }
     }
     if (auto t = top.table("background")) readBackground(*t, scene.background);
     if (auto t = top.table("render")) readRender(*t, scene.render);

@@ -1,0 +1,357 @@
+// src/embree/scene.cpp
+#include "src/embree/scene.h"
+
+#include <qjulia/rotation.h>
+
+#include <cmath>
+#include <limits>
+
+namespace qjulia::embree {
+
+// ---- Object-to-world maps --------------------------------------------------------------------
+
+Vec3<double> toWorld(const Transform& t, const Vec3<double>& p) {
+    return rotate(t.rotation, p * t.scale) + t.translate;
+}
+
+Vec3<double> toObject(const Transform& t, const Vec3<double>& p) {
+    return rotateFrame(t.rotation, p - t.translate) / t.scale;
+}
+
+// ---- Analytic planes -------------------------------------------------------------------------
+
+// World space. halfSize 0 = unbounded.
+struct PlaneData {
+    Vec3<double> point, normal, axisU, axisV;
+    double halfSize = 0;
+};
+
+namespace {
+
+// Embree needs finite bounds; this is far beyond any scene's camera and still well inside the
+// range where its BVH builder keeps float precision.
+constexpr float kUnboundedExtent = 1e5f;
+
+Vec3<double> rayOrigin(RTCRayN* ray, unsigned n, unsigned i) {
+    return {RTCRayN_org_x(ray, n, i), RTCRayN_org_y(ray, n, i), RTCRayN_org_z(ray, n, i)};
+}
+Vec3<double> rayDirection(RTCRayN* ray, unsigned n, unsigned i) {
+    return {RTCRayN_dir_x(ray, n, i), RTCRayN_dir_y(ray, n, i), RTCRayN_dir_z(ray, n, i)};
+}
+
+void recordHit(RTCRayN* ray, RTCHitN* hit, unsigned n, unsigned i, float t,
+               const Vec3<double>& normal, unsigned geomID, const RTCIntersectContext* context) {
+    RTCRayN_tfar(ray, n, i) = t;
+    RTCHitN_Ng_x(hit, n, i) = float(normal.x);
+    RTCHitN_Ng_y(hit, n, i) = float(normal.y);
+    RTCHitN_Ng_z(hit, n, i) = float(normal.z);
+    RTCHitN_u(hit, n, i) = 0;
+    RTCHitN_v(hit, n, i) = 0;
+    RTCHitN_primID(hit, n, i) = 0;
+    RTCHitN_geomID(hit, n, i) = geomID;
+    RTCHitN_instID(hit, n, i, 0) = context->instID[0];
+}
+
+void planeBounds(const RTCBoundsFunctionArguments* args) {
+    const auto* plane = static_cast<const PlaneData*>(args->geometryUserPtr);
+    RTCBounds* b = args->bounds_o;
+    if (plane->halfSize == 0) {
+        *b = {-kUnboundedExtent, -kUnboundedExtent, -kUnboundedExtent, 0,
+              kUnboundedExtent,  kUnboundedExtent,  kUnboundedExtent,  0};
+        return;
+    }
+    Vec3<double> lo{1e300, 1e300, 1e300}, hi = -lo;
+    for (double su : {-1.0, 1.0})
+        for (double sv : {-1.0, 1.0}) {
+            const Vec3<double> corner =
+                plane->point + (plane->axisU * su + plane->axisV * sv) * plane->halfSize;
+            for (int a = 0; a < 3; ++a)
+                lo[a] = std::min(lo[a], corner[a]), hi[a] = std::max(hi[a], corner[a]);
+        }
+    const double pad = 1e-6 * (1 + plane->halfSize);
+    *b = {float(lo.x - pad), float(lo.y - pad), float(lo.z - pad), 0,
+          float(hi.x + pad), float(hi.y + pad), float(hi.z + pad), 0};
+}
+
+// t of the ray's crossing with the plane, or NaN where it misses (or lies outside [tnear, tfar]).
+double planeCrossing(const PlaneData& plane, RTCRayN* ray, unsigned n, unsigned i) {
+    const Vec3<double> o = rayOrigin(ray, n, i), d = rayDirection(ray, n, i);
+    const double facing = dot(plane.normal, d);
+    if (std::abs(facing) < 1e-300) return NAN;
+    const double t = dot(plane.normal, plane.point - o) / facing;
+    if (!(t >= RTCRayN_tnear(ray, n, i) && t <= RTCRayN_tfar(ray, n, i))) return NAN;
+    if (plane.halfSize > 0) {
+        const Vec3<double> q = o + d * t - plane.point;
+        if (std::abs(dot(q, plane.axisU)) > plane.halfSize ||
+            std::abs(dot(q, plane.axisV)) > plane.halfSize)
+            return NAN;
+    }
+    return t;
+}
+
+void planeIntersect(const RTCIntersectFunctionNArguments* args) {
+    const auto& plane = *static_cast<const PlaneData*>(args->geometryUserPtr);
+    RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
+    RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        const double t = planeCrossing(plane, ray, args->N, i);
+        if (!std::isnan(t))
+            recordHit(ray, hit, args->N, i, float(t), plane.normal, args->geomID, args->context);
+    }
+}
+
+void planeOccluded(const RTCOccludedFunctionNArguments* args) {
+    const auto& plane = *static_cast<const PlaneData*>(args->geometryUserPtr);
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        if (!std::isnan(planeCrossing(plane, args->ray, args->N, i)))
+            RTCRayN_tfar(args->ray, args->N, i) = -std::numeric_limits<float>::infinity();
+    }
+}
+
+// ---- The fractal's callbacks -----------------------------------------------------------------
+
+void fractalBounds(const RTCBoundsFunctionArguments* args) {
+    const auto& fractal = *static_cast<const FractalObject*>(args->geometryUserPtr);
+    const BoundingSphere<float>& s = fractal.bounds;
+    const Vec3<double> c =
+        toWorld(fractal.transform, Vec3<double>{s.center.x, s.center.y, s.center.z});
+    // Like the renderer's own clip: a little beyond the sphere, so grazing surfaces are kept.
+    const double r = s.radius * 1.001 * fractal.transform.scale;
+    *args->bounds_o = {float(c.x - r), float(c.y - r), float(c.z - r), 0,
+                       float(c.x + r), float(c.y + r), float(c.z + r), 0};
+}
+
+// Marches the packet's active rays in the fractal's object space. With `anyHit`, rays that
+// reach the set are marked occluded; otherwise hits closer than tfar are recorded.
+void marchPacket(const FractalObject& fractal, const int* valid, RTCRayN* ray, RTCHitN* hit,
+                 unsigned n, unsigned geomID, const RTCIntersectContext* embreeContext,
+                 bool anyHit) {
+    const auto* context = reinterpret_cast<const QueryContext*>(embreeContext);
+    const Transform& transform = fractal.transform;
+    const BoundingSphere<float>& bounds = fractal.bounds;
+    const Vec3<double> center{bounds.center.x, bounds.center.y, bounds.center.z};
+    const double radius = bounds.radius * 1.001;
+
+    thread_local render::MarchRequest request;
+    thread_local render::MarchResult result;
+    thread_local std::vector<unsigned> lane;
+    thread_local std::vector<double> worldPerObject;  // Embree t units per object distance
+    request.clear();
+    lane.clear();
+    worldPerObject.clear();
+    for (unsigned i = 0; i < n; ++i) {
+        if (valid[i] != -1 || !(RTCRayN_mask(ray, n, i) & kFractalMask)) continue;
+        const Vec3<double> d = rayDirection(ray, n, i);
+        const double speed = length(d);  // Embree rays need not have unit directions
+        if (!(speed > 0)) continue;
+        const Vec3<double> o = toObject(transform, rayOrigin(ray, n, i));
+        const Vec3<double> dObject = rotateFrame(transform.rotation, d / speed);
+        const double scale = transform.scale / speed;
+        double t0, t1;
+        if (bounds.empty || !render::clipToSphere(o, dObject, center, radius, t0, t1)) continue;
+        t0 = std::max(t0, RTCRayN_tnear(ray, n, i) / scale);
+        t1 = std::min(t1, double(RTCRayN_tfar(ray, n, i)) / scale);
+        if (!(t1 > t0)) continue;
+        // eps(t) = base + slope t in world distance is base / s + slope t' in object distance.
+        request.add(o, dObject, t0, t1, context->epsBase / transform.scale, context->epsSlope);
+        lane.push_back(i);
+        worldPerObject.push_back(scale);
+    }
+    if (lane.empty()) return;
+    fractal.marcher->march(request, result, context->stats);
+    for (std::size_t k = 0; k < lane.size(); ++k) {
+        if (!result.hit[k]) continue;
+        const unsigned i = lane[k];
+        const float t = float(result.t[k] * worldPerObject[k]);
+        if (!(t <= RTCRayN_tfar(ray, n, i))) continue;
+        if (anyHit) {
+            RTCRayN_tfar(ray, n, i) = -std::numeric_limits<float>::infinity();
+        } else {
+            // The normal is the estimate's gradient; the renderer evaluates it (with the colour
+            // inputs) for the hits that stay nearest, not for every candidate.
+            recordHit(ray, hit, n, i, t, {0, 0, 0}, geomID, embreeContext);
+        }
+    }
+}
+
+void fractalIntersect(const RTCIntersectFunctionNArguments* args) {
+    marchPacket(*static_cast<const FractalObject*>(args->geometryUserPtr), args->valid,
+                RTCRayHitN_RayN(args->rayhit, args->N), RTCRayHitN_HitN(args->rayhit, args->N),
+                args->N, args->geomID, args->context, false);
+}
+
+void fractalOccluded(const RTCOccludedFunctionNArguments* args) {
+    marchPacket(*static_cast<const FractalObject*>(args->geometryUserPtr), args->valid, args->ray,
+                nullptr, args->N, args->geomID, args->context, true);
+}
+
+// ---- Triangulated primitives -----------------------------------------------------------------
+
+void boxTriangles(const ObjectDesc& box, std::vector<Vec3<float>>& positions,
+                  std::vector<std::array<uint32_t, 3>>& triangles) {
+    for (int corner = 0; corner < 8; ++corner) {
+        const Vec3<double> local{(corner & 1 ? 0.5 : -0.5) * box.extent.x,
+                                 (corner & 2 ? 0.5 : -0.5) * box.extent.y,
+                                 (corner & 4 ? 0.5 : -0.5) * box.extent.z};
+        const Vec3<double> p = toWorld(box.transform, box.point + local);
+        positions.push_back({float(p.x), float(p.y), float(p.z)});
+    }
+    // Two triangles per face, wound outward (the renderer faces normals to the ray anyway).
+    static const uint32_t faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                         {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    for (const auto& f : faces) {
+        triangles.push_back({f[0], f[1], f[2]});
+        triangles.push_back({f[0], f[2], f[3]});
+    }
+}
+
+}  // namespace
+
+// ---- Scene -----------------------------------------------------------------------------------
+
+Scene::Scene(Device& device, const std::vector<ObjectDesc>& objects, const FractalObject* fractal)
+    : device_(device) {
+    scene_ = rtcNewScene(device.get());
+    device.check("rtcNewScene");
+    try {
+        if (fractal) addFractal(*fractal, kFractalId);
+        for (std::size_t i = 0; i < objects.size(); ++i) {
+            const ObjectDesc& o = objects[i];
+            const unsigned id = unsigned(kFirstObjectId + i);
+            switch (o.type) {
+                case ObjectType::Plane:
+                    if (o.size > 0) {
+                        // A finite plane is a square: two triangles, exact in float.
+                        PlaneData p;
+                        std::vector<Vec3<float>> corners;
+                        const Vec3<double> n = normalize(o.normal);
+                        const Vec3<double> helper =
+                            std::abs(n.x) < 0.9 ? Vec3<double>{1, 0, 0} : Vec3<double>{0, 1, 0};
+                        const Vec3<double> u = normalize(cross(helper, n)), v = cross(n, u);
+                        for (double su : {-1.0, 1.0})
+                            for (double sv : {-1.0, 1.0}) {
+                                const Vec3<double> c = toWorld(
+                                    o.transform, o.point + (u * su + v * sv) * (0.5 * o.size));
+                                corners.push_back({float(c.x), float(c.y), float(c.z)});
+                            }
+                        addTriangles(corners, {{0, 1, 3}, {0, 3, 2}}, id);
+                    } else {
+                        addPlane(o, id);
+                    }
+                    break;
+                case ObjectType::Sphere:
+                    addSphere(o, id);
+                    break;
+                case ObjectType::Box: {
+                    std::vector<Vec3<float>> positions;
+                    std::vector<std::array<uint32_t, 3>> triangles;
+                    boxTriangles(o, positions, triangles);
+                    addTriangles(positions, triangles, id);
+                    break;
+                }
+                case ObjectType::Mesh: {
+                    std::vector<Vec3<float>> positions;
+                    positions.reserve(o.mesh->positions.size());
+                    for (const Vec3<float>& p : o.mesh->positions) {
+                        const Vec3<double> w = toWorld(o.transform, Vec3<double>{p.x, p.y, p.z});
+                        positions.push_back({float(w.x), float(w.y), float(w.z)});
+                    }
+                    addTriangles(positions, o.mesh->triangles, id);
+                    break;
+                }
+            }
+            ++surfaces_;
+        }
+        rtcCommitScene(scene_);
+        device.check("rtcCommitScene");
+    } catch (...) {
+        rtcReleaseScene(scene_);
+        throw;
+    }
+}
+
+Scene::~Scene() {
+    if (scene_) rtcReleaseScene(scene_);
+}
+
+namespace {
+
+// Attaches a built geometry under `id` and hands Embree its only reference.
+void attach(Device& device, RTCScene scene, RTCGeometry geometry, unsigned mask, unsigned id) {
+    rtcSetGeometryMask(geometry, mask);
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometryByID(scene, geometry, id);
+    rtcReleaseGeometry(geometry);
+    device.check("adding a geometry");
+}
+
+}  // namespace
+
+void Scene::addPlane(const ObjectDesc& o, unsigned id) {
+    auto data = std::make_unique<PlaneData>();
+    data->point = toWorld(o.transform, o.point);
+    data->normal = normalize(rotate(o.transform.rotation, normalize(o.normal)));
+    const Vec3<double> helper =
+        std::abs(data->normal.x) < 0.9 ? Vec3<double>{1, 0, 0} : Vec3<double>{0, 1, 0};
+    data->axisU = normalize(cross(helper, data->normal));
+    data->axisV = cross(data->normal, data->axisU);
+    RTCGeometry g = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_USER);
+    device_.check("rtcNewGeometry(user)");
+    rtcSetGeometryUserPrimitiveCount(g, 1);
+    rtcSetGeometryUserData(g, data.get());
+    rtcSetGeometryBoundsFunction(g, planeBounds, nullptr);
+    rtcSetGeometryIntersectFunction(g, planeIntersect);
+    rtcSetGeometryOccludedFunction(g, planeOccluded);
+    planes_.push_back(std::move(data));
+    attach(device_, scene_, g, kSurfaceMask, id);
+}
+
+void Scene::addTriangles(const std::vector<Vec3<float>>& positions,
+                         const std::vector<std::array<uint32_t, 3>>& triangles, unsigned id) {
+    RTCGeometry g = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
+    device_.check("rtcNewGeometry(triangle)");
+    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), positions.size()));
+    auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), triangles.size()));
+    if (!vertices || !indices) {
+        rtcReleaseGeometry(g);
+        device_.check("allocating mesh buffers");
+        throw EmbreeError("Embree: cannot allocate mesh buffers");
+    }
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+        vertices[3 * i] = positions[i].x;
+        vertices[3 * i + 1] = positions[i].y;
+        vertices[3 * i + 2] = positions[i].z;
+    }
+    for (std::size_t i = 0; i < triangles.size(); ++i)
+        for (int k = 0; k < 3; ++k) indices[3 * i + k] = triangles[i][k];
+    attach(device_, scene_, g, kSurfaceMask, id);
+}
+
+void Scene::addSphere(const ObjectDesc& o, unsigned id) {
+    RTCGeometry g = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_SPHERE_POINT);
+    device_.check("rtcNewGeometry(sphere)");
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                          RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
+    const Vec3<double> c = toWorld(o.transform, o.point);
+    v[0] = float(c.x), v[1] = float(c.y), v[2] = float(c.z);
+    v[3] = float(o.radius * o.transform.scale);
+    attach(device_, scene_, g, kSurfaceMask, id);
+}
+
+void Scene::addFractal(const FractalObject& fractal, unsigned id) {
+    if (fractal.bounds.empty) return;  // the slice misses the set: nothing to hit
+    RTCGeometry g = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_USER);
+    device_.check("rtcNewGeometry(user)");
+    rtcSetGeometryUserPrimitiveCount(g, 1);
+    rtcSetGeometryUserData(g, const_cast<FractalObject*>(&fractal));
+    rtcSetGeometryBoundsFunction(g, fractalBounds, nullptr);
+    rtcSetGeometryIntersectFunction(g, fractalIntersect);
+    rtcSetGeometryOccludedFunction(g, fractalOccluded);
+    attach(device_, scene_, g, kFractalMask, id);
+}
+
+}  // namespace qjulia::embree

@@ -1,0 +1,89 @@
+// src/embree/scene.h: one Embree scene per render, holding the [[object]] surfaces and the fractal.
+//
+// - Planes are user geometry intersected analytically in double precision (an infinite plane as
+//   a huge pair of triangles would lose millimetres to float rounding near the camera); finite
+//   planes, boxes and meshes are triangles, spheres are Embree sphere points. Transforms are
+//   baked into the vertices.
+// - The fractal is an RTC_GEOMETRY_TYPE_USER geometry whose bounds are its bounding sphere
+//   after its transform, and whose intersect and occluded callbacks sphere-trace every ray of the
+//   packet Embree passes (N = 1, 4, 8 or 16) in one wavefront through the Marcher.
+// - Geometry IDs are the `id` AOV's object ids (scene.h), and ray masks tell the two kinds
+//   apart, so a query can ask for the surfaces only (the renderer marches primary rays to the
+//   fractal itself, see renderer.cpp) or for everything.
+#pragma once
+
+#include <embree3/rtcore.h>
+#include <qjulia/kernels.h>
+#include <qjulia/scene.h>
+
+#include <memory>
+#include <vector>
+
+#include "src/embree/device.h"
+#include "src/render/marcher.h"
+
+namespace qjulia::embree {
+
+// ---- Ray masks -------------------------------------------------------------------------------
+
+constexpr unsigned kSurfaceMask = 1;
+constexpr unsigned kFractalMask = 2;
+constexpr unsigned kEverythingMask = kSurfaceMask | kFractalMask;
+
+// ---- Query context ---------------------------------------------------------------------------
+
+// What the fractal's callbacks need from the query that reached them: the hit threshold of its
+// rays, eps(t) = epsBase + epsSlope t in world units, and where to count kernel work. Embree
+// passes the RTCIntersectContext through untouched, so it leads this struct.
+struct QueryContext {
+    RTCIntersectContext embree;
+    float epsBase = 1e-4f;
+    float epsSlope = 0;
+    KernelStats* stats = nullptr;
+
+    QueryContext() { rtcInitIntersectContext(&embree); }
+};
+
+// ---- Object-to-world maps --------------------------------------------------------------------
+
+Vec3<double> toWorld(const Transform& t, const Vec3<double>& p);
+Vec3<double> toObject(const Transform& t, const Vec3<double>& p);
+
+// ---- The fractal as user geometry ------------------------------------------------------------
+
+// One fractal object: its prepared parameters in object space and where that space sits.
+struct FractalObject {
+    const render::Marcher* marcher = nullptr;
+    BoundingSphere<float> bounds;  // object space
+    Transform transform;
+};
+
+// ---- Scene -----------------------------------------------------------------------------------
+
+class Scene {
+  public:
+    // Builds and commits the scene. `fractal` may be null for a scene of surfaces only. Throws
+    // EmbreeError.
+    Scene(Device& device, const std::vector<ObjectDesc>& objects, const FractalObject* fractal);
+    ~Scene();
+    Scene(const Scene&) = delete;
+    Scene& operator=(const Scene&) = delete;
+
+    RTCScene get() const { return scene_; }
+    bool hasSurfaces() const { return surfaces_ > 0; }
+
+  private:
+    void addPlane(const ObjectDesc& object, unsigned id);
+    void addTriangles(const std::vector<Vec3<float>>& positions,
+                      const std::vector<std::array<uint32_t, 3>>& triangles, unsigned id);
+    void addSphere(const ObjectDesc& object, unsigned id);
+    void addFractal(const FractalObject& fractal, unsigned id);
+
+    Device& device_;
+    RTCScene scene_ = nullptr;
+    int surfaces_ = 0;
+    // The analytic planes' parameters, which their callbacks read through user pointers.
+    std::vector<std::unique_ptr<struct PlaneData>> planes_;
+};
+
+}  // namespace qjulia::embree

@@ -1,0 +1,165 @@
+// src/render/shading.h: colours, palettes, checkers, light and hemisphere sampling, and the
+// per-pixel random numbers that keep every image independent of threads and tiles.
+#pragma once
+
+#include <qjulia/scene.h>
+#include <qjulia/vec.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace qjulia::render {
+
+using Color = Vec3<double>;
+
+inline Color multiply(const Color& a, const Color& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
+
+// ---- Deterministic random numbers ------------------------------------------------------------
+
+inline uint64_t mix(uint64_t x) {  // splitmix64's finaliser
+    x += 0x9e3779b97f4a7c15ULL;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+    return x ^ (x >> 31);
+}
+
+inline double unitFromHash(uint64_t h) { return double(h >> 11) * (1.0 / 9007199254740992.0); }
+
+// The random stream of one pixel sample: every number it draws is a hash of the scene's seed,
+// the pixel, the sample and what the number is for, never of the order of work.
+struct SampleKey {
+    uint64_t key;
+    SampleKey(uint64_t seed, int px, int py, int sample)
+        : key(mix(seed ^ mix(uint64_t(px) << 32 | uint32_t(py)) ^ mix(uint64_t(sample) + 1))) {}
+    // Two uniform numbers in [0, 1) for use `purpose`, draw `index`.
+    void uniform2(uint32_t purpose, uint32_t index, double& u, double& v) const {
+        const uint64_t h = mix(key ^ mix(uint64_t(purpose) << 32 | index));
+        u = unitFromHash(h);
+        v = unitFromHash(mix(h));
+    }
+};
+
+enum RandomPurpose : uint32_t { kPixelJitter = 1, kLens = 2, kAmbientOcclusion = 3, kLight = 16 };
+
+// ---- Sampling --------------------------------------------------------------------------------
+
+// Two unit vectors completing n (unit) to an orthonormal frame.
+inline void orthonormalFrame(const Vec3<double>& n, Vec3<double>& u, Vec3<double>& v) {
+    const Vec3<double> helper = std::abs(n.x) < 0.9 ? Vec3<double>{1, 0, 0} : Vec3<double>{0, 1, 0};
+    u = normalize(cross(helper, n));
+    v = cross(n, u);
+}
+
+// A uniform point of the unit disc.
+inline void diskPoint(double u, double v, double& x, double& y) {
+    const double r = std::sqrt(u), phi = 6.283185307179586 * v;
+    x = r * std::cos(phi);
+    y = r * std::sin(phi);
+}
+
+// Cosine-weighted direction about n: the ambient-occlusion estimator's importance sampling.
+inline Vec3<double> cosineHemisphere(const Vec3<double>& n, double u, double v) {
+    Vec3<double> a, b;
+    orthonormalFrame(n, a, b);
+    double x, y;
+    diskPoint(u, v, x, y);
+    return a * x + b * y + n * std::sqrt(std::max(0.0, 1 - x * x - y * y));
+}
+
+// Where a light is seen from a point: the unit direction toward it, how far it is, and its
+// inverse-square falloff (1 for directional lights, which are infinitely far).
+struct LightSample {
+    Vec3<double> direction;
+    double distance = std::numeric_limits<double>::infinity();
+    double falloff = 1;
+};
+
+// The light's centre as seen from `point`.
+inline LightSample lightCentre(const LightDesc& light, const Vec3<double>& point) {
+    if (light.type == LightType::Directional) return {normalize(-light.direction)};
+    const Vec3<double> toLight = light.position - point;
+    const double d2 = std::max(lengthSquared(toLight), 1e-12);
+    const double d = std::sqrt(d2);
+    return {toLight / d, d, 1 / std::max(d2, 1e-6)};
+}
+
+// The light's angular radius from `point`: 0 for a hard light.
+inline double lightAngularRadius(const LightDesc& light, const LightSample& centre) {
+    if (light.type == LightType::Directional) return light.angle * 3.141592653589793 / 360;
+    return light.radius > 0 ? std::atan2(light.radius, centre.distance) : 0.0;
+}
+
+// A point of the light's disc (point light) or a direction of its cone (directional), uniform
+// over its area, seen from `point`.
+inline LightSample lightPoint(const LightDesc& light, const Vec3<double>& point, double u,
+                              double v) {
+    const LightSample centre = lightCentre(light, point);
+    Vec3<double> a, b;
+    orthonormalFrame(centre.direction, a, b);
+    double x, y;
+    diskPoint(u, v, x, y);
+    if (light.type == LightType::Directional) {
+        const double spread = std::tan(lightAngularRadius(light, centre));
+        return {normalize(centre.direction + (a * x + b * y) * spread)};
+    }
+    const Vec3<double> target = light.position + (a * x + b * y) * light.radius;
+    const Vec3<double> toLight = target - point;
+    const double d = std::max(length(toLight), 1e-6);
+    return {toLight / d, d, centre.falloff};
+}
+
+// ---- Palettes and patterns -------------------------------------------------------------------
+
+// Quilez's cosine palette tinted by the material colour: the default, and the look of the
+// scenes made before named palettes.
+inline Color cosinePalette(double t, const Color& tint) {
+    const double twoPi = 6.283185307179586;
+    const Color p{0.5 + 0.5 * std::cos(twoPi * (t + 0.00)),
+                  0.5 + 0.5 * std::cos(twoPi * (t + 0.33)),
+                  0.5 + 0.5 * std::cos(twoPi * (t + 0.67))};
+    return multiply(p * 0.6 + Color{0.4, 0.4, 0.4}, tint);
+}
+
+// A cyclic palette through `stops`, at position t (any real; it wraps every 1).
+inline Color stopsPalette(double t, const std::vector<Color>& stops) {
+    const double wrapped = t - std::floor(t);
+    const double x = wrapped * double(stops.size());
+    const std::size_t i = std::min(std::size_t(x), stops.size() - 1);
+    const double f = x - double(i);
+    const double s = f * f * (3 - 2 * f);  // smooth between stops
+    return stops[i] * (1 - s) + stops[(i + 1) % stops.size()] * s;
+}
+
+// The named palettes' stops (docs/scene-format.md shows them).
+inline const std::vector<Color>& namedPaletteStops(const std::string& name) {
+    static const std::vector<Color> fire{
+        {0.05, 0.0, 0.0}, {0.6, 0.05, 0.0}, {1.0, 0.45, 0.0}, {1.0, 0.9, 0.4}, {0.7, 0.2, 0.02}};
+    static const std::vector<Color> ice{
+        {0.02, 0.05, 0.2}, {0.1, 0.35, 0.7}, {0.6, 0.85, 1.0}, {0.95, 0.98, 1.0}, {0.2, 0.5, 0.8}};
+    static const std::vector<Color> viridis{{0.27, 0.0, 0.33},
+                                            {0.23, 0.32, 0.55},
+                                            {0.13, 0.57, 0.55},
+                                            {0.37, 0.79, 0.38},
+                                            {0.99, 0.91, 0.14}};
+    static const std::vector<Color> none;
+    return name == "fire" ? fire : name == "ice" ? ice : name == "viridis" ? viridis : none;
+}
+
+inline Color paletteColor(const MaterialDesc& m, double t) {
+    if (m.palette.name == "custom") return stopsPalette(t, m.palette.stops);
+    const std::vector<Color>& stops = namedPaletteStops(m.palette.name);
+    return stops.empty() ? cosinePalette(t, m.color * 1.2) : stopsPalette(t, stops);
+}
+
+// The 3D checker of a surface material at an object-space point.
+inline Color surfaceAlbedo(const MaterialDesc& m, const Vec3<double>& objectPoint) {
+    if (!m.checkerColor) return m.color;
+    // A hair's offset keeps a plane through a cell boundary (y = 0) from flickering between cells.
+    const Vec3<double> q = objectPoint / m.checkerSize + Vec3<double>{1e-7, 1e-7, 1e-7};
+    const long parity = long(std::floor(q.x)) + long(std::floor(q.y)) + long(std::floor(q.z));
+    return (parity & 1) ? *m.checkerColor : m.color;
+}
+
+}  // namespace qjulia::render

@@ -1,0 +1,586 @@
+// src/render/tile.cpp: the stages of tile.h, over all of a tile's rays at once.
+#include "src/render/tile.h"
+
+#include <qjulia/rotation.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "src/render/shading.h"
+
+namespace qjulia::render {
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr int kPacket = 16;  // Embree's widest packet; rtcIntersect16 and rtcOccluded16
+
+// ---- Rays and what they hit ------------------------------------------------------------------
+
+// eps(t) = epsBase + epsSlope t is a ray's pixel footprint at distance t, before the fractal's
+// `detail`: the size below which nothing along it can be seen.
+struct RaySet {
+    std::vector<Vec3<double>> origin, direction;
+    std::vector<double> epsBase, epsSlope;
+    std::vector<uint32_t> owner;  // the primary ray (and so the pixel sample) it serves
+    // Tracing fills these:
+    std::vector<double> t;  // +inf for a miss
+    std::vector<int> id;    // 0 for a miss, else the `id` AOV's object id
+    std::vector<int32_t> steps;
+    std::vector<Vec3<double>> normal;  // unit, facing the ray
+    // completeHits fills these:
+    std::vector<Vec3<double>> point;
+    std::vector<Color> albedo;
+    std::vector<float> smooth;
+
+    std::size_t size() const { return origin.size(); }
+    void clear() {
+        for (auto* v : {&origin, &direction, &normal, &point}) v->clear();
+        for (auto* v : {&epsBase, &epsSlope, &t}) v->clear();
+        owner.clear(), id.clear(), steps.clear(), albedo.clear(), smooth.clear();
+    }
+    void add(const Vec3<double>& o, const Vec3<double>& d, double base, double slope,
+             uint32_t ownerRay) {
+        origin.push_back(o), direction.push_back(d);
+        epsBase.push_back(base), epsSlope.push_back(slope);
+        owner.push_back(ownerRay);
+        t.push_back(kInfinity), id.push_back(0), steps.push_back(0);
+        normal.push_back({0, 0, 0});
+    }
+    double footprint(std::size_t i) const { return epsBase[i] + epsSlope[i] * t[i]; }
+};
+
+const MaterialDesc& materialOf(const Scene& scene, int id) {
+    return id == kFractalId ? scene.fractal.material
+                            : scene.objects[std::size_t(id - kFirstObjectId)].material;
+}
+
+bool hasFractal(const Context& c) { return !c.fractal.bounds.empty; }
+bool hasSurfaces(const Context& c) { return c.embree && c.embree->hasSurfaces(); }
+
+// ---- Stage 1: tracing ------------------------------------------------------------------------
+
+// The fractal by the wavefront marcher, in its object space, for rays that have not hit
+// anything nearer yet.
+void marchFractal(const Context& c, RaySet& r, KernelStats& stats) {
+    if (!hasFractal(c)) return;
+    const Transform& transform = c.scene.fractal.transform;
+    const BoundingSphere<float>& b = c.fractal.bounds;
+    const Vec3<double> center{b.center.x, b.center.y, b.center.z};
+    const double radius = b.radius * 1.001;  // a surface grazing the sphere is not cut
+    thread_local MarchRequest request;
+    thread_local MarchResult result;
+    thread_local std::vector<uint32_t> marched;
+    request.clear();
+    marched.clear();
+    for (std::size_t i = 0; i < r.size(); ++i) {
+        const Vec3<double> o = embree::toObject(transform, r.origin[i]);
+        const Vec3<double> d = rotateFrame(transform.rotation, r.direction[i]);
+        double t0, t1;
+        if (!clipToSphere(o, d, center, radius, t0, t1)) continue;
+        t1 = std::min(t1, r.t[i] / transform.scale);
+        if (!(t1 > t0)) continue;
+        request.add(o, d, t0, t1, r.epsBase[i] / transform.scale, r.epsSlope[i]);
+        marched.push_back(uint32_t(i));
+    }
+    c.marcher.march(request, result, &stats);
+    for (std::size_t k = 0; k < marched.size(); ++k) {
+        const uint32_t i = marched[k];
+        r.steps[i] += result.steps[k];
+        if (!result.hit[k]) continue;
+        r.t[i] = result.t[k] * transform.scale;
+        r.id[i] = kFractalId;
+    }
+}
+
+// Nearest hits through Embree for everything in `mask`, closer than what each ray hit already.
+void traceEmbree(const Context& c, RaySet& r, unsigned mask, KernelStats& stats) {
+    for (std::size_t start = 0; start < r.size(); start += kPacket) {
+        const std::size_t count = std::min<std::size_t>(kPacket, r.size() - start);
+        alignas(64) int valid[kPacket];
+        alignas(64) RTCRayHit16 packet;
+        embree::QueryContext context;
+        context.stats = &stats;
+        context.epsBase = float(kInfinity), context.epsSlope = float(kInfinity);
+        for (std::size_t j = 0; j < kPacket; ++j) {
+            valid[j] = j < count ? -1 : 0;
+            const std::size_t i = start + std::min(j, count - 1);
+            packet.ray.org_x[j] = float(r.origin[i].x);
+            packet.ray.org_y[j] = float(r.origin[i].y);
+            packet.ray.org_z[j] = float(r.origin[i].z);
+            packet.ray.dir_x[j] = float(r.direction[i].x);
+            packet.ray.dir_y[j] = float(r.direction[i].y);
+            packet.ray.dir_z[j] = float(r.direction[i].z);
+            packet.ray.tnear[j] = 0;
+            packet.ray.tfar[j] = float(r.t[i]);
+            packet.ray.mask[j] = mask;
+            packet.ray.time[j] = 0;
+            packet.ray.id[j] = unsigned(j);
+            packet.ray.flags[j] = 0;
+            packet.hit.geomID[j] = RTC_INVALID_GEOMETRY_ID;
+            packet.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
+            // One threshold per packet: the finest of its rays (neighbours differ little).
+            context.epsBase = std::min(context.epsBase, float(r.epsBase[i]));
+            context.epsSlope = std::min(context.epsSlope, float(r.epsSlope[i]));
+        }
+        rtcIntersect16(valid, c.embree->get(), &context.embree, &packet);
+        for (std::size_t j = 0; j < count; ++j) {
+            if (packet.hit.geomID[j] == RTC_INVALID_GEOMETRY_ID) continue;
+            const std::size_t i = start + j;
+            r.t[i] = packet.ray.tfar[j];
+            r.id[i] = int(packet.hit.geomID[j]);
+            r.normal[i] = {packet.hit.Ng_x[j], packet.hit.Ng_y[j], packet.hit.Ng_z[j]};
+        }
+    }
+}
+
+// Rays toward lights or over the hemisphere: whether anything in `mask` blocks each before
+// tFar.
+struct OcclusionRays {
+    std::vector<Vec3<double>> origin, direction;
+    std::vector<double> tFar, epsBase;
+    std::vector<uint8_t> blocked;
+    void clear() { origin.clear(), direction.clear(), tFar.clear(), epsBase.clear(); }
+    void add(const Vec3<double>& o, const Vec3<double>& d, double t, double eps) {
+        origin.push_back(o), direction.push_back(d), tFar.push_back(t), epsBase.push_back(eps);
+    }
+};
+
+void occludedEmbree(const Context& c, OcclusionRays& rays, unsigned mask, KernelStats& stats) {
+    const std::size_t n = rays.origin.size();
+    rays.blocked.assign(n, 0);
+    for (std::size_t start = 0; start < n; start += kPacket) {
+        const std::size_t count = std::min<std::size_t>(kPacket, n - start);
+        alignas(64) int valid[kPacket];
+        alignas(64) RTCRay16 packet;
+        embree::QueryContext context;
+        context.stats = &stats;
+        context.epsBase = float(kInfinity), context.epsSlope = 0;
+        for (std::size_t j = 0; j < kPacket; ++j) {
+            valid[j] = j < count ? -1 : 0;
+            const std::size_t i = start + std::min(j, count - 1);
+            packet.org_x[j] = float(rays.origin[i].x);
+            packet.org_y[j] = float(rays.origin[i].y);
+            packet.org_z[j] = float(rays.origin[i].z);
+            packet.dir_x[j] = float(rays.direction[i].x);
+            packet.dir_y[j] = float(rays.direction[i].y);
+            packet.dir_z[j] = float(rays.direction[i].z);
+            packet.tnear[j] = 0;
+            packet.tfar[j] = float(rays.tFar[i]);
+            packet.mask[j] = mask;
+            packet.time[j] = 0;
+            packet.id[j] = unsigned(j);
+            packet.flags[j] = 0;
+            context.epsBase = std::min(context.epsBase, float(rays.epsBase[i]));
+        }
+        rtcOccluded16(valid, c.embree->get(), &context.embree, &packet);
+        for (std::size_t j = 0; j < count; ++j)
+            rays.blocked[start + j] = packet.tfar[j] == -std::numeric_limits<float>::infinity();
+    }
+}
+
+// ---- Stage 2: normals and albedo -------------------------------------------------------------
+
+void completeHits(const Context& c, RaySet& r, KernelStats& stats) {
+    const std::size_t n = r.size();
+    r.point.resize(n);
+    r.albedo.assign(n, Color{0, 0, 0});
+    r.smooth.assign(n, 0);
+    thread_local std::vector<uint32_t> fractalHits;
+    thread_local std::vector<float> hx, hy, hz, de, smooth, trap, gx, gy, gz;
+    thread_local std::vector<int32_t> iterations;
+    fractalHits.clear();
+    const Transform& transform = c.scene.fractal.transform;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (r.id[i] == 0) continue;
+        r.point[i] = r.origin[i] + r.direction[i] * r.t[i];
+        if (r.id[i] == kFractalId) {
+            fractalHits.push_back(uint32_t(i));
+            continue;
+        }
+        const ObjectDesc& object = c.scene.objects[std::size_t(r.id[i] - kFirstObjectId)];
+        Vec3<double> normal = normalize(r.normal[i]);
+        if (dot(normal, r.direction[i]) > 0) normal = -normal;
+        r.normal[i] = normal;
+        r.albedo[i] =
+            surfaceAlbedo(object.material, embree::toObject(object.transform, r.point[i]));
+    }
+    const std::size_t h = fractalHits.size();
+    if (h == 0) return;
+    for (auto* v : {&hx, &hy, &hz, &de, &smooth, &trap, &gx, &gy, &gz}) v->resize(h);
+    iterations.resize(h);
+    for (std::size_t k = 0; k < h; ++k) {
+        const Vec3<double> p = embree::toObject(transform, r.point[fractalHits[k]]);
+        hx[k] = float(p.x), hy[k] = float(p.y), hz[k] = float(p.z);
+    }
+    DistanceOutputs<float> out;
+    out.distance = de.data();
+    out.iterations = iterations.data();
+    out.smoothIterations = smooth.data();
+    out.trapMinNorm = trap.data();
+    out.gradient[0] = gx.data();
+    out.gradient[1] = gy.data();
+    out.gradient[2] = gz.data();
+    evaluateDistance(c.fractal, hx.data(), hy.data(), hz.data(), h, out, c.kernel, &stats);
+    const MaterialDesc& m = c.scene.fractal.material;
+    const int maxIterations = c.scene.fractal.params.maxIterations;
+    for (std::size_t k = 0; k < h; ++k) {
+        const uint32_t i = fractalHits[k];
+        const Vec3<double> g{gx[k], gy[k], gz[k]};
+        // Inside the set the gradient vanishes (DE = 0): face the viewer.
+        r.normal[i] = length(g) > 0 && std::isfinite(length(g))
+                          ? rotate(transform.rotation, normalize(g))
+                          : -r.direction[i];
+        r.smooth[i] = smooth[k];
+        if (m.coloring == Coloring::Trap)
+            r.albedo[i] = paletteColor(m, double(trap[k]) * 0.9);
+        else if (m.coloring == Coloring::Iterations)
+            r.albedo[i] = paletteColor(m, double(smooth[k]) / (maxIterations + 1) * 2.5);
+        else
+            r.albedo[i] = m.color;
+    }
+}
+
+// ---- Stage 3: lighting -----------------------------------------------------------------------
+
+Color background(const BackgroundDesc& b, const Vec3<double>& direction) {
+    const double u = std::clamp(0.5 * (direction.y + 1), 0.0, 1.0);
+    return b.bottom * (1 - u) + b.top * u;
+}
+
+struct Shaded {
+    std::vector<Color> color;
+    std::vector<float> shadow;  // intensity-weighted light visibility
+    std::vector<float> ao;
+};
+
+// Where secondary rays leave a hit: off the surface by enough to clear its threshold (the
+// fractal) or float rounding (surfaces).
+Vec3<double> leavingPoint(const Context& c, const RaySet& r, std::size_t i) {
+    if (r.id[i] == kFractalId)
+        return r.point[i] + r.normal[i] * (4 * r.footprint(i) * c.scene.fractal.detail);
+    const double scale =
+        std::max({std::abs(r.point[i].x), std::abs(r.point[i].y), std::abs(r.point[i].z), 1.0});
+    return r.point[i] + r.normal[i] * (2e-4 * scale);
+}
+
+// Visibility of light l from every hit: the fractal's penumbra (or hard shadow) times the
+// fraction of shadow rays to points of the light that no surface blocks.
+void lightVisibility(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys,
+                     const std::vector<Vec3<double>>& from, std::size_t l,
+                     std::vector<float>& visibility, KernelStats& stats) {
+    const LightDesc& light = c.scene.lights[l];
+    const std::size_t n = r.size();
+    visibility.assign(n, 1.0f);
+    if (!light.shadows) return;
+    const double detail = c.scene.fractal.detail;
+    if (hasFractal(c)) {
+        const Transform& transform = c.scene.fractal.transform;
+        const BoundingSphere<float>& b = c.fractal.bounds;
+        const Vec3<double> center{b.center.x, b.center.y, b.center.z};
+        const bool soft = light.radius > 0 || light.angle > 0;
+        thread_local MarchRequest request;
+        thread_local MarchResult result;
+        thread_local std::vector<uint32_t> marched;
+        request.clear();
+        marched.clear();
+        for (std::size_t i = 0; i < n; ++i) {
+            if (r.id[i] == 0) continue;
+            const LightSample centre = lightCentre(light, from[i]);
+            const Vec3<double> o = embree::toObject(transform, from[i]);
+            const Vec3<double> d = rotateFrame(transform.rotation, centre.direction);
+            double t0, t1;
+            if (!clipToSphere(o, d, center, b.radius * 1.001, t0, t1)) continue;
+            t1 = std::min(t1, centre.distance / transform.scale);
+            if (!(t1 > t0)) continue;
+            // A penumbra of the light's own angular size: the same width a surface's sampled
+            // shadow has, so the two agree where they meet.
+            request.add(o, d, t0, t1, r.footprint(i) / transform.scale, 0);
+            if (soft)
+                request.softness.push_back(float(1 / std::tan(lightAngularRadius(light, centre))));
+            marched.push_back(uint32_t(i));
+        }
+        c.marcher.march(request, result, &stats);
+        for (std::size_t k = 0; k < marched.size(); ++k)
+            visibility[marched[k]] = soft ? result.visibility[k] : (result.hit[k] ? 0.0f : 1.0f);
+    }
+    if (hasSurfaces(c)) {
+        const bool soft = light.radius > 0 || light.angle > 0;
+        const int samples = soft ? light.samples : 1;
+        thread_local OcclusionRays rays;
+        thread_local std::vector<uint32_t> source;
+        rays.clear();
+        source.clear();
+        for (std::size_t i = 0; i < n; ++i) {
+            if (r.id[i] == 0 || visibility[i] == 0) continue;
+            for (int s = 0; s < samples; ++s) {
+                double u = 0.5, v = 0.5;
+                if (soft) keys[r.owner[i]].uniform2(kLight + uint32_t(l), uint32_t(s), u, v);
+                const LightSample toLight =
+                    soft ? lightPoint(light, from[i], u, v) : lightCentre(light, from[i]);
+                const double far = std::isfinite(toLight.distance) ? toLight.distance : 1e30;
+                rays.add(from[i], toLight.direction, far, r.footprint(i) * detail);
+                source.push_back(uint32_t(i));
+            }
+        }
+        occludedEmbree(c, rays, embree::kSurfaceMask, stats);
+        thread_local std::vector<int> open;
+        open.assign(n, 0);
+        for (std::size_t k = 0; k < source.size(); ++k) open[source[k]] += !rays.blocked[k];
+        for (std::size_t i = 0; i < n; ++i)
+            if (r.id[i] != 0 && visibility[i] > 0) visibility[i] *= float(open[i]) / samples;
+    }
+}
+
+// Ambient occlusion in [0, 1] (1 = open) for every hit.
+void ambientOcclusion(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys,
+                      const std::vector<Vec3<double>>& from, std::vector<float>& ao,
+                      KernelStats& stats) {
+    const std::size_t n = r.size();
+    ao.assign(n, 1.0f);
+    const RenderDesc& settings = c.scene.render;
+    if (settings.aoSamples == 0) return;
+    const Transform& transform = c.scene.fractal.transform;
+
+    // The fractal's own crevices, from the estimate at five points along the normal: where the
+    // set is nearer than the probe's height, something occludes (Quilez; Hart et al.'s
+    // "distance-estimated ambient occlusion").
+    constexpr int kProbes = 5;
+    thread_local std::vector<uint32_t> probed;
+    thread_local std::vector<float> px, py, pz, de;
+    probed.clear(), px.clear(), py.clear(), pz.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+        if (r.id[i] != kFractalId) continue;
+        probed.push_back(uint32_t(i));
+        for (int k = 1; k <= kProbes; ++k) {
+            const double h = settings.aoRadius * k / kProbes;
+            const Vec3<double> p = embree::toObject(transform, r.point[i] + r.normal[i] * h);
+            px.push_back(float(p.x)), py.push_back(float(p.y)), pz.push_back(float(p.z));
+        }
+    }
+    if (!probed.empty()) {
+        de.resize(px.size());
+        DistanceOutputs<float> out;
+        out.distance = de.data();
+        evaluateDistance(c.fractal, px.data(), py.data(), pz.data(), px.size(), out, c.kernel,
+                         &stats);
+        for (std::size_t k = 0; k < probed.size(); ++k) {
+            double occlusion = 0, weight = 0.5, total = 0;
+            for (int p = 1; p <= kProbes; ++p, weight *= 0.5) {
+                const double h = settings.aoRadius * p / kProbes;
+                const double d = double(de[k * kProbes + p - 1]) * transform.scale;
+                occlusion += weight * std::max(0.0, h - d) / h;
+                total += weight;
+            }
+            ao[probed[k]] = float(std::clamp(1 - occlusion / total, 0.0, 1.0));
+        }
+    }
+
+    // Hemisphere rays through Embree: fractal hits ask the surfaces (the probes covered the
+    // fractal itself), surface hits ask everything, the fractal included as user geometry.
+    if (!c.embree) return;
+    for (unsigned mask : {embree::kSurfaceMask, embree::kEverythingMask}) {
+        if (mask == embree::kSurfaceMask && !hasSurfaces(c)) continue;
+        thread_local OcclusionRays rays;
+        thread_local std::vector<uint32_t> source;
+        rays.clear();
+        source.clear();
+        for (std::size_t i = 0; i < n; ++i) {
+            if (r.id[i] == 0 || (r.id[i] == kFractalId) != (mask == embree::kSurfaceMask)) continue;
+            for (int s = 0; s < settings.aoSamples; ++s) {
+                double u, v;
+                keys[r.owner[i]].uniform2(kAmbientOcclusion, uint32_t(s), u, v);
+                rays.add(from[i], cosineHemisphere(r.normal[i], u, v), settings.aoRadius,
+                         r.footprint(i) * c.scene.fractal.detail);
+                source.push_back(uint32_t(i));
+            }
+        }
+        if (source.empty()) continue;
+        occludedEmbree(c, rays, mask, stats);
+        thread_local std::vector<int> open;
+        open.assign(n, 0);
+        thread_local std::vector<uint8_t> asked;
+        asked.assign(n, 0);
+        for (std::size_t k = 0; k < source.size(); ++k) {
+            open[source[k]] += !rays.blocked[k];
+            asked[source[k]] = 1;
+        }
+        for (std::size_t i = 0; i < n; ++i)
+            if (asked[i]) ao[i] *= float(open[i]) / settings.aoSamples;
+    }
+}
+
+void shade(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys, Shaded& out,
+           KernelStats& stats) {
+    const Scene& scene = c.scene;
+    const std::size_t n = r.size();
+    out.color.resize(n);
+    out.shadow.assign(n, 0);
+    thread_local std::vector<Vec3<double>> from;
+    from.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+        if (r.id[i] != 0) from[i] = leavingPoint(c, r, i);
+    thread_local std::vector<std::vector<float>> visibility;
+    visibility.resize(scene.lights.size());
+    for (std::size_t l = 0; l < scene.lights.size(); ++l)
+        lightVisibility(c, r, keys, from, l, visibility[l], stats);
+    ambientOcclusion(c, r, keys, from, out.ao, stats);
+
+    double totalIntensity = 0;
+    for (const LightDesc& light : scene.lights) totalIntensity += light.intensity;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Color sky = background(scene.background, r.direction[i]);
+        if (r.id[i] == 0) {
+            out.color[i] = sky;
+            continue;
+        }
+        const MaterialDesc& m = materialOf(scene, r.id[i]);
+        const Color& base = r.albedo[i];
+        const Vec3<double>& normal = r.normal[i];
+        const Vec3<double> toEye = -r.direction[i];
+        Color shaded = base * (scene.render.ambient * out.ao[i]);
+        double lit = 0;
+        for (std::size_t l = 0; l < scene.lights.size(); ++l) {
+            const float v = visibility[l][i];
+            const LightDesc& light = scene.lights[l];
+            lit += light.intensity * v;
+            if (v <= 0) continue;
+            const LightSample toLight = lightCentre(light, r.point[i]);
+            const double lambert = std::max(0.0, dot(normal, toLight.direction));
+            if (lambert <= 0) continue;
+            const Vec3<double> half = normalize(toLight.direction + toEye);
+            const double specular =
+                m.specular * std::pow(std::max(0.0, dot(normal, half)), m.shininess);
+            const Color radiance = light.color * (light.intensity * toLight.falloff * v);
+            shaded += multiply(base * lambert + Color{specular, specular, specular}, radiance) *
+                      (1.0 / 3.14159265358979);
+        }
+        out.shadow[i] = totalIntensity > 0 ? float(lit / totalIntensity) : 1.0f;
+        const double fog = std::exp(-scene.render.fogDensity * r.t[i]);
+        out.color[i] = shaded * fog + sky * (1 - fog);
+    }
+}
+
+// ---- Stage 3b: one mirror bounce -------------------------------------------------------------
+
+void reflect(const Context& c, const RaySet& primary, const std::vector<SampleKey>& keys,
+             Shaded& shaded, KernelStats& stats) {
+    if (!c.embree) return;
+    thread_local RaySet bounce;
+    thread_local Shaded bounced;
+    thread_local std::vector<SampleKey> bounceKeys;
+    bounce.clear();
+    bounceKeys.clear();
+    for (std::size_t i = 0; i < primary.size(); ++i) {
+        if (primary.id[i] < kFirstObjectId) continue;
+        if (materialOf(c.scene, primary.id[i]).reflectivity <= 0) continue;
+        const Vec3<double>& d = primary.direction[i];
+        const Vec3<double>& n = primary.normal[i];
+        bounce.add(leavingPoint(c, primary, i), d - n * (2 * dot(d, n)), primary.footprint(i),
+                   primary.epsSlope[i], uint32_t(bounceKeys.size()));
+        bounceKeys.push_back(keys[primary.owner[i]]);
+    }
+    if (bounce.size() == 0) return;
+    traceEmbree(c, bounce, embree::kEverythingMask, stats);
+    completeHits(c, bounce, stats);
+    shade(c, bounce, bounceKeys, bounced, stats);
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < primary.size(); ++i) {
+        if (primary.id[i] < kFirstObjectId) continue;
+        const double reflectivity = materialOf(c.scene, primary.id[i]).reflectivity;
+        if (reflectivity <= 0) continue;
+        shaded.color[i] = shaded.color[i] * (1 - reflectivity) + bounced.color[k++] * reflectivity;
+    }
+}
+
+}  // namespace
+
+// ---- One tile --------------------------------------------------------------------------------
+
+void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffer& fb,
+                KernelStats& stats) {
+    const Scene& scene = c.scene;
+    const int samples = scene.image.samples;
+    const bool perspective = scene.camera.projection == Projection::Perspective;
+    const double pixelSize = c.camera.footprint(1.0);
+    const int tileWidth = tx1 - tx0;
+    const int tilePixels = tileWidth * (ty1 - ty0);
+
+    // Per-thread scratch, reused across tiles (see MarchRequest::clear).
+    thread_local RaySet rays;
+    thread_local Shaded shaded;
+    thread_local std::vector<SampleKey> keys;
+    thread_local std::vector<int> rayPixel;  // index into the tile's pixels
+    thread_local std::vector<Color> sum;
+    sum.assign(tilePixels, Color{0, 0, 0});
+
+    for (int s = 0; s < samples; ++s) {
+        if (c.cancel && c.cancel->load(std::memory_order_relaxed)) return;
+        rays.clear();
+        keys.clear();
+        rayPixel.clear();
+        for (int y = ty0; y < ty1; ++y)
+            for (int x = tx0; x < tx1; ++x) {
+                const SampleKey key(scene.image.seed, x, y, s);
+                // Stratified jitter: sample s of n falls in cell s of a ceil(sqrt(n))^2 grid.
+                double dx = 0.5, dy = 0.5;
+                if (samples > 1) {
+                    const int side = int(std::ceil(std::sqrt(double(samples))));
+                    dx = ((s % side) + unitFromHash(key.key)) / side;
+                    dy = ((s / side) + unitFromHash(mix(key.key))) / side;
+                }
+                double lensX = 0, lensY = 0;
+                if (c.camera.hasLens()) {
+                    double u, v;
+                    key.uniform2(kLens, 0, u, v);
+                    diskPoint(u, v, lensX, lensY);
+                }
+                const Ray ray = c.camera.ray(x + dx, y + dy, lensX, lensY);
+                rays.add(ray.origin, ray.direction, perspective ? 0.0 : pixelSize,
+                         perspective ? pixelSize : 0.0, uint32_t(keys.size()));
+                keys.push_back(key);
+                rayPixel.push_back((y - ty0) * tileWidth + (x - tx0));
+            }
+
+        if (c.fractalThroughEmbree && c.embree) {
+            traceEmbree(c, rays, embree::kEverythingMask, stats);
+        } else {
+            marchFractal(c, rays, stats);
+            if (hasSurfaces(c)) traceEmbree(c, rays, embree::kSurfaceMask, stats);
+        }
+        completeHits(c, rays, stats);
+        shade(c, rays, keys, shaded, stats);
+        reflect(c, rays, keys, shaded, stats);
+
+        // ---- Sums and the AOVs (AOVs from the first sample).
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+            sum[rayPixel[i]] += shaded.color[i];
+            if (s != 0) continue;
+            const int px = tx0 + rayPixel[i] % tileWidth - c.crop.x0;
+            const int py = ty0 + rayPixel[i] / tileWidth - c.crop.y0;
+            const std::size_t o = std::size_t(py) * fb.width + px;
+            if (!fb.steps.empty()) fb.steps[o] = float(rays.steps[i]);
+            if (rays.id[i] == 0) continue;
+            if (!fb.depth.empty()) fb.depth[o] = float(rays.t[i]);
+            for (int a = 0; a < 3; ++a) {
+                if (!fb.normal.empty()) fb.normal[3 * o + a] = float(rays.normal[i][a]);
+                if (!fb.position.empty()) fb.position[3 * o + a] = float(rays.point[i][a]);
+                if (!fb.albedo.empty()) fb.albedo[3 * o + a] = float(rays.albedo[i][a]);
+            }
+            fb.id[o] = float(rays.id[i]);
+            if (!fb.iterations.empty()) fb.iterations[o] = rays.smooth[i];
+            if (!fb.shadow.empty()) fb.shadow[o] = shaded.shadow[i];
+            if (!fb.ao.empty()) fb.ao[o] = shaded.ao[i];
+        }
+    }
+    for (int p = 0; p < tilePixels; ++p) {
+        const int px = tx0 + p % tileWidth - c.crop.x0;
+        const int py = ty0 + p / tileWidth - c.crop.y0;
+        const std::size_t o = std::size_t(py) * fb.width + px;
+        for (int a = 0; a < 3; ++a) fb.rgba[4 * o + a] = float(sum[p][a] / samples);
+        fb.rgba[4 * o + 3] = 1;
+    }
+}
+
+}  // namespace qjulia::render
