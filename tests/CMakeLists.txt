@@ -15,7 +15,9 @@ add_executable(qjulia_tests
     exactness_test.cpp
     anim_test.cpp
     robustness_test.cpp
-    mesh_test.cpp)
+    mesh_test.cpp
+    embree_test.cpp
+    lighting_test.cpp)
 target_include_directories(qjulia_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_tests PRIVATE qjulia_render qjulia_kernels qjulia_math GTest::gtest_main
                                            hwy::hwy TBB::tbb fmt::fmt)
@@ -116,7 +118,7 @@ set_tests_properties(slurm.job_array PROPERTIES LABELS slurm TIMEOUT 600 RUN_SER
 
 # ---- Bad input, class by class ---------------------------------------------------------------
 # Each case: a scene file's content (or a path), the exit code, and what stderr must say. The
-# output file must not exist afterwards. Mesh files come with the Embree scene (issue 5).
+# output file must not exist afterwards.
 set(bad_dir ${CMAKE_CURRENT_BINARY_DIR}/cli_bad)
 file(MAKE_DIRECTORY ${bad_dir} ${bad_dir}/a_directory.toml ${bad_dir}/out_is_a_dir.exr)
 file(WRITE ${bad_dir}/empty.toml "")
@@ -136,6 +138,13 @@ file(WRITE ${bad_dir}/ok.toml "[image]\nwidth = 8\nheight = 8\n")
 # Binary garbage and invalid UTF-8, byte for byte.
 string(ASCII 255 254 1 2 200 201 xff_bytes)
 file(WRITE ${bad_dir}/garbage_binary.toml "${xff_bytes}[image]\n")
+file(WRITE ${bad_dir}/truncated.ply "ply\nformat binary_little_endian 1.0\nelement vertex 1000\nproperty float x\nproperty float y\nproperty float z\nelement face 10\nproperty list uchar int vertex_indices\nend_header\n${xff_bytes}")
+file(WRITE ${bad_dir}/missing_mesh.toml "[[object]]\ntype = \"mesh\"\npath = \"no_such_mesh.obj\"\n")
+file(WRITE ${bad_dir}/corrupt.obj "v 0 0 0\nv 1 0 0\nf 1 2 7\n")
+file(WRITE ${bad_dir}/corrupt_mesh.toml "[[object]]\ntype = \"mesh\"\npath = \"corrupt.obj\"\n")
+file(WRITE ${bad_dir}/truncated_mesh.toml "[[object]]\ntype = \"mesh\"\npath = \"truncated.ply\"\n")
+file(WRITE ${bad_dir}/object_type.toml "[[object]]\ntype = \"sphre\"\n")
+file(WRITE ${bad_dir}/object_key.toml "[[object]]\ntype = \"sphere\"\nraduis = 2\n")
 string(ASCII 195 40 invalid_utf8)
 file(WRITE ${bad_dir}/invalid_utf8.toml "[output]\npath = \"out/${invalid_utf8}.exr\"\n")
 
@@ -162,6 +171,11 @@ set(bad_cases
     "output_is_a_directory|${bad_dir}/ok.toml|-o,${bad_dir}/out_is_a_dir.exr|1|out_is_a_dir.exr: it is a directory"
     "output_under_a_file|${bad_dir}/ok.toml|-o,${bad_dir}/ok.toml/x.exr|1|cannot write .*ok.toml/x.exr"
     "unknown_extension|${bad_dir}/ok.toml|-o,${bad_dir}/x.webpx|2|unknown extension '.webpx'"
+    "missing_mesh|${bad_dir}/missing_mesh.toml||2|missing_mesh.toml:3:8: 'object.0.path': cannot use the mesh: .*no_such_mesh.obj:1: no such file"
+    "corrupt_mesh|${bad_dir}/corrupt_mesh.toml||2|corrupt_mesh.toml:3:8: 'object.0.path': cannot use the mesh: .*corrupt.obj:3: "
+    "truncated_mesh|${bad_dir}/truncated_mesh.toml||2|truncated_mesh.toml:3:8: 'object.0.path': cannot use the mesh: .*truncated.ply:[0-9]+: "
+    "object_type|${bad_dir}/object_type.toml||2|object_type.toml:2:8: 'object.0.type': unknown value 'sphre'.*did you mean 'sphere'"
+    "object_key|${bad_dir}/object_key.toml||2|object_key.toml:3:1: 'object.0.raduis': unknown key. did you mean 'radius'"
     "bad_memory_limit|${bad_dir}/ok.toml|--memory-limit,lots|2|--memory-limit lots: expected a size"
     "over_memory_limit|${bad_dir}/ok.toml|--width,4000,--height,4000,--memory-limit,1M|2|needs about .* over the memory limit of 1.0 MiB")
 foreach(case ${bad_cases})

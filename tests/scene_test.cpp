@@ -195,6 +195,131 @@ TEST(SceneReader, OverridesCreateOnlyAFewArrayElements) {
 
 // Every seed and every input a fuzzer once crashed on, through the scene and the mesh readers:
 // each parses, or fails with a SceneError or a MeshError.
+// ---- Objects, lights, lens and looks (issue 5) -----------------------------------------------
+
+TEST(SceneObjects, ReadsEveryKindWithTransformAndMaterial) {
+    const std::string dir = ::testing::TempDir() + "/objects";
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir + "/tri.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 4 3\n";
+    const std::string text = R"(
+[[object]]
+type = "plane"
+point = [0, -1, 0]
+normal = [0, 2, 0]
+size = 4
+material = { color = [0.5, 0.5, 0.5], checker = [0.1, 0.1, 0.1], checker_size = 0.25, reflectivity = 0.3 }
+[[object]]
+type = "sphere"
+center = [1, 2, 3]
+radius = 0.5
+translate = [0, 1, 0]
+rotation = [0, 0, 2, 0]
+scale = 2
+[[object]]
+type = "box"
+size = [1, 2, 3]
+axis = [0, 0, 1]
+degrees = 90
+[[object]]
+type = "mesh"
+path = "tri.obj"
+)";
+    std::ofstream(dir + "/scene.toml") << text;
+    const Scene s = loadScene(dir + "/scene.toml");
+    ASSERT_EQ(s.objects.size(), 4u);
+    EXPECT_EQ(s.objects[0].type, ObjectType::Plane);
+    EXPECT_EQ(s.objects[0].size, 4);
+    EXPECT_EQ(s.objects[0].material.reflectivity, 0.3);
+    ASSERT_TRUE(s.objects[0].material.checkerColor.has_value());
+    EXPECT_EQ(s.objects[0].material.checkerSize, 0.25);
+    EXPECT_EQ(s.objects[1].point.z, 3);
+    EXPECT_EQ(s.objects[1].transform.scale, 2);
+    EXPECT_NEAR(s.objects[1].transform.rotation.y, 1, 1e-12) << "normalised";
+    EXPECT_NEAR(s.objects[2].transform.rotation.w, std::sqrt(0.5), 1e-12);
+    EXPECT_NEAR(s.objects[2].transform.rotation.z, std::sqrt(0.5), 1e-12);
+    ASSERT_TRUE(s.objects[3].mesh);
+    EXPECT_EQ(s.objects[3].mesh->triangles.size(), 2u) << "the quad is triangulated";
+}
+
+TEST(SceneObjects, RejectsWhatCannotBeRendered) {
+    EXPECT_EQ(errorOf("[[object]]\nradius = 1\n").message(),
+              "every [[object]] needs a type: plane, sphere, box or mesh");
+    EXPECT_EQ(errorOf("[[object]]\ntype = \"sphere\"\nradius = 0\n").key(), "object.0.radius");
+    EXPECT_EQ(errorOf("[[object]]\ntype = \"box\"\nsize = [1, 0, 1]\n").key(), "object.0.size");
+    EXPECT_EQ(errorOf("[[object]]\ntype = \"plane\"\nnormal = [0, 0, 0]\n").key(),
+              "object.0.normal");
+    EXPECT_EQ(errorOf("[[object]]\ntype = \"mesh\"\n").message(),
+              "a mesh needs path = \"file.obj\" (or .ply)");
+    EXPECT_EQ(
+        errorOf("[[object]]\ntype = \"sphere\"\nrotation = [1, 0, 0, 0]\naxis = [0, 1, 0]\n").key(),
+        "object.0.rotation");
+    EXPECT_EQ(errorOf("[[object]]\ntype = \"sphere\"\ndegrees = 30\n").message(),
+              "needs an axis = [x, y, z]");
+    const SceneError mirror =
+        errorOf("[[object]]\ntype = \"plane\"\nmaterial = { reflectivity = 1.5 }\n");
+    EXPECT_EQ(mirror.key(), "object.0.material.reflectivity");
+    // Fractal-only and surface-only material keys stay where they mean something.
+    EXPECT_EQ(errorOf("[[object]]\ntype = \"plane\"\nmaterial = { palette = \"fire\" }\n").key(),
+              "object.0.material.palette");
+    EXPECT_EQ(errorOf("[fractal]\nmaterial = { reflectivity = 0.5 }\n").key(),
+              "fractal.material.reflectivity");
+    EXPECT_EQ(errorOf("[[object]]\ntype = \"mesh\"\npath = \"x.stl\"\n").key(), "object.0.path");
+}
+
+TEST(SceneObjects, LightSizesBelongToTheirKind) {
+    const Scene s = parseScene(R"(
+[[light]]
+type = "point"
+radius = 0.5
+samples = 9
+[[light]]
+type = "directional"
+angle = 2.5
+)",
+                               "lights.toml");
+    EXPECT_EQ(s.lights[0].radius, 0.5);
+    EXPECT_EQ(s.lights[0].samples, 9);
+    EXPECT_EQ(s.lights[1].angle, 2.5);
+    EXPECT_EQ(errorOf("[[light]]\ntype = \"point\"\nangle = 2\n").message(),
+              "a point light's size is its radius");
+    EXPECT_EQ(errorOf("[[light]]\nradius = 2\n").message(),
+              "a directional light's size is its angle, in degrees");
+    EXPECT_EQ(errorOf("[[light]]\nangle = 90\n").key(), "light.0.angle");
+    EXPECT_EQ(errorOf("[[light]]\nsamples = 0\n").key(), "light.0.samples");
+}
+
+TEST(SceneObjects, LensPalettesToneMappingAndOcclusion) {
+    const Scene s = parseScene(R"(
+[camera]
+aperture = 0.1
+focus_distance = 2.5
+[fractal]
+material = { palette = [[0, 0, 0], [1, 0.5, 0], [1, 1, 1]] }
+transform = { translate = [1, 0, 0], rotation = [1, 0, 0, 0], scale = 0.5 }
+[render]
+tonemap = "filmic"
+ao_samples = 8
+ao_radius = 0.25
+)",
+                               "look.toml");
+    EXPECT_EQ(s.camera.aperture, 0.1);
+    EXPECT_EQ(s.camera.focusDistance, 2.5);
+    EXPECT_EQ(s.fractal.material.palette.name, "custom");
+    EXPECT_EQ(s.fractal.material.palette.stops.size(), 3u);
+    EXPECT_EQ(s.fractal.transform.scale, 0.5);
+    EXPECT_TRUE(s.render.filmic);
+    EXPECT_EQ(s.render.aoSamples, 8);
+    EXPECT_EQ(errorOf("[fractal]\nmaterial = { palette = \"fier\" }\n").message(),
+              "unknown value 'fier'; expected one of: cosine, fire, ice, viridis (did you mean "
+              "'fire'?)");
+    EXPECT_EQ(errorOf("[fractal]\nmaterial = { palette = [[1, 1, 1]] }\n").key(),
+              "fractal.material.palette");
+    EXPECT_EQ(errorOf("[render]\ntonemap = \"aces\"\n").key(), "render.tonemap");
+    EXPECT_EQ(errorOf("[fractal]\ntransform = { scale = 0 }\n").key(), "fractal.transform.scale");
+    EXPECT_EQ(errorOf("[fractal]\ntransform = { scael = 2 }\n").message(),
+              "unknown key; did you mean 'scale'?");
+}
+
 TEST(SceneFuzz, CorpusAndRegressions) {
     int inputs = 0;
     for (const char* folder :

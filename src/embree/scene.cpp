@@ -129,6 +129,7 @@ void marchPacket(const FractalObject& fractal, const int* valid, RTCRayN* ray, R
                  unsigned n, unsigned geomID, const RTCIntersectContext* embreeContext,
                  bool anyHit) {
     const auto* context = reinterpret_cast<const QueryContext*>(embreeContext);
+    if (context->packetSizes && n <= 16) ++(*context->packetSizes)[n];
     const Transform& transform = fractal.transform;
     const BoundingSphere<float>& bounds = fractal.bounds;
     const Vec3<double> center{bounds.center.x, bounds.center.y, bounds.center.z};

@@ -16,6 +16,7 @@
 #include <qjulia/kernels.h>
 #include <qjulia/scene.h>
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -40,6 +41,8 @@ struct QueryContext {
     float epsBase = 1e-4f;
     float epsSlope = 0;
     KernelStats* stats = nullptr;
+    // When set, the fractal's callbacks count the packets they receive by size N (tests).
+    std::array<uint64_t, 17>* packetSizes = nullptr;
 
     QueryContext() { rtcInitIntersectContext(&embree); }
 };

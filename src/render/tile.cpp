@@ -255,21 +255,27 @@ struct Shaded {
     std::vector<float> ao;
 };
 
-// Where secondary rays leave a hit: off the surface by enough to clear its threshold (the
-// fractal) or float rounding (surfaces).
-Vec3<double> leavingPoint(const Context& c, const RaySet& r, std::size_t i) {
-    if (r.id[i] == kFractalId)
+// Where secondary rays leave a hit. Rays that the marcher follows must clear the fractal's hit
+// threshold, four footprints; rays that only Embree's surfaces see need to clear float rounding
+// alone (from a fractal hit, four footprints of a small render would carry them visibly past
+// a surface's shadow edge).
+Vec3<double> leavingPoint(const Context& c, const RaySet& r, std::size_t i, bool marched) {
+    if (marched && r.id[i] == kFractalId)
         return r.point[i] + r.normal[i] * (4 * r.footprint(i) * c.scene.fractal.detail);
     const double scale =
         std::max({std::abs(r.point[i].x), std::abs(r.point[i].y), std::abs(r.point[i].z), 1.0});
     return r.point[i] + r.normal[i] * (2e-4 * scale);
 }
 
+struct LeavingPoints {
+    std::vector<Vec3<double>> marched, traced;  // for the marcher; for Embree's surfaces
+};
+
 // Visibility of light l from every hit: the fractal's penumbra (or hard shadow) times the
 // fraction of shadow rays to points of the light that no surface blocks.
 void lightVisibility(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys,
-                     const std::vector<Vec3<double>>& from, std::size_t l,
-                     std::vector<float>& visibility, KernelStats& stats) {
+                     const LeavingPoints& from, std::size_t l, std::vector<float>& visibility,
+                     KernelStats& stats) {
     const LightDesc& light = c.scene.lights[l];
     const std::size_t n = r.size();
     visibility.assign(n, 1.0f);
@@ -287,8 +293,8 @@ void lightVisibility(const Context& c, const RaySet& r, const std::vector<Sample
         marched.clear();
         for (std::size_t i = 0; i < n; ++i) {
             if (r.id[i] == 0) continue;
-            const LightSample centre = lightCentre(light, from[i]);
-            const Vec3<double> o = embree::toObject(transform, from[i]);
+            const LightSample centre = lightCentre(light, from.marched[i]);
+            const Vec3<double> o = embree::toObject(transform, from.marched[i]);
             const Vec3<double> d = rotateFrame(transform.rotation, centre.direction);
             double t0, t1;
             if (!clipToSphere(o, d, center, b.radius * 1.001, t0, t1)) continue;
@@ -317,10 +323,10 @@ void lightVisibility(const Context& c, const RaySet& r, const std::vector<Sample
             for (int s = 0; s < samples; ++s) {
                 double u = 0.5, v = 0.5;
                 if (soft) keys[r.owner[i]].uniform2(kLight + uint32_t(l), uint32_t(s), u, v);
-                const LightSample toLight =
-                    soft ? lightPoint(light, from[i], u, v) : lightCentre(light, from[i]);
+                const LightSample toLight = soft ? lightPoint(light, from.traced[i], u, v)
+                                                 : lightCentre(light, from.traced[i]);
                 const double far = std::isfinite(toLight.distance) ? toLight.distance : 1e30;
-                rays.add(from[i], toLight.direction, far, r.footprint(i) * detail);
+                rays.add(from.traced[i], toLight.direction, far, r.footprint(i) * detail);
                 source.push_back(uint32_t(i));
             }
         }
@@ -335,8 +341,7 @@ void lightVisibility(const Context& c, const RaySet& r, const std::vector<Sample
 
 // Ambient occlusion in [0, 1] (1 = open) for every hit.
 void ambientOcclusion(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys,
-                      const std::vector<Vec3<double>>& from, std::vector<float>& ao,
-                      KernelStats& stats) {
+                      const LeavingPoints& from, std::vector<float>& ao, KernelStats& stats) {
     const std::size_t n = r.size();
     ao.assign(n, 1.0f);
     const RenderDesc& settings = c.scene.render;
@@ -391,7 +396,7 @@ void ambientOcclusion(const Context& c, const RaySet& r, const std::vector<Sampl
             for (int s = 0; s < settings.aoSamples; ++s) {
                 double u, v;
                 keys[r.owner[i]].uniform2(kAmbientOcclusion, uint32_t(s), u, v);
-                rays.add(from[i], cosineHemisphere(r.normal[i], u, v), settings.aoRadius,
+                rays.add(from.traced[i], cosineHemisphere(r.normal[i], u, v), settings.aoRadius,
                          r.footprint(i) * c.scene.fractal.detail);
                 source.push_back(uint32_t(i));
             }
@@ -417,10 +422,14 @@ void shade(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys
     const std::size_t n = r.size();
     out.color.resize(n);
     out.shadow.assign(n, 0);
-    thread_local std::vector<Vec3<double>> from;
-    from.resize(n);
-    for (std::size_t i = 0; i < n; ++i)
-        if (r.id[i] != 0) from[i] = leavingPoint(c, r, i);
+    thread_local LeavingPoints from;
+    from.marched.resize(n);
+    from.traced.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (r.id[i] == 0) continue;
+        from.marched[i] = leavingPoint(c, r, i, true);
+        from.traced[i] = leavingPoint(c, r, i, false);
+    }
     thread_local std::vector<std::vector<float>> visibility;
     visibility.resize(scene.lights.size());
     for (std::size_t l = 0; l < scene.lights.size(); ++l)
@@ -477,8 +486,8 @@ void reflect(const Context& c, const RaySet& primary, const std::vector<SampleKe
         if (materialOf(c.scene, primary.id[i]).reflectivity <= 0) continue;
         const Vec3<double>& d = primary.direction[i];
         const Vec3<double>& n = primary.normal[i];
-        bounce.add(leavingPoint(c, primary, i), d - n * (2 * dot(d, n)), primary.footprint(i),
-                   primary.epsSlope[i], uint32_t(bounceKeys.size()));
+        bounce.add(leavingPoint(c, primary, i, false), d - n * (2 * dot(d, n)),
+                   primary.footprint(i), primary.epsSlope[i], uint32_t(bounceKeys.size()));
         bounceKeys.push_back(keys[primary.owner[i]]);
     }
     if (bounce.size() == 0) return;
