@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build/release}
-for name in default julia-cubic mandelbrot-4d floor-sun mesh-beside mirror-floor dof-closeup; do
+for name in default julia-cubic mandelbrot-4d floor-sun mesh-beside mirror-floor dof-closeup fractal-pair; do
     "$build/qjulia" render "scenes/$name.toml" -o "tests/golden/$name.exr" \
         --preview "out/golden-$name.png" --width 64 --height 64 -q
 done

@@ -91,7 +91,7 @@ TEST(EmbreeScene, ManyScenesOnOneDeviceComeAndGo) {
     embree::Device device;
     std::vector<ObjectDesc> objects{object(ObjectType::Sphere), object(ObjectType::Box)};
     for (int round = 0; round < 20; ++round) {
-        embree::Scene scene(device, objects, nullptr);
+        embree::Scene scene(device, objects, {});
         EXPECT_TRUE(scene.hasSurfaces());
         EXPECT_TRUE(intersect1(scene, {0, 0, 5}, {0, 0, -1}).hit);
     }
@@ -105,7 +105,7 @@ TEST(EmbreePrimitives, InfinitePlaneHitsWhereTheRayMeetsIt) {
     ObjectDesc plane = object(ObjectType::Plane);
     plane.point = {0, -1, 0};
     plane.transform.translate = {0, -0.5, 0};  // the plane ends at y = -1.5
-    embree::Scene scene(device, {plane}, nullptr);
+    embree::Scene scene(device, {plane}, {});
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(-1, 1);
     for (int k = 0; k < 200; ++k) {
@@ -126,7 +126,7 @@ TEST(EmbreePrimitives, FinitePlaneIsASquareOfItsSize) {
     square.normal = {0, 0, 1};
     square.size = 2;
     square.transform.rotation = fromAxisAngle(Vec3<double>{0, 0, 1}, std::numbers::pi / 4);
-    embree::Scene scene(device, {square}, nullptr);
+    embree::Scene scene(device, {square}, {});
     // Rotated 45 degrees about its normal: a diamond with corners at distance sqrt(2) on the axes.
     EXPECT_TRUE(intersect1(scene, {1.35, 0, 3}, {0, 0, -1}).hit);
     EXPECT_FALSE(intersect1(scene, {0.9, 0.9, 3}, {0, 0, -1}).hit);
@@ -141,7 +141,7 @@ TEST(EmbreePrimitives, SphereMatchesTheQuadraticsRoot) {
     sphere.point = {0.5, 0, 0};
     sphere.radius = 0.5;
     sphere.transform.scale = 2;  // centre (1, 0, 0), radius 1
-    embree::Scene scene(device, {sphere}, nullptr);
+    embree::Scene scene(device, {sphere}, {});
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> u(-0.7, 0.7);
     for (int k = 0; k < 200; ++k) {
@@ -163,7 +163,7 @@ TEST(EmbreePrimitives, BoxFacesAreWhereItsSizeAndTransformPutThem) {
     box.extent = {2, 1, 0.5};
     box.transform.translate = {0, 1, 0};
     box.transform.rotation = fromAxisAngle(Vec3<double>{0, 1, 0}, std::numbers::pi / 2);
-    embree::Scene scene(device, {box}, nullptr);
+    embree::Scene scene(device, {box}, {});
     // After a quarter turn about y the x extent (2) lies along z, the z extent (0.5) along x.
     const Hit fromFront = intersect1(scene, {0, 1, 5}, {0, 0, -1});
     ASSERT_TRUE(fromFront.hit);
@@ -187,7 +187,7 @@ TEST(EmbreePrimitives, MeshTrianglesAreTransformed) {
     o.mesh = mesh;
     o.transform.scale = 3;
     o.transform.translate = {0, 0, -2};
-    embree::Scene scene(device, {o}, nullptr);
+    embree::Scene scene(device, {o}, {});
     const Hit h = intersect1(scene, {1, 1, 0}, {0, 0, -1});  // inside the scaled triangle
     ASSERT_TRUE(h.hit);
     EXPECT_NEAR(h.t, 2, 1e-6);
@@ -204,7 +204,7 @@ TEST(EmbreePrimitives, MasksSeparateSurfacesFromTheFractal) {
     ObjectDesc wall = object(ObjectType::Plane);
     wall.point = {0, 0, -3};
     wall.normal = {0, 0, 1};
-    embree::Scene scene(device, {wall}, &fractalObject);
+    embree::Scene scene(device, {wall}, {&fractalObject});
     const Hit everything = intersect1(scene, {0, 0, 5}, {0, 0, -1});
     const Hit surfaces = intersect1(scene, {0, 0, 5}, {0, 0, -1}, embree::kSurfaceMask);
     ASSERT_TRUE(everything.hit && surfaces.hit);
@@ -288,7 +288,7 @@ TEST_F(FractalPackets, EveryPacketSizeAgreesWithTheMarcher) {
 
     embree::Device device;
     const embree::FractalObject object{&marcher, fractal.bounds, {}};
-    embree::Scene scene(device, {}, &object);
+    embree::Scene scene(device, {}, {&object});
     for (int n : {1, 4, 8, 16}) {
         std::array<uint64_t, 17> sizes{};
         embree::QueryContext context;
@@ -350,7 +350,7 @@ TEST_F(FractalPackets, OcclusionAgreesWithTheMarcherAndHonoursTfar) {
     reference(0.004f, hit, t);
     embree::Device device;
     const embree::FractalObject object{&marcher, fractal.bounds, {}};
-    embree::Scene scene(device, {}, &object);
+    embree::Scene scene(device, {}, {&object});
     embree::QueryContext context;
     context.epsBase = 0;
     context.epsSlope = 0.004f;
@@ -378,7 +378,7 @@ TEST(FractalUserGeometry, BoundsFollowTheTransform) {
     moved.scale = 0.5;
     embree::Device device;
     const embree::FractalObject object{&marcher, fractal.bounds, moved};
-    embree::Scene scene(device, {}, &object);
+    embree::Scene scene(device, {}, {&object});
     RTCBounds bounds;
     rtcGetSceneBounds(scene.get(), &bounds);
     const double r = fractal.bounds.radius * 1.001 * 0.5;
@@ -387,7 +387,7 @@ TEST(FractalUserGeometry, BoundsFollowTheTransform) {
     // A ray through the moved set hits it at half the distance it had from twice as far away in
     // the unmoved scene; the original place is empty.
     const embree::FractalObject inPlace{&marcher, fractal.bounds, {}};
-    embree::Scene unmoved(device, {}, &inPlace);
+    embree::Scene unmoved(device, {}, {&inPlace});
     const Hit original = intersect1(unmoved, {0, 0, 10}, {0, 0, -1});
     const Hit scaled = intersect1(scene, {10, 0, 5}, {0, 0, -1});
     ASSERT_TRUE(original.hit && scaled.hit);

@@ -46,7 +46,8 @@ TEST_P(GoldenImage, MatchesTheReference) {
 
 INSTANTIATE_TEST_SUITE_P(Scenes, GoldenImage,
                          ::testing::Values("default", "julia-cubic", "mandelbrot-4d", "floor-sun",
-                                           "mesh-beside", "mirror-floor", "dof-closeup"),
+                                           "mesh-beside", "mirror-floor", "dof-closeup",
+                                           "fractal-pair"),
                          [](const auto& info) {
                              std::string n = info.param;
                              for (char& c : n)

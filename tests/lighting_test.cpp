@@ -159,6 +159,49 @@ angle = )" + std::to_string(angle) + "\n",
     EXPECT_GT(boxPenumbra, 5);
 }
 
+TEST(Shadows, TwoFractalsEachKeepTheirIdAndOneShadowsTheOther) {
+    // [fractal] on the left; an [[object]] fractal, the cubic set, on the right; light from the
+    // right, so the second darkens the first.
+    const std::string left = R"(
+[image]
+width = 80
+height = 48
+[camera]
+position = [0.0, 0.5, 5.0]
+fov = 45.0
+[fractal]
+slice = { basis = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]] }
+transform = { translate = [-1.3, 0.0, 0.0] }
+[[light]]
+type = "directional"
+direction = [-1.0, -0.1, 0.0]
+)";
+    const std::string both = left + R"(
+[[object]]
+type = "fractal"
+power = 3
+c = [-0.1, 0.6, 0.2, 0.0]
+slice = { basis = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]] }
+translate = [1.1, 0.0, 0.0]
+scale = 1.1
+)";
+    const Framebuffer alone = render(scene::parseScene(left, "left.toml"));
+    const Framebuffer pair = render(scene::parseScene(both, "both.toml"));
+    int first = 0, second = 0, darkened = 0, brightened = 0;
+    for (std::size_t p = 0; p < pair.id.size(); ++p) {
+        first += pair.id[p] == kFractalId;
+        second += pair.id[p] == kFirstObjectId;
+        if (pair.id[p] == kFractalId && alone.id[p] == kFractalId) {
+            darkened += pair.shadow[p] < alone.shadow[p];
+            brightened += pair.shadow[p] > alone.shadow[p];
+        }
+    }
+    EXPECT_GT(first, 100);
+    EXPECT_GT(second, 100);
+    EXPECT_GT(darkened, 20) << "the right fractal shadows the left one";
+    EXPECT_EQ(brightened, 0);
+}
+
 // ---- Ambient occlusion, reflection, lens -----------------------------------------------------
 
 TEST(AmbientOcclusion, DarkensTheFloorBesideTheFractalAndNotFarAway) {

@@ -243,7 +243,7 @@ path = "tri.obj"
 
 TEST(SceneObjects, RejectsWhatCannotBeRendered) {
     EXPECT_EQ(errorOf("[[object]]\nradius = 1\n").message(),
-              "every [[object]] needs a type: plane, sphere, box or mesh");
+              "every [[object]] needs a type: plane, sphere, box, mesh or fractal");
     EXPECT_EQ(errorOf("[[object]]\ntype = \"sphere\"\nradius = 0\n").key(), "object.0.radius");
     EXPECT_EQ(errorOf("[[object]]\ntype = \"box\"\nsize = [1, 0, 1]\n").key(), "object.0.size");
     EXPECT_EQ(errorOf("[[object]]\ntype = \"plane\"\nnormal = [0, 0, 0]\n").key(),

@@ -70,14 +70,21 @@ struct MaterialDesc {
     double checkerSize = 1;
 };
 
-// ---- Auxiliary objects ([[object]]), traced by Embree ---------------------------------------
+struct FractalDesc {
+    FractalParams<double> params;  // formula, power, c, z0, iterations, bailout, slice, rotation
+    double detail = 1;             // hit threshold in pixel footprints
+    MaterialDesc material;
+    Transform transform;  // where the fractal's object space sits in the world
+};
+
+// ---- More objects ([[object]]): surfaces traced by Embree, and further fractals -------------
 
 struct TriangleMesh {
     std::vector<Vec3<float>> positions;
     std::vector<std::array<uint32_t, 3>> triangles;
 };
 
-enum class ObjectType { Plane, Sphere, Box, Mesh };
+enum class ObjectType { Plane, Sphere, Box, Mesh, Fractal };
 
 struct ObjectDesc {
     ObjectType type = ObjectType::Plane;
@@ -94,13 +101,8 @@ struct ObjectDesc {
     // Mesh: the file (as written in the scene) and its triangles, read with the scene.
     std::string path;
     std::shared_ptr<const TriangleMesh> mesh;
-};
-
-struct FractalDesc {
-    FractalParams<double> params;  // formula, power, c, z0, iterations, bailout, slice, rotation
-    double detail = 1;             // hit threshold in pixel footprints
-    MaterialDesc material;
-    Transform transform;  // where the fractal's object space sits in the world
+    // Fractal: one more fractal, with its own transform and material (those above are unused).
+    std::shared_ptr<const FractalDesc> fractal;
 };
 
 enum class LightType { Directional, Point };

@@ -143,7 +143,7 @@ void marchPacket(const FractalObject& fractal, const int* valid, RTCRayN* ray, R
     lane.clear();
     worldPerObject.clear();
     for (unsigned i = 0; i < n; ++i) {
-        if (valid[i] != -1 || !(RTCRayN_mask(ray, n, i) & kFractalMask)) continue;
+        if (valid[i] != -1 || !(RTCRayN_mask(ray, n, i) & fractal.mask)) continue;
         const Vec3<double> d = rayDirection(ray, n, i);
         const double speed = length(d);  // Embree rays need not have unit directions
         if (!(speed > 0)) continue;
@@ -212,16 +212,19 @@ void boxTriangles(const ObjectDesc& box, std::vector<Vec3<float>>& positions,
 
 // ---- Scene -----------------------------------------------------------------------------------
 
-Scene::Scene(Device& device, const std::vector<ObjectDesc>& objects, const FractalObject* fractal)
+Scene::Scene(Device& device, const std::vector<ObjectDesc>& objects,
+             const std::vector<const FractalObject*>& fractals)
     : device_(device) {
     scene_ = rtcNewScene(device.get());
     device.check("rtcNewScene");
     try {
-        if (fractal) addFractal(*fractal, kFractalId);
+        for (const FractalObject* fractal : fractals) addFractal(*fractal);
         for (std::size_t i = 0; i < objects.size(); ++i) {
             const ObjectDesc& o = objects[i];
             const unsigned id = unsigned(kFirstObjectId + i);
             switch (o.type) {
+                case ObjectType::Fractal:
+                    continue;  // among `fractals`
                 case ObjectType::Plane:
                     if (o.size > 0) {
                         // A finite plane is a square: two triangles, exact in float.
@@ -343,7 +346,7 @@ void Scene::addSphere(const ObjectDesc& o, unsigned id) {
     attach(device_, scene_, g, kSurfaceMask, id);
 }
 
-void Scene::addFractal(const FractalObject& fractal, unsigned id) {
+void Scene::addFractal(const FractalObject& fractal) {
     if (fractal.bounds.empty) return;  // the slice misses the set: nothing to hit
     RTCGeometry g = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_USER);
     device_.check("rtcNewGeometry(user)");
@@ -352,7 +355,7 @@ void Scene::addFractal(const FractalObject& fractal, unsigned id) {
     rtcSetGeometryBoundsFunction(g, fractalBounds, nullptr);
     rtcSetGeometryIntersectFunction(g, fractalIntersect);
     rtcSetGeometryOccludedFunction(g, fractalOccluded);
-    attach(device_, scene_, g, kFractalMask, id);
+    attach(device_, scene_, g, fractal.mask, fractal.id);
 }
 
 }  // namespace qjulia::embree

@@ -27,9 +27,12 @@ namespace qjulia::embree {
 
 // ---- Ray masks -------------------------------------------------------------------------------
 
+// Bit 0: every surface. Bits 1..31: one per fractal, so that a fractal's own ambient-occlusion
+// rays can skip it (its distance-estimate probes cover it) and still see the others; fractals
+// from the 31st on share bit 31.
 constexpr unsigned kSurfaceMask = 1;
-constexpr unsigned kFractalMask = 2;
-constexpr unsigned kEverythingMask = kSurfaceMask | kFractalMask;
+constexpr unsigned kEverythingMask = ~0u;
+constexpr unsigned fractalMask(std::size_t index) { return 2u << (index < 30 ? index : 30); }
 
 // ---- Query context ---------------------------------------------------------------------------
 
@@ -59,15 +62,18 @@ struct FractalObject {
     const render::Marcher* marcher = nullptr;
     BoundingSphere<float> bounds;  // object space
     Transform transform;
+    unsigned id = kFractalId;  // its geometry ID, the `id` AOV's
+    unsigned mask = fractalMask(0);
 };
 
 // ---- Scene -----------------------------------------------------------------------------------
 
 class Scene {
   public:
-    // Builds and commits the scene. `fractal` may be null for a scene of surfaces only. Throws
-    // EmbreeError.
-    Scene(Device& device, const std::vector<ObjectDesc>& objects, const FractalObject* fractal);
+    // Builds and commits the scene: the surfaces among `objects` (fractal objects are skipped;
+    // they come as `fractals`, which must outlive the scene). Throws EmbreeError.
+    Scene(Device& device, const std::vector<ObjectDesc>& objects,
+          const std::vector<const FractalObject*>& fractals);
     ~Scene();
     Scene(const Scene&) = delete;
     Scene& operator=(const Scene&) = delete;
@@ -80,7 +86,7 @@ class Scene {
     void addTriangles(const std::vector<Vec3<float>>& positions,
                       const std::vector<std::array<uint32_t, 3>>& triangles, unsigned id);
     void addSphere(const ObjectDesc& object, unsigned id);
-    void addFractal(const FractalObject& fractal, unsigned id);
+    void addFractal(const FractalObject& fractal);
 
     Device& device_;
     RTCScene scene_ = nullptr;

@@ -106,16 +106,33 @@ void renderBands(const Scene& scene, const RenderOptions& options, RenderStats& 
         crop = {0, 0, scene.image.width, scene.image.height};
 
     const Camera camera(scene.camera, scene.image.width, scene.image.height);
-    const PreparedFractal<float> fractal = prepareFloatFractal(scene.fractal.params);
-    const Marcher marcher(fractal, scene.fractal.detail, scene.render.maxSteps, options.kernel);
-    // Embree only when there is something for it to hold: a scene of the fractal alone is the
+    // The fractals: [fractal], then the [[object]]s of type "fractal". One whose slice misses
+    // its set has nothing to trace and is left out.
+    std::vector<std::unique_ptr<FractalInstance>> fractals;
+    std::vector<const FractalInstance*> fractalOfId(kFirstObjectId + scene.objects.size(), nullptr);
+    auto addFractal = [&](int id, const FractalDesc& desc) {
+        auto f = std::make_unique<FractalInstance>(id, fractals.size(), desc, scene.render.maxSteps,
+                                                   options.kernel);
+        fractalOfId[std::size_t(id)] = f.get();
+        if (!f->prepared.bounds.empty) fractals.push_back(std::move(f));
+    };
+    addFractal(kFractalId, scene.fractal);
+    bool surfaces = false;
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        if (scene.objects[i].fractal)
+            addFractal(kFirstObjectId + int(i), *scene.objects[i].fractal);
+        else
+            surfaces = true;
+    }
+    // Embree only when there is something for it to do: fractals alone are the wavefront
     // marcher's, at no cost (the measured reason is in README's performance section).
     std::optional<embree::Device> device;
     std::optional<embree::Scene> embreeScene;
-    const embree::FractalObject fractalObject{&marcher, fractal.bounds, scene.fractal.transform};
-    if (!scene.objects.empty() || options.fractalThroughEmbree) {
+    if (surfaces || options.fractalThroughEmbree) {
+        std::vector<const embree::FractalObject*> objects;
+        for (const auto& f : fractals) objects.push_back(&f->embree);
         device.emplace();
-        embreeScene.emplace(*device, scene.objects, &fractalObject);
+        embreeScene.emplace(*device, scene.objects, objects);
     }
     // Only the AOVs the scene asks for (id is always kept: tests and masks use it).
     auto wanted = [&](const char* name) {
@@ -149,8 +166,8 @@ void renderBands(const Scene& scene, const RenderOptions& options, RenderStats& 
         const int bandTilesY = (band.height() + kTileSize - 1) / kTileSize;
         const Context context{scene,
                               camera,
-                              fractal,
-                              marcher,
+                              fractals,
+                              fractalOfId,
                               options.kernel,
                               embreeScene ? &*embreeScene : nullptr,
                               options.fractalThroughEmbree,

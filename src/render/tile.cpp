@@ -51,46 +51,49 @@ struct RaySet {
     double footprint(std::size_t i) const { return epsBase[i] + epsSlope[i] * t[i]; }
 };
 
-const MaterialDesc& materialOf(const Scene& scene, int id) {
-    return id == kFractalId ? scene.fractal.material
-                            : scene.objects[std::size_t(id - kFirstObjectId)].material;
+const FractalInstance* fractalOf(const Context& c, int id) {
+    return std::size_t(id) < c.fractalOfId.size() ? c.fractalOfId[std::size_t(id)] : nullptr;
 }
 
-bool hasFractal(const Context& c) { return !c.fractal.bounds.empty; }
+const MaterialDesc& materialOf(const Context& c, int id) {
+    if (const FractalInstance* f = fractalOf(c, id)) return f->desc.material;
+    return c.scene.objects[std::size_t(id - kFirstObjectId)].material;
+}
 bool hasSurfaces(const Context& c) { return c.embree && c.embree->hasSurfaces(); }
 
 // ---- Stage 1: tracing ------------------------------------------------------------------------
 
-// The fractal by the wavefront marcher, in its object space, for rays that have not hit
+// The fractals by the wavefront marcher, each in its object space, for rays that have not hit
 // anything nearer yet.
-void marchFractal(const Context& c, RaySet& r, KernelStats& stats) {
-    if (!hasFractal(c)) return;
-    const Transform& transform = c.scene.fractal.transform;
-    const BoundingSphere<float>& b = c.fractal.bounds;
-    const Vec3<double> center{b.center.x, b.center.y, b.center.z};
-    const double radius = b.radius * 1.001;  // a surface grazing the sphere is not cut
-    thread_local MarchRequest request;
-    thread_local MarchResult result;
-    thread_local std::vector<uint32_t> marched;
-    request.clear();
-    marched.clear();
-    for (std::size_t i = 0; i < r.size(); ++i) {
-        const Vec3<double> o = embree::toObject(transform, r.origin[i]);
-        const Vec3<double> d = rotateFrame(transform.rotation, r.direction[i]);
-        double t0, t1;
-        if (!clipToSphere(o, d, center, radius, t0, t1)) continue;
-        t1 = std::min(t1, r.t[i] / transform.scale);
-        if (!(t1 > t0)) continue;
-        request.add(o, d, t0, t1, r.epsBase[i] / transform.scale, r.epsSlope[i]);
-        marched.push_back(uint32_t(i));
-    }
-    c.marcher.march(request, result, &stats);
-    for (std::size_t k = 0; k < marched.size(); ++k) {
-        const uint32_t i = marched[k];
-        r.steps[i] += result.steps[k];
-        if (!result.hit[k]) continue;
-        r.t[i] = result.t[k] * transform.scale;
-        r.id[i] = kFractalId;
+void marchFractals(const Context& c, RaySet& r, KernelStats& stats) {
+    for (const auto& f : c.fractals) {
+        const Transform& transform = f->desc.transform;
+        const BoundingSphere<float>& b = f->prepared.bounds;
+        const Vec3<double> center{b.center.x, b.center.y, b.center.z};
+        const double radius = b.radius * 1.001;  // a surface grazing the sphere is not cut
+        thread_local MarchRequest request;
+        thread_local MarchResult result;
+        thread_local std::vector<uint32_t> marched;
+        request.clear();
+        marched.clear();
+        for (std::size_t i = 0; i < r.size(); ++i) {
+            const Vec3<double> o = embree::toObject(transform, r.origin[i]);
+            const Vec3<double> d = rotateFrame(transform.rotation, r.direction[i]);
+            double t0, t1;
+            if (!clipToSphere(o, d, center, radius, t0, t1)) continue;
+            t1 = std::min(t1, r.t[i] / transform.scale);
+            if (!(t1 > t0)) continue;
+            request.add(o, d, t0, t1, r.epsBase[i] / transform.scale, r.epsSlope[i]);
+            marched.push_back(uint32_t(i));
+        }
+        f->marcher.march(request, result, &stats);
+        for (std::size_t k = 0; k < marched.size(); ++k) {
+            const uint32_t i = marched[k];
+            r.steps[i] += result.steps[k];
+            if (!result.hit[k]) continue;
+            r.t[i] = result.t[k] * transform.scale;
+            r.id[i] = f->id;
+        }
     }
 }
 
@@ -139,15 +142,17 @@ void traceEmbree(const Context& c, RaySet& r, unsigned mask, KernelStats& stats)
 // tFar.
 struct OcclusionRays {
     std::vector<Vec3<double>> origin, direction;
-    std::vector<double> tFar, epsBase;
+    std::vector<double> tFar, epsBase;  // epsBase: the footprint at the origin
+    std::vector<unsigned> mask;
     std::vector<uint8_t> blocked;
-    void clear() { origin.clear(), direction.clear(), tFar.clear(), epsBase.clear(); }
-    void add(const Vec3<double>& o, const Vec3<double>& d, double t, double eps) {
+    void clear() { origin.clear(), direction.clear(), tFar.clear(), epsBase.clear(), mask.clear(); }
+    void add(const Vec3<double>& o, const Vec3<double>& d, double t, double eps, unsigned m) {
         origin.push_back(o), direction.push_back(d), tFar.push_back(t), epsBase.push_back(eps);
+        mask.push_back(m);
     }
 };
 
-void occludedEmbree(const Context& c, OcclusionRays& rays, unsigned mask, KernelStats& stats) {
+void occludedEmbree(const Context& c, OcclusionRays& rays, KernelStats& stats) {
     const std::size_t n = rays.origin.size();
     rays.blocked.assign(n, 0);
     for (std::size_t start = 0; start < n; start += kPacket) {
@@ -168,7 +173,7 @@ void occludedEmbree(const Context& c, OcclusionRays& rays, unsigned mask, Kernel
             packet.dir_z[j] = float(rays.direction[i].z);
             packet.tnear[j] = 0;
             packet.tfar[j] = float(rays.tFar[i]);
-            packet.mask[j] = mask;
+            packet.mask[j] = rays.mask[i];
             packet.time[j] = 0;
             packet.id[j] = unsigned(j);
             packet.flags[j] = 0;
@@ -182,36 +187,18 @@ void occludedEmbree(const Context& c, OcclusionRays& rays, unsigned mask, Kernel
 
 // ---- Stage 2: normals and albedo -------------------------------------------------------------
 
-void completeHits(const Context& c, RaySet& r, KernelStats& stats) {
-    const std::size_t n = r.size();
-    r.point.resize(n);
-    r.albedo.assign(n, Color{0, 0, 0});
-    r.smooth.assign(n, 0);
-    thread_local std::vector<uint32_t> fractalHits;
+// The colour inputs and normals of one fractal's hits, from one kernel call with every output.
+void completeFractalHits(const Context& c, const FractalInstance& f, RaySet& r,
+                         const std::vector<uint32_t>& hits, KernelStats& stats) {
+    const std::size_t h = hits.size();
+    if (h == 0) return;
     thread_local std::vector<float> hx, hy, hz, de, smooth, trap, gx, gy, gz;
     thread_local std::vector<int32_t> iterations;
-    fractalHits.clear();
-    const Transform& transform = c.scene.fractal.transform;
-    for (std::size_t i = 0; i < n; ++i) {
-        if (r.id[i] == 0) continue;
-        r.point[i] = r.origin[i] + r.direction[i] * r.t[i];
-        if (r.id[i] == kFractalId) {
-            fractalHits.push_back(uint32_t(i));
-            continue;
-        }
-        const ObjectDesc& object = c.scene.objects[std::size_t(r.id[i] - kFirstObjectId)];
-        Vec3<double> normal = normalize(r.normal[i]);
-        if (dot(normal, r.direction[i]) > 0) normal = -normal;
-        r.normal[i] = normal;
-        r.albedo[i] =
-            surfaceAlbedo(object.material, embree::toObject(object.transform, r.point[i]));
-    }
-    const std::size_t h = fractalHits.size();
-    if (h == 0) return;
     for (auto* v : {&hx, &hy, &hz, &de, &smooth, &trap, &gx, &gy, &gz}) v->resize(h);
     iterations.resize(h);
+    const Transform& transform = f.desc.transform;
     for (std::size_t k = 0; k < h; ++k) {
-        const Vec3<double> p = embree::toObject(transform, r.point[fractalHits[k]]);
+        const Vec3<double> p = embree::toObject(transform, r.point[hits[k]]);
         hx[k] = float(p.x), hy[k] = float(p.y), hz[k] = float(p.z);
     }
     DistanceOutputs<float> out;
@@ -222,11 +209,11 @@ void completeHits(const Context& c, RaySet& r, KernelStats& stats) {
     out.gradient[0] = gx.data();
     out.gradient[1] = gy.data();
     out.gradient[2] = gz.data();
-    evaluateDistance(c.fractal, hx.data(), hy.data(), hz.data(), h, out, c.kernel, &stats);
-    const MaterialDesc& m = c.scene.fractal.material;
-    const int maxIterations = c.scene.fractal.params.maxIterations;
+    evaluateDistance(f.prepared, hx.data(), hy.data(), hz.data(), h, out, c.kernel, &stats);
+    const MaterialDesc& m = f.desc.material;
+    const int maxIterations = f.desc.params.maxIterations;
     for (std::size_t k = 0; k < h; ++k) {
-        const uint32_t i = fractalHits[k];
+        const uint32_t i = hits[k];
         const Vec3<double> g{gx[k], gy[k], gz[k]};
         // Inside the set the gradient vanishes (DE = 0): face the viewer.
         r.normal[i] = length(g) > 0 && std::isfinite(length(g))
@@ -239,6 +226,31 @@ void completeHits(const Context& c, RaySet& r, KernelStats& stats) {
             r.albedo[i] = paletteColor(m, double(smooth[k]) / (maxIterations + 1) * 2.5);
         else
             r.albedo[i] = m.color;
+    }
+}
+
+void completeHits(const Context& c, RaySet& r, KernelStats& stats) {
+    const std::size_t n = r.size();
+    r.point.resize(n);
+    r.albedo.assign(n, Color{0, 0, 0});
+    r.smooth.assign(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (r.id[i] == 0) continue;
+        r.point[i] = r.origin[i] + r.direction[i] * r.t[i];
+        if (fractalOf(c, r.id[i])) continue;
+        const ObjectDesc& object = c.scene.objects[std::size_t(r.id[i] - kFirstObjectId)];
+        Vec3<double> normal = normalize(r.normal[i]);
+        if (dot(normal, r.direction[i]) > 0) normal = -normal;
+        r.normal[i] = normal;
+        r.albedo[i] =
+            surfaceAlbedo(object.material, embree::toObject(object.transform, r.point[i]));
+    }
+    thread_local std::vector<uint32_t> hits;
+    for (const auto& f : c.fractals) {
+        hits.clear();
+        for (std::size_t i = 0; i < n; ++i)
+            if (r.id[i] == f->id) hits.push_back(uint32_t(i));
+        completeFractalHits(c, *f, r, hits, stats);
     }
 }
 
@@ -260,8 +272,8 @@ struct Shaded {
 // alone (from a fractal hit, four footprints of a small render would carry them visibly past
 // a surface's shadow edge).
 Vec3<double> leavingPoint(const Context& c, const RaySet& r, std::size_t i, bool marched) {
-    if (marched && r.id[i] == kFractalId)
-        return r.point[i] + r.normal[i] * (4 * r.footprint(i) * c.scene.fractal.detail);
+    const FractalInstance* f = fractalOf(c, r.id[i]);
+    if (marched && f) return r.point[i] + r.normal[i] * (4 * r.footprint(i) * f->desc.detail);
     const double scale =
         std::max({std::abs(r.point[i].x), std::abs(r.point[i].y), std::abs(r.point[i].z), 1.0});
     return r.point[i] + r.normal[i] * (2e-4 * scale);
@@ -271,7 +283,43 @@ struct LeavingPoints {
     std::vector<Vec3<double>> marched, traced;  // for the marcher; for Embree's surfaces
 };
 
-// Visibility of light l from every hit: the fractal's penumbra (or hard shadow) times the
+bool isSoft(const LightDesc& light) { return light.radius > 0 || light.angle > 0; }
+
+// How much of light l each hit sees past fractal f: its distance-estimate penumbra, or a hard
+// shadow; multiplied into `visibility`.
+void fractalShadow(const FractalInstance& f, const RaySet& r, const LightDesc& light,
+                   const LeavingPoints& from, std::vector<float>& visibility, KernelStats& stats) {
+    const Transform& transform = f.desc.transform;
+    const BoundingSphere<float>& b = f.prepared.bounds;
+    const Vec3<double> center{b.center.x, b.center.y, b.center.z};
+    const bool soft = isSoft(light);
+    thread_local MarchRequest request;
+    thread_local MarchResult result;
+    thread_local std::vector<uint32_t> marched;
+    request.clear();
+    marched.clear();
+    for (std::size_t i = 0; i < r.size(); ++i) {
+        if (r.id[i] == 0 || visibility[i] == 0) continue;
+        const LightSample centre = lightCentre(light, from.marched[i]);
+        const Vec3<double> o = embree::toObject(transform, from.marched[i]);
+        const Vec3<double> d = rotateFrame(transform.rotation, centre.direction);
+        double t0, t1;
+        if (!clipToSphere(o, d, center, b.radius * 1.001, t0, t1)) continue;
+        t1 = std::min(t1, centre.distance / transform.scale);
+        if (!(t1 > t0)) continue;
+        // A penumbra of the light's own angular size: the same width a surface's sampled
+        // shadow has, so the two agree where they meet.
+        request.add(o, d, t0, t1, r.footprint(i) / transform.scale, 0);
+        if (soft)
+            request.softness.push_back(float(1 / std::tan(lightAngularRadius(light, centre))));
+        marched.push_back(uint32_t(i));
+    }
+    f.marcher.march(request, result, &stats);
+    for (std::size_t k = 0; k < marched.size(); ++k)
+        visibility[marched[k]] *= soft ? result.visibility[k] : (result.hit[k] ? 0.0f : 1.0f);
+}
+
+// Visibility of light l from every hit: the fractals' penumbrae (or hard shadows) times the
 // fraction of shadow rays to points of the light that no surface blocks.
 void lightVisibility(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys,
                      const LeavingPoints& from, std::size_t l, std::vector<float>& visibility,
@@ -280,62 +328,68 @@ void lightVisibility(const Context& c, const RaySet& r, const std::vector<Sample
     const std::size_t n = r.size();
     visibility.assign(n, 1.0f);
     if (!light.shadows) return;
-    const double detail = c.scene.fractal.detail;
-    if (hasFractal(c)) {
-        const Transform& transform = c.scene.fractal.transform;
-        const BoundingSphere<float>& b = c.fractal.bounds;
-        const Vec3<double> center{b.center.x, b.center.y, b.center.z};
-        const bool soft = light.radius > 0 || light.angle > 0;
-        thread_local MarchRequest request;
-        thread_local MarchResult result;
-        thread_local std::vector<uint32_t> marched;
-        request.clear();
-        marched.clear();
-        for (std::size_t i = 0; i < n; ++i) {
-            if (r.id[i] == 0) continue;
-            const LightSample centre = lightCentre(light, from.marched[i]);
-            const Vec3<double> o = embree::toObject(transform, from.marched[i]);
-            const Vec3<double> d = rotateFrame(transform.rotation, centre.direction);
-            double t0, t1;
-            if (!clipToSphere(o, d, center, b.radius * 1.001, t0, t1)) continue;
-            t1 = std::min(t1, centre.distance / transform.scale);
-            if (!(t1 > t0)) continue;
-            // A penumbra of the light's own angular size: the same width a surface's sampled
-            // shadow has, so the two agree where they meet.
-            request.add(o, d, t0, t1, r.footprint(i) / transform.scale, 0);
-            if (soft)
-                request.softness.push_back(float(1 / std::tan(lightAngularRadius(light, centre))));
-            marched.push_back(uint32_t(i));
+    for (const auto& f : c.fractals) fractalShadow(*f, r, light, from, visibility, stats);
+    if (!hasSurfaces(c)) return;
+    const bool soft = isSoft(light);
+    const int samples = soft ? light.samples : 1;
+    thread_local OcclusionRays rays;
+    thread_local std::vector<uint32_t> source;
+    rays.clear();
+    source.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+        if (r.id[i] == 0 || visibility[i] == 0) continue;
+        for (int s = 0; s < samples; ++s) {
+            double u = 0.5, v = 0.5;
+            if (soft) keys[r.owner[i]].uniform2(kLight + uint32_t(l), uint32_t(s), u, v);
+            const LightSample toLight =
+                soft ? lightPoint(light, from.traced[i], u, v) : lightCentre(light, from.traced[i]);
+            const double far = std::isfinite(toLight.distance) ? toLight.distance : 1e30;
+            rays.add(from.traced[i], toLight.direction, far, r.footprint(i), embree::kSurfaceMask);
+            source.push_back(uint32_t(i));
         }
-        c.marcher.march(request, result, &stats);
-        for (std::size_t k = 0; k < marched.size(); ++k)
-            visibility[marched[k]] = soft ? result.visibility[k] : (result.hit[k] ? 0.0f : 1.0f);
     }
-    if (hasSurfaces(c)) {
-        const bool soft = light.radius > 0 || light.angle > 0;
-        const int samples = soft ? light.samples : 1;
-        thread_local OcclusionRays rays;
-        thread_local std::vector<uint32_t> source;
-        rays.clear();
-        source.clear();
-        for (std::size_t i = 0; i < n; ++i) {
-            if (r.id[i] == 0 || visibility[i] == 0) continue;
-            for (int s = 0; s < samples; ++s) {
-                double u = 0.5, v = 0.5;
-                if (soft) keys[r.owner[i]].uniform2(kLight + uint32_t(l), uint32_t(s), u, v);
-                const LightSample toLight = soft ? lightPoint(light, from.traced[i], u, v)
-                                                 : lightCentre(light, from.traced[i]);
-                const double far = std::isfinite(toLight.distance) ? toLight.distance : 1e30;
-                rays.add(from.traced[i], toLight.direction, far, r.footprint(i) * detail);
-                source.push_back(uint32_t(i));
-            }
+    occludedEmbree(c, rays, stats);
+    thread_local std::vector<int> open;
+    open.assign(n, 0);
+    for (std::size_t k = 0; k < source.size(); ++k) open[source[k]] += !rays.blocked[k];
+    for (std::size_t i = 0; i < n; ++i)
+        if (r.id[i] != 0 && visibility[i] > 0) visibility[i] *= float(open[i]) / samples;
+}
+
+// A fractal's own crevices, from its estimate at five points along the normal: where the set is
+// nearer than the probe's height, something occludes (Quilez's distance-estimated ambient
+// occlusion). Multiplied into `ao`.
+void fractalOcclusion(const Context& c, const FractalInstance& f, const RaySet& r,
+                      std::vector<float>& ao, KernelStats& stats) {
+    constexpr int kProbes = 5;
+    const double radius = c.scene.render.aoRadius;
+    const Transform& transform = f.desc.transform;
+    thread_local std::vector<uint32_t> probed;
+    thread_local std::vector<float> px, py, pz, de;
+    probed.clear(), px.clear(), py.clear(), pz.clear();
+    for (std::size_t i = 0; i < r.size(); ++i) {
+        if (r.id[i] != f.id) continue;
+        probed.push_back(uint32_t(i));
+        for (int k = 1; k <= kProbes; ++k) {
+            const Vec3<double> p =
+                embree::toObject(transform, r.point[i] + r.normal[i] * (radius * k / kProbes));
+            px.push_back(float(p.x)), py.push_back(float(p.y)), pz.push_back(float(p.z));
         }
-        occludedEmbree(c, rays, embree::kSurfaceMask, stats);
-        thread_local std::vector<int> open;
-        open.assign(n, 0);
-        for (std::size_t k = 0; k < source.size(); ++k) open[source[k]] += !rays.blocked[k];
-        for (std::size_t i = 0; i < n; ++i)
-            if (r.id[i] != 0 && visibility[i] > 0) visibility[i] *= float(open[i]) / samples;
+    }
+    if (probed.empty()) return;
+    de.resize(px.size());
+    DistanceOutputs<float> out;
+    out.distance = de.data();
+    evaluateDistance(f.prepared, px.data(), py.data(), pz.data(), px.size(), out, c.kernel, &stats);
+    for (std::size_t k = 0; k < probed.size(); ++k) {
+        double occlusion = 0, weight = 0.5, total = 0;
+        for (int p = 1; p <= kProbes; ++p, weight *= 0.5) {
+            const double h = radius * p / kProbes;
+            const double d = double(de[k * kProbes + p - 1]) * transform.scale;
+            occlusion += weight * std::max(0.0, h - d) / h;
+            total += weight;
+        }
+        ao[probed[k]] *= float(std::clamp(1 - occlusion / total, 0.0, 1.0));
     }
 }
 
@@ -346,74 +400,34 @@ void ambientOcclusion(const Context& c, const RaySet& r, const std::vector<Sampl
     ao.assign(n, 1.0f);
     const RenderDesc& settings = c.scene.render;
     if (settings.aoSamples == 0) return;
-    const Transform& transform = c.scene.fractal.transform;
+    for (const auto& f : c.fractals) fractalOcclusion(c, *f, r, ao, stats);
 
-    // The fractal's own crevices, from the estimate at five points along the normal: where the
-    // set is nearer than the probe's height, something occludes (Quilez; Hart et al.'s
-    // "distance-estimated ambient occlusion").
-    constexpr int kProbes = 5;
-    thread_local std::vector<uint32_t> probed;
-    thread_local std::vector<float> px, py, pz, de;
-    probed.clear(), px.clear(), py.clear(), pz.clear();
-    for (std::size_t i = 0; i < n; ++i) {
-        if (r.id[i] != kFractalId) continue;
-        probed.push_back(uint32_t(i));
-        for (int k = 1; k <= kProbes; ++k) {
-            const double h = settings.aoRadius * k / kProbes;
-            const Vec3<double> p = embree::toObject(transform, r.point[i] + r.normal[i] * h);
-            px.push_back(float(p.x)), py.push_back(float(p.y)), pz.push_back(float(p.z));
-        }
-    }
-    if (!probed.empty()) {
-        de.resize(px.size());
-        DistanceOutputs<float> out;
-        out.distance = de.data();
-        evaluateDistance(c.fractal, px.data(), py.data(), pz.data(), px.size(), out, c.kernel,
-                         &stats);
-        for (std::size_t k = 0; k < probed.size(); ++k) {
-            double occlusion = 0, weight = 0.5, total = 0;
-            for (int p = 1; p <= kProbes; ++p, weight *= 0.5) {
-                const double h = settings.aoRadius * p / kProbes;
-                const double d = double(de[k * kProbes + p - 1]) * transform.scale;
-                occlusion += weight * std::max(0.0, h - d) / h;
-                total += weight;
-            }
-            ao[probed[k]] = float(std::clamp(1 - occlusion / total, 0.0, 1.0));
-        }
-    }
-
-    // Hemisphere rays through Embree: fractal hits ask the surfaces (the probes covered the
-    // fractal itself), surface hits ask everything, the fractal included as user geometry.
+    // Hemisphere rays through Embree: a fractal's hits ask everything but that fractal (its
+    // probes covered it), surface hits ask everything, fractals included as user geometry.
     if (!c.embree) return;
-    for (unsigned mask : {embree::kSurfaceMask, embree::kEverythingMask}) {
-        if (mask == embree::kSurfaceMask && !hasSurfaces(c)) continue;
-        thread_local OcclusionRays rays;
-        thread_local std::vector<uint32_t> source;
-        rays.clear();
-        source.clear();
-        for (std::size_t i = 0; i < n; ++i) {
-            if (r.id[i] == 0 || (r.id[i] == kFractalId) != (mask == embree::kSurfaceMask)) continue;
-            for (int s = 0; s < settings.aoSamples; ++s) {
-                double u, v;
-                keys[r.owner[i]].uniform2(kAmbientOcclusion, uint32_t(s), u, v);
-                rays.add(from.traced[i], cosineHemisphere(r.normal[i], u, v), settings.aoRadius,
-                         r.footprint(i) * c.scene.fractal.detail);
-                source.push_back(uint32_t(i));
-            }
+    thread_local OcclusionRays rays;
+    thread_local std::vector<uint32_t> source;
+    rays.clear();
+    source.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+        if (r.id[i] == 0) continue;
+        const FractalInstance* f = fractalOf(c, r.id[i]);
+        const unsigned mask =
+            f ? embree::kEverythingMask & ~f->embree.mask : embree::kEverythingMask;
+        for (int s = 0; s < settings.aoSamples; ++s) {
+            double u, v;
+            keys[r.owner[i]].uniform2(kAmbientOcclusion, uint32_t(s), u, v);
+            rays.add(from.traced[i], cosineHemisphere(r.normal[i], u, v), settings.aoRadius,
+                     r.footprint(i), mask);
+            source.push_back(uint32_t(i));
         }
-        if (source.empty()) continue;
-        occludedEmbree(c, rays, mask, stats);
-        thread_local std::vector<int> open;
-        open.assign(n, 0);
-        thread_local std::vector<uint8_t> asked;
-        asked.assign(n, 0);
-        for (std::size_t k = 0; k < source.size(); ++k) {
-            open[source[k]] += !rays.blocked[k];
-            asked[source[k]] = 1;
-        }
-        for (std::size_t i = 0; i < n; ++i)
-            if (asked[i]) ao[i] *= float(open[i]) / settings.aoSamples;
     }
+    occludedEmbree(c, rays, stats);
+    thread_local std::vector<int> open;
+    open.assign(n, 0);
+    for (std::size_t k = 0; k < source.size(); ++k) open[source[k]] += !rays.blocked[k];
+    for (std::size_t i = 0; i < n; ++i)
+        if (r.id[i] != 0) ao[i] *= float(open[i]) / settings.aoSamples;
 }
 
 void shade(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys, Shaded& out,
@@ -444,7 +458,7 @@ void shade(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys
             out.color[i] = sky;
             continue;
         }
-        const MaterialDesc& m = materialOf(scene, r.id[i]);
+        const MaterialDesc& m = materialOf(c, r.id[i]);
         const Color& base = r.albedo[i];
         const Vec3<double>& normal = r.normal[i];
         const Vec3<double> toEye = -r.direction[i];
@@ -482,8 +496,8 @@ void reflect(const Context& c, const RaySet& primary, const std::vector<SampleKe
     bounce.clear();
     bounceKeys.clear();
     for (std::size_t i = 0; i < primary.size(); ++i) {
-        if (primary.id[i] < kFirstObjectId) continue;
-        if (materialOf(c.scene, primary.id[i]).reflectivity <= 0) continue;
+        if (primary.id[i] == 0) continue;
+        if (materialOf(c, primary.id[i]).reflectivity <= 0) continue;
         const Vec3<double>& d = primary.direction[i];
         const Vec3<double>& n = primary.normal[i];
         bounce.add(leavingPoint(c, primary, i, false), d - n * (2 * dot(d, n)),
@@ -496,8 +510,8 @@ void reflect(const Context& c, const RaySet& primary, const std::vector<SampleKe
     shade(c, bounce, bounceKeys, bounced, stats);
     std::size_t k = 0;
     for (std::size_t i = 0; i < primary.size(); ++i) {
-        if (primary.id[i] < kFirstObjectId) continue;
-        const double reflectivity = materialOf(c.scene, primary.id[i]).reflectivity;
+        if (primary.id[i] == 0) continue;
+        const double reflectivity = materialOf(c, primary.id[i]).reflectivity;
         if (reflectivity <= 0) continue;
         shaded.color[i] = shaded.color[i] * (1 - reflectivity) + bounced.color[k++] * reflectivity;
     }
@@ -555,7 +569,7 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
         if (c.fractalThroughEmbree && c.embree) {
             traceEmbree(c, rays, embree::kEverythingMask, stats);
         } else {
-            marchFractal(c, rays, stats);
+            marchFractals(c, rays, stats);
             if (hasSurfaces(c)) traceEmbree(c, rays, embree::kSurfaceMask, stats);
         }
         completeHits(c, rays, stats);

@@ -17,6 +17,8 @@
 #include <qjulia/scene.h>
 
 #include <atomic>
+#include <memory>
+#include <vector>
 
 #include "src/embree/scene.h"
 #include "src/render/marcher.h"
@@ -24,11 +26,31 @@
 
 namespace qjulia::render {
 
+// One fractal of the scene: [fractal] (id 1) or an [[object]] of type "fractal" (its object id).
+// Not movable: the marcher and the Embree geometry point into it.
+struct FractalInstance {
+    FractalInstance(int id, std::size_t index, const FractalDesc& desc, int maxSteps, Kernel kernel)
+        : id(id),
+          desc(desc),
+          prepared(prepareFloatFractal(desc.params)),
+          marcher(prepared, desc.detail, maxSteps, kernel),
+          embree{&marcher, prepared.bounds, desc.transform, unsigned(id),
+                 embree::fractalMask(index)} {}
+    FractalInstance(const FractalInstance&) = delete;
+    FractalInstance& operator=(const FractalInstance&) = delete;
+
+    int id;
+    const FractalDesc& desc;
+    PreparedFractal<float> prepared;  // object space
+    Marcher marcher;
+    embree::FractalObject embree;
+};
+
 struct Context {
     const Scene& scene;
     const Camera& camera;
-    const PreparedFractal<float>& fractal;  // object space
-    const Marcher& marcher;
+    const std::vector<std::unique_ptr<FractalInstance>>& fractals;  // those the slice does not miss
+    const std::vector<const FractalInstance*>& fractalOfId;         // by `id`; null for surfaces
     Kernel kernel;
     const embree::Scene* embree;  // null when the scene has no [[object]]s
     bool fractalThroughEmbree;

@@ -172,9 +172,18 @@ void readTransformKeys(TableReader& t, Transform& transform) {
     transform.scale = t.positive("scale", transform.scale);
 }
 
+void readFractal(TableReader& t, FractalDesc& f, bool asObject);
+
 void readObject(TableReader& t, ObjectDesc& o, const std::string& sceneFile) {
-    o.type = ObjectType(t.choice("type", -1, {"plane", "sphere", "box", "mesh"}));
-    if (int(o.type) < 0) t.failTable("every [[object]] needs a type: plane, sphere, box or mesh");
+    o.type = ObjectType(t.choice("type", -1, {"plane", "sphere", "box", "mesh", "fractal"}));
+    if (int(o.type) < 0)
+        t.failTable("every [[object]] needs a type: plane, sphere, box, mesh or fractal");
+    if (o.type == ObjectType::Fractal) {
+        auto fractal = std::make_shared<FractalDesc>();
+        readFractal(t, *fractal, true);
+        o.fractal = std::move(fractal);
+        return;
+    }
     readTransformKeys(t, o.transform);
     const char* centreKey = o.type == ObjectType::Plane ? "point" : "center";
     o.point = t.vec3(centreKey, o.point);
@@ -213,7 +222,8 @@ void readObject(TableReader& t, ObjectDesc& o, const std::string& sceneFile) {
     t.finish();
 }
 
-void readFractal(TableReader& t, FractalDesc& f) {
+// [fractal], or an [[object]] of type "fractal", whose transform keys are the object's own.
+void readFractal(TableReader& t, FractalDesc& f, bool asObject) {
     FractalParams<double>& p = f.params;
     p.formula = FractalFormula(t.choice("formula", int(p.formula), {"julia", "mandelbrot"}));
     if (const toml::node* n = t.node("power")) {
@@ -270,7 +280,9 @@ void readFractal(TableReader& t, FractalDesc& f) {
         rotation->finish();
     }
     if (auto material = t.table("material")) readMaterial(*material, f.material, true);
-    if (auto transform = t.table("transform")) {
+    if (asObject) {
+        readTransformKeys(t, f.transform);
+    } else if (auto transform = t.table("transform")) {
         readTransformKeys(*transform, f.transform);
         transform->finish();
     }
@@ -439,7 +451,7 @@ Scene parseScene(const std::string& text, const std::string& name,
     TableReader top(root, "", name);
     if (auto t = top.table("image")) readImage(*t, scene.image);
     if (auto t = top.table("camera")) readCamera(*t, scene.camera);
-    if (auto t = top.table("fractal")) readFractal(*t, scene.fractal);
+    if (auto t = top.table("fractal")) readFractal(*t, scene.fractal, false);
     if (const toml::node* lights = top.get("light")) {
         const toml::array* a = lights->as_array();
         if (!a || !a->is_array_of_tables()) top.fail(*lights, "light", "expected [[light]] tables");
