@@ -52,17 +52,18 @@ inline void orthonormalFrame(const Vec3<double>& n, Vec3<double>& u, Vec3<double
     v = cross(n, u);
 }
 
-// A uniform point of the unit disc.
+// A uniform point of the unit disc. (Single-precision sine and cosine: a sample position needs
+// no more, and the double ones were a sixth of a soft-shadowed frame's time.)
 inline void diskPoint(double u, double v, double& x, double& y) {
-    const double r = std::sqrt(u), phi = 6.283185307179586 * v;
+    const float r = std::sqrt(float(u)), phi = 6.2831853f * float(v);
     x = r * std::cos(phi);
     y = r * std::sin(phi);
 }
 
-// Cosine-weighted direction about n: the ambient-occlusion estimator's importance sampling.
-inline Vec3<double> cosineHemisphere(const Vec3<double>& n, double u, double v) {
-    Vec3<double> a, b;
-    orthonormalFrame(n, a, b);
+// Cosine-weighted direction about n, whose frame (a, b, n) is given: the ambient-occlusion
+// estimator's importance sampling.
+inline Vec3<double> cosineHemisphere(const Vec3<double>& n, const Vec3<double>& a,
+                                     const Vec3<double>& b, double u, double v) {
     double x, y;
     diskPoint(u, v, x, y);
     return a * x + b * y + n * std::sqrt(std::max(0.0, 1 - x * x - y * y));
@@ -91,24 +92,32 @@ inline double lightAngularRadius(const LightDesc& light, const LightSample& cent
     return light.radius > 0 ? std::atan2(light.radius, centre.distance) : 0.0;
 }
 
-// A point of the light's disc (point light) or a direction of its cone (directional), uniform
-// over its area, seen from `point`.
-inline LightSample lightPoint(const LightDesc& light, const Vec3<double>& point, double u,
-                              double v) {
-    const LightSample centre = lightCentre(light, point);
-    Vec3<double> a, b;
-    orthonormalFrame(centre.direction, a, b);
-    double x, y;
-    diskPoint(u, v, x, y);
-    if (light.type == LightType::Directional) {
-        const double spread = std::tan(lightAngularRadius(light, centre));
-        return {normalize(centre.direction + (a * x + b * y) * spread)};
+// A soft light as seen from one point: its centre and the frame its disc is sampled in.
+struct LightDisc {
+    LightSample centre;
+    Vec3<double> a, b;  // with centre.direction, an orthonormal frame
+    double spread;      // directional: tan of the angular radius
+
+    LightDisc(const LightDesc& light, const Vec3<double>& point)
+        : centre(lightCentre(light, point)),
+          spread(light.type == LightType::Directional ? std::tan(lightAngularRadius(light, centre))
+                                                      : 0.0) {
+        orthonormalFrame(centre.direction, a, b);
     }
-    const Vec3<double> target = light.position + (a * x + b * y) * light.radius;
-    const Vec3<double> toLight = target - point;
-    const double d = std::max(length(toLight), 1e-6);
-    return {toLight / d, d, centre.falloff};
-}
+
+    // A point of the light's disc (point light) or a direction of its cone (directional),
+    // uniform over its area.
+    LightSample sample(const LightDesc& light, const Vec3<double>& point, double u,
+                       double v) const {
+        double x, y;
+        diskPoint(u, v, x, y);
+        if (light.type == LightType::Directional)
+            return {normalize(centre.direction + (a * x + b * y) * spread)};
+        const Vec3<double> toLight = light.position + (a * x + b * y) * light.radius - point;
+        const double d = std::max(length(toLight), 1e-6);
+        return {toLight / d, d, centre.falloff};
+    }
+};
 
 // ---- Palettes and patterns -------------------------------------------------------------------
 

@@ -338,11 +338,12 @@ void lightVisibility(const Context& c, const RaySet& r, const std::vector<Sample
     source.clear();
     for (std::size_t i = 0; i < n; ++i) {
         if (r.id[i] == 0 || visibility[i] == 0) continue;
+        const LightDisc disc(light, from.traced[i]);
         for (int s = 0; s < samples; ++s) {
             double u = 0.5, v = 0.5;
             if (soft) keys[r.owner[i]].uniform2(kLight + uint32_t(l), uint32_t(s), u, v);
             const LightSample toLight =
-                soft ? lightPoint(light, from.traced[i], u, v) : lightCentre(light, from.traced[i]);
+                soft ? disc.sample(light, from.traced[i], u, v) : disc.centre;
             const double far = std::isfinite(toLight.distance) ? toLight.distance : 1e30;
             rays.add(from.traced[i], toLight.direction, far, r.footprint(i), embree::kSurfaceMask);
             source.push_back(uint32_t(i));
@@ -414,10 +415,12 @@ void ambientOcclusion(const Context& c, const RaySet& r, const std::vector<Sampl
         const FractalInstance* f = fractalOf(c, r.id[i]);
         const unsigned mask =
             f ? embree::kEverythingMask & ~f->embree.mask : embree::kEverythingMask;
+        Vec3<double> a, b;
+        orthonormalFrame(r.normal[i], a, b);
         for (int s = 0; s < settings.aoSamples; ++s) {
             double u, v;
             keys[r.owner[i]].uniform2(kAmbientOcclusion, uint32_t(s), u, v);
-            rays.add(from.traced[i], cosineHemisphere(r.normal[i], u, v), settings.aoRadius,
+            rays.add(from.traced[i], cosineHemisphere(r.normal[i], a, b, u, v), settings.aoRadius,
                      r.footprint(i), mask);
             source.push_back(uint32_t(i));
         }
