@@ -43,6 +43,28 @@ const Extreme kExtremes[] = {
      "[camera]\nposition = [0.0, 0.0, 1e5]\nfov = 0.01\n[render]\nfog = 0.5\n"},
     {"point_light_at_the_surface",
      "[[light]]\ntype = \"point\"\nposition = [0.0, 0.0, 0.0]\nintensity = 10.0\n"},
+    // The Embree scene's extremes.
+    {"camera_inside_a_mirror_sphere",
+     "[[object]]\ntype = \"sphere\"\ncenter = [0.0, 0.4, 3.2]\nradius = 0.5\n"
+     "material = { reflectivity = 1.0 }\n[render]\nao_samples = 4\n"},
+    {"plane_through_the_camera",
+     "[[object]]\ntype = \"plane\"\npoint = [0.0, 0.4, 3.2]\nnormal = [0.0, 0.0, 1.0]\n"},
+    {"huge_sphere_around_everything",
+     "[[object]]\ntype = \"sphere\"\nradius = 1e4\n[[light]]\ntype = \"point\"\n"
+     "radius = 0.5\nsamples = 4\n"},
+    {"tiny_box_and_degenerate_scale",
+     "[[object]]\ntype = \"box\"\nsize = [1e-6, 1e-6, 1e-6]\nscale = 1e-3\n"},
+    {"fractal_scaled_up_and_down",
+     "[fractal]\ntransform = { scale = 1e3, translate = [0.0, 0.0, -3000.0] }\n"
+     "[[object]]\ntype = \"fractal\"\nscale = 1e-3\ntranslate = [0.0, 0.0, 2.0]\n"},
+    {"wide_lens_focused_at_the_lens",
+     "[camera]\naperture = 10.0\nfocus_distance = 1e-6\n"},
+    {"huge_soft_sun_and_occlusion_radius",
+     "[[object]]\ntype = \"plane\"\npoint = [0.0, -1.0, 0.0]\n[[light]]\nangle = 89.9\n"
+     "samples = 16\n[render]\nao_samples = 8\nao_radius = 1e3\n"},
+    {"point_light_inside_a_sphere",
+     "[[object]]\ntype = \"sphere\"\ncenter = [2.0, 3.0, 2.0]\nradius = 0.2\n[[light]]\n"
+     "type = \"point\"\nposition = [2.0, 3.0, 2.0]\nradius = 0.5\nsamples = 4\n"},
 };
 
 // gtest prints the parameter in test listings; by name rather than as bytes.
@@ -79,7 +101,7 @@ TEST_P(Robustness, EveryChannelIsFinite) {
     int hits = 0;
     for (int p = 0; p < spec.width * spec.height; ++p) {
         const float* pixel = &pixels[std::size_t(p) * spec.nchannels];
-        const bool hit = pixel[idChannel] == 1;
+        const bool hit = pixel[idChannel] > 0;  // the fractal or any object
         hits += hit;
         for (int c = 0; c < spec.nchannels; ++c) {
             const float v = pixel[c];
