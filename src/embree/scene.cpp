@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "src/render/thread_edges.h"
+
 namespace qjulia::embree {
 
 // ---- Object-to-world maps --------------------------------------------------------------------
@@ -27,6 +29,22 @@ struct PlaneData {
 };
 
 namespace {
+
+// Embree builds its BVH on TBB's workers inside libembree3 and libtbb, which Debian builds without
+// TSan, so the bounds callbacks' reads of what the building thread wrote before rtcCommitScene
+// look racy to it. Under TSan these state that one edge (as thread_edges.h does for the tile
+// loop); elsewhere they are empty.
+char commitEdge = 0;
+void beforeCommit() {
+#ifdef QJULIA_TSAN
+    __tsan_release(&commitEdge);
+#endif
+}
+void inBuild() {
+#ifdef QJULIA_TSAN
+    __tsan_acquire(&commitEdge);
+#endif
+}
 
 // Embree needs finite bounds; this is far beyond any scene's camera and still well inside the
 // range where its BVH builder keeps float precision.
@@ -53,6 +71,7 @@ void recordHit(RTCRayN* ray, RTCHitN* hit, unsigned n, unsigned i, float t,
 }
 
 void planeBounds(const RTCBoundsFunctionArguments* args) {
+    inBuild();
     const auto* plane = static_cast<const PlaneData*>(args->geometryUserPtr);
     RTCBounds* b = args->bounds_o;
     if (plane->halfSize == 0) {
@@ -113,6 +132,7 @@ void planeOccluded(const RTCOccludedFunctionNArguments* args) {
 // ---- The fractal's callbacks -----------------------------------------------------------------
 
 void fractalBounds(const RTCBoundsFunctionArguments* args) {
+    inBuild();
     const auto& fractal = *static_cast<const FractalObject*>(args->geometryUserPtr);
     const BoundingSphere<float>& s = fractal.bounds;
     const Vec3<double> c =
@@ -268,6 +288,7 @@ Scene::Scene(Device& device, const std::vector<ObjectDesc>& objects,
             }
             ++surfaces_;
         }
+        beforeCommit();
         rtcCommitScene(scene_);
         device.check("rtcCommitScene");
     } catch (...) {
