@@ -57,8 +57,7 @@ const Extreme kExtremes[] = {
     {"fractal_scaled_up_and_down",
      "[fractal]\ntransform = { scale = 1e3, translate = [0.0, 0.0, -3000.0] }\n"
      "[[object]]\ntype = \"fractal\"\nscale = 1e-3\ntranslate = [0.0, 0.0, 2.0]\n"},
-    {"wide_lens_focused_at_the_lens",
-     "[camera]\naperture = 10.0\nfocus_distance = 1e-6\n"},
+    {"wide_lens_focused_at_the_lens", "[camera]\naperture = 10.0\nfocus_distance = 1e-6\n"},
     {"huge_soft_sun_and_occlusion_radius",
      "[[object]]\ntype = \"plane\"\npoint = [0.0, -1.0, 0.0]\n[[light]]\nangle = 89.9\n"
      "samples = 16\n[render]\nao_samples = 8\nao_radius = 1e3\n"},

@@ -34,17 +34,14 @@ namespace {
 // TSan, so the bounds callbacks' reads of what the building thread wrote before rtcCommitScene
 // look racy to it. Under TSan these state that one edge (as thread_edges.h does for the tile
 // loop); elsewhere they are empty.
+#ifdef QJULIA_TSAN
 char commitEdge = 0;
-void beforeCommit() {
-#ifdef QJULIA_TSAN
-    __tsan_release(&commitEdge);
+void beforeCommit() { __tsan_release(&commitEdge); }
+void inBuild() { __tsan_acquire(&commitEdge); }
+#else
+void beforeCommit() {}
+void inBuild() {}
 #endif
-}
-void inBuild() {
-#ifdef QJULIA_TSAN
-    __tsan_acquire(&commitEdge);
-#endif
-}
 
 // Embree needs finite bounds; this is far beyond any scene's camera and still well inside the
 // range where its BVH builder keeps float precision.

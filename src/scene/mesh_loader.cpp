@@ -358,9 +358,9 @@ TriangleMesh parsePly(std::string_view bytes, const std::string& name) {
                     const double v = reader.value(prop.size, prop.isFloat, prop.isSigned, where);
                     if (!keep) continue;
                     if (v < 0 || v >= double(vertexIt->count))
-                        reader.fail(where + ": vertex " + std::to_string(int64_t(v)) +
-                                    " does not exist (" + std::to_string(vertexIt->count) +
-                                    " vertices)");
+                        // (As a double: an index like 2e77 does not fit any integer type.)
+                        reader.fail(fmt::format("{}: vertex {:.15g} does not exist ({} vertices)",
+                                                where, v, vertexIt->count));
                     polygon.push_back(uint32_t(v));
                 }
                 if (keep) {

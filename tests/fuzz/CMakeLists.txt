@@ -10,6 +10,7 @@ set(fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
 add_executable(qjulia_fuzz_scene scene_fuzz.cpp
     ${PROJECT_SOURCE_DIR}/src/scene/scene_loader.cpp
     ${PROJECT_SOURCE_DIR}/src/scene/sequence_loader.cpp
+    ${PROJECT_SOURCE_DIR}/src/scene/mesh_loader.cpp
     ${PROJECT_SOURCE_DIR}/src/anim/track.cpp)
 target_include_directories(qjulia_fuzz_scene PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_fuzz_scene PRIVATE qjulia_math tomlplusplus::tomlplusplus fmt::fmt)

@@ -18,17 +18,57 @@ void check(bool condition) {
     if (!condition) std::abort();  // an invariant the reader promises was broken
 }
 
+void checkTransform(const qjulia::Transform& t) {
+    check(t.scale > 0 && std::isfinite(t.scale));
+    check(std::abs(qjulia::norm(t.rotation) - 1) < 1e-9);
+}
+
+void checkMaterial(const qjulia::MaterialDesc& m) {
+    check(m.reflectivity >= 0 && m.reflectivity <= 1);
+    check(m.checkerSize > 0 && m.specular >= 0 && m.shininess > 0);
+    check(m.palette.name != "custom" || m.palette.stops.size() >= 2);
+}
+
+void checkFractal(const qjulia::FractalDesc& f) {
+    check(f.params.maxIterations >= 1 && f.params.maxIterations <= 100000);
+    check(f.params.bailout > 1 && f.params.bailout <= 1e6);
+    check(f.params.power >= 2 && std::isfinite(f.params.power));
+    check(f.detail > 0 && std::isfinite(f.detail));
+    checkTransform(f.transform);
+    checkMaterial(f.material);
+}
+
 void checkScene(const qjulia::Scene& s) {
     check(s.image.width >= 1 && s.image.width <= 65535);
     check(s.image.height >= 1 && s.image.height <= 65535);
     check(s.image.samples >= 1 && s.image.samples <= 4096);
-    check(s.fractal.params.maxIterations >= 1 && s.fractal.params.maxIterations <= 100000);
-    check(s.fractal.params.bailout > 1 && s.fractal.params.bailout <= 1e6);
-    check(s.fractal.params.power >= 2 && std::isfinite(s.fractal.params.power));
-    check(s.fractal.detail > 0 && std::isfinite(s.fractal.detail));
+    checkFractal(s.fractal);
     check(s.camera.fov > 0 && s.camera.fov < 180);
+    check(s.camera.aperture >= 0 && s.camera.focusDistance >= 0);
     check(!s.output.path.empty());
-    check(!s.lights.empty() || true);
+    for (const qjulia::LightDesc& light : s.lights) {
+        check(light.intensity >= 0 && light.radius >= 0);
+        check(light.angle >= 0 && light.angle < 90);
+        check(light.samples >= 1 && light.samples <= 1024);
+    }
+    check(s.render.aoSamples >= 0 && s.render.aoSamples <= 1024 && s.render.aoRadius > 0);
+    for (const qjulia::ObjectDesc& o : s.objects) {
+        if (o.type == qjulia::ObjectType::Fractal) {
+            check(o.fractal != nullptr);
+            checkFractal(*o.fractal);
+            continue;
+        }
+        checkTransform(o.transform);
+        checkMaterial(o.material);
+        check(o.radius > 0 && o.size >= 0);
+        check(o.extent.x > 0 && o.extent.y > 0 && o.extent.z > 0);
+        check(qjulia::length(o.normal) > 0);
+        if (o.type == qjulia::ObjectType::Mesh) {
+            check(o.mesh && !o.mesh->triangles.empty());
+            for (const auto& t : o.mesh->triangles)
+                for (uint32_t v : t) check(v < o.mesh->positions.size());
+        }
+    }
 }
 
 }  // namespace
