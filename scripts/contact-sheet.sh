@@ -12,7 +12,7 @@ for scene in scenes/*.toml; do
     name=$(basename "$scene" .toml)
     "$build/qjulia" render "$scene" -o "$work/$name.exr" --preview "$work/$name.png" \
         --width 320 --height 180 --spp 4 -q
-    oiiotool "$work/$name.png" --text:x=8:y=172:size=14:color=1,1,1 "$name" -o "$work/$name-labelled.png" \
+    oiiotool "$work/$name.png" --text:x=8:y=172:size=14:color=1,1,1:font=DejaVuSans "$name" -o "$work/$name-labelled.png" \
         2>/dev/null || cp "$work/$name.png" "$work/$name-labelled.png"
     previews+=("$work/$name-labelled.png")
 done

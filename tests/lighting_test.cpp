@@ -260,6 +260,22 @@ shadows = false
     EXPECT_GT(brighter, 30);
 }
 
+TEST(Glow, LightsTheBackgroundNearTheSilhouetteOnly) {
+    const Framebuffer plain = render(scene::parseScene(kFractal, "plain.toml"));
+    const Framebuffer glowing =
+        render(scene::parseScene(kFractal, "glow.toml", {{"render.glow=[1.0, 0.0, 0.0]"}}));
+    int glowingMisses = 0, changedHits = 0;
+    for (std::size_t p = 0; p < plain.id.size(); ++p) {
+        const float added = glowing.rgba[4 * p] - plain.rgba[4 * p];
+        if (plain.id[p] == 0) glowingMisses += added > 0.05f;
+        if (plain.id[p] != 0) changedHits += added != 0;
+        EXPECT_EQ(glowing.rgba[4 * p + 1], plain.rgba[4 * p + 1]) << "red only";
+    }
+    EXPECT_GT(glowingMisses, 20);
+    EXPECT_EQ(changedHits, 0) << "the glow is for rays that miss";
+    EXPECT_EQ(glowing.rgba[0], plain.rgba[0]) << "a corner, far from the set, does not glow";
+}
+
 TEST(ThinLens, BlursWhatIsOffTheFocusPlaneOnly) {
     // Mean gradient of the image: sharp at aperture 0, softer with a wide lens focused far away.
     auto sharpness = [](const Framebuffer& fb) {

@@ -130,6 +130,10 @@ struct BackgroundDesc {
 struct RenderDesc {
     int maxSteps = 256;     // sphere-tracing steps before a ray is given up
     double fogDensity = 0;  // exp(-density * distance) toward the background colour
+    // A glow around the fractals for rays that miss them: strongest where a ray passed closest
+    // (in angle, DE / t) and gone beyond glowWidth. Black = off.
+    Vec3<double> glowColor{0, 0, 0};
+    double glowWidth = 0.02;
     double ambient = 0.08;
     double exposure = 1;  // multiplies linear RGB before the 8-bit previews
     bool filmic = false;  // tone curve for the 8-bit previews (the EXR stays linear)

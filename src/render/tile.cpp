@@ -28,6 +28,7 @@ struct RaySet {
     std::vector<double> t;  // +inf for a miss
     std::vector<int> id;    // 0 for a miss, else the `id` AOV's object id
     std::vector<int32_t> steps;
+    std::vector<float> openness;       // with a glow: 1 - how near the ray passed a fractal
     std::vector<Vec3<double>> normal;  // unit, facing the ray
     // completeHits fills these:
     std::vector<Vec3<double>> point;
@@ -39,13 +40,14 @@ struct RaySet {
         for (auto* v : {&origin, &direction, &normal, &point}) v->clear();
         for (auto* v : {&epsBase, &epsSlope, &t}) v->clear();
         owner.clear(), id.clear(), steps.clear(), albedo.clear(), smooth.clear();
+        openness.clear();
     }
     void add(const Vec3<double>& o, const Vec3<double>& d, double base, double slope,
              uint32_t ownerRay) {
         origin.push_back(o), direction.push_back(d);
         epsBase.push_back(base), epsSlope.push_back(slope);
         owner.push_back(ownerRay);
-        t.push_back(kInfinity), id.push_back(0), steps.push_back(0);
+        t.push_back(kInfinity), id.push_back(0), steps.push_back(0), openness.push_back(1);
         normal.push_back({0, 0, 0});
     }
     double footprint(std::size_t i) const { return epsBase[i] + epsSlope[i] * t[i]; }
@@ -66,6 +68,7 @@ bool hasSurfaces(const Context& c) { return c.embree && c.embree->hasSurfaces();
 // The fractals by the wavefront marcher, each in its object space, for rays that have not hit
 // anything nearer yet.
 void marchFractals(const Context& c, RaySet& r, KernelStats& stats) {
+    const bool glow = c.scene.render.glowColor != Vec3<double>{0, 0, 0};
     for (const auto& f : c.fractals) {
         const Transform& transform = f->desc.transform;
         const BoundingSphere<float>& b = f->prepared.bounds;
@@ -84,12 +87,15 @@ void marchFractals(const Context& c, RaySet& r, KernelStats& stats) {
             t1 = std::min(t1, r.t[i] / transform.scale);
             if (!(t1 > t0)) continue;
             request.add(o, d, t0, t1, r.epsBase[i] / transform.scale, r.epsSlope[i]);
+            // The glow is the penumbra of a light glowWidth radians wide, seen along the ray.
+            if (glow) request.softness.push_back(float(1 / c.scene.render.glowWidth));
             marched.push_back(uint32_t(i));
         }
         f->marcher.march(request, result, &stats);
         for (std::size_t k = 0; k < marched.size(); ++k) {
             const uint32_t i = marched[k];
             r.steps[i] += result.steps[k];
+            if (glow) r.openness[i] *= result.visibility[k];
             if (!result.hit[k]) continue;
             r.t[i] = result.t[k] * transform.scale;
             r.id[i] = f->id;
@@ -458,7 +464,7 @@ void shade(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys
     for (std::size_t i = 0; i < n; ++i) {
         const Color sky = background(scene.background, r.direction[i]);
         if (r.id[i] == 0) {
-            out.color[i] = sky;
+            out.color[i] = sky + scene.render.glowColor * (1 - double(r.openness[i]));
             continue;
         }
         const MaterialDesc& m = materialOf(c, r.id[i]);

@@ -188,6 +188,8 @@ void readObject(TableReader& t, ObjectDesc& o, const std::string& sceneFile) {
     const char* centreKey = o.type == ObjectType::Plane ? "point" : "center";
     o.point = t.vec3(centreKey, o.point);
     switch (o.type) {
+        case ObjectType::Fractal:
+            break;  // read above
         case ObjectType::Plane:
             o.normal = t.direction("normal", o.normal);
             o.size = t.positive("size", o.size, true);
@@ -330,6 +332,8 @@ void readBackground(TableReader& t, BackgroundDesc& b) {
 void readRender(TableReader& t, RenderDesc& r) {
     r.maxSteps = t.integer("max_steps", r.maxSteps, 1, 100000);
     r.fogDensity = t.positive("fog", r.fogDensity, true);
+    r.glowColor = t.color("glow", r.glowColor);
+    r.glowWidth = t.positive("glow_width", r.glowWidth);
     r.ambient = t.positive("ambient", r.ambient, true);
     r.exposure = t.positive("exposure", r.exposure);
     r.filmic = t.choice("tonemap", 0, {"clamp", "filmic"}) == 1;
