@@ -191,6 +191,16 @@ void occludedEmbree(const Context& c, OcclusionRays& rays, KernelStats& stats) {
     }
 }
 
+// For each of n hits, how many of its occlusion rays (ray k serves hit source[k]) got through.
+// Per-thread storage, valid until the next call.
+const std::vector<int>& openRaysPerHit(const OcclusionRays& rays,
+                                       const std::vector<uint32_t>& source, std::size_t n) {
+    thread_local std::vector<int> open;
+    open.assign(n, 0);
+    for (std::size_t k = 0; k < source.size(); ++k) open[source[k]] += !rays.blocked[k];
+    return open;
+}
+
 // ---- Stage 2: normals and albedo -------------------------------------------------------------
 
 // The colour inputs and normals of one fractal's hits, from one kernel call with every output.
@@ -356,9 +366,7 @@ void lightVisibility(const Context& c, const RaySet& r, const std::vector<Sample
         }
     }
     occludedEmbree(c, rays, stats);
-    thread_local std::vector<int> open;
-    open.assign(n, 0);
-    for (std::size_t k = 0; k < source.size(); ++k) open[source[k]] += !rays.blocked[k];
+    const std::vector<int>& open = openRaysPerHit(rays, source, n);
     for (std::size_t i = 0; i < n; ++i)
         if (r.id[i] != 0 && visibility[i] > 0) visibility[i] *= float(open[i]) / samples;
 }
@@ -432,9 +440,7 @@ void ambientOcclusion(const Context& c, const RaySet& r, const std::vector<Sampl
         }
     }
     occludedEmbree(c, rays, stats);
-    thread_local std::vector<int> open;
-    open.assign(n, 0);
-    for (std::size_t k = 0; k < source.size(); ++k) open[source[k]] += !rays.blocked[k];
+    const std::vector<int>& open = openRaysPerHit(rays, source, n);
     for (std::size_t i = 0; i < n; ++i)
         if (r.id[i] != 0) ao[i] *= float(open[i]) / settings.aoSamples;
 }
