@@ -20,6 +20,20 @@ Vec3<double> toObject(const Transform& t, const Vec3<double>& p) {
     return rotateFrame(t.rotation, p - t.translate) / t.scale;
 }
 
+bool clipToFractal(const FractalObject& fractal, const Vec3<double>& o, const Vec3<double>& d,
+                   double tMax, ObjectRay& out) {
+    const BoundingSphere<float>& b = fractal.bounds;
+    if (b.empty) return false;
+    const Transform& transform = fractal.transform;
+    out.origin = toObject(transform, o);
+    out.direction = rotateFrame(transform.rotation, d);
+    if (!render::clipToSphere(out.origin, out.direction, {b.center.x, b.center.y, b.center.z},
+                              b.radius * 1.001, out.t0, out.t1))
+        return false;
+    out.t1 = std::min(out.t1, tMax / transform.scale);
+    return out.t1 > out.t0;
+}
+
 // ---- Analytic planes -------------------------------------------------------------------------
 
 // World space. halfSize 0 = unbounded.
@@ -148,9 +162,6 @@ void marchPacket(const FractalObject& fractal, const int* valid, RTCRayN* ray, R
     const auto* context = reinterpret_cast<const QueryContext*>(embreeContext);
     if (context->packetSizes && n <= 16) ++(*context->packetSizes)[n];
     const Transform& transform = fractal.transform;
-    const BoundingSphere<float>& bounds = fractal.bounds;
-    const Vec3<double> center{bounds.center.x, bounds.center.y, bounds.center.z};
-    const double radius = bounds.radius * 1.001;
 
     thread_local render::MarchRequest request;
     thread_local render::MarchResult result;
@@ -164,16 +175,16 @@ void marchPacket(const FractalObject& fractal, const int* valid, RTCRayN* ray, R
         const Vec3<double> d = rayDirection(ray, n, i);
         const double speed = length(d);  // Embree rays need not have unit directions
         if (!(speed > 0)) continue;
-        const Vec3<double> o = toObject(transform, rayOrigin(ray, n, i));
-        const Vec3<double> dObject = rotateFrame(transform.rotation, d / speed);
         const double scale = transform.scale / speed;
-        double t0, t1;
-        if (bounds.empty || !render::clipToSphere(o, dObject, center, radius, t0, t1)) continue;
-        t0 = std::max(t0, RTCRayN_tnear(ray, n, i) / scale);
-        t1 = std::min(t1, double(RTCRayN_tfar(ray, n, i)) / scale);
+        ObjectRay r;
+        if (!clipToFractal(fractal, rayOrigin(ray, n, i), d / speed,
+                           double(RTCRayN_tfar(ray, n, i)) * speed, r))
+            continue;
+        const double t0 = std::max(r.t0, RTCRayN_tnear(ray, n, i) / scale), t1 = r.t1;
         if (!(t1 > t0)) continue;
         // eps(t) = base + slope t in world distance is base / s + slope t' in object distance.
-        request.add(o, dObject, t0, t1, context->epsBase / transform.scale, context->epsSlope);
+        request.add(r.origin, r.direction, t0, t1, context->epsBase / transform.scale,
+                    context->epsSlope);
         lane.push_back(i);
         worldPerObject.push_back(scale);
     }

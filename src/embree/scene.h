@@ -66,6 +66,16 @@ struct FractalObject {
     unsigned mask = fractalMask(0);
 };
 
+// A world ray o + t d (d unit) in the fractal's object space, clipped to its bounding sphere (a
+// little beyond it, so that a surface grazing the sphere is not cut) and to world distance tMax.
+// t0 and t1 are object-space distances, world / scale. False when nothing of the ray is left.
+struct ObjectRay {
+    Vec3<double> origin, direction;
+    double t0 = 0, t1 = 0;
+};
+bool clipToFractal(const FractalObject& fractal, const Vec3<double>& o, const Vec3<double>& d,
+                   double tMax, ObjectRay& out);
+
 // ---- Scene -----------------------------------------------------------------------------------
 
 class Scene {

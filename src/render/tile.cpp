@@ -71,22 +71,16 @@ void marchFractals(const Context& c, RaySet& r, KernelStats& stats) {
     const bool glow = c.scene.render.glowColor != Vec3<double>{0, 0, 0};
     for (const auto& f : c.fractals) {
         const Transform& transform = f->desc.transform;
-        const BoundingSphere<float>& b = f->prepared.bounds;
-        const Vec3<double> center{b.center.x, b.center.y, b.center.z};
-        const double radius = b.radius * 1.001;  // a surface grazing the sphere is not cut
         thread_local MarchRequest request;
         thread_local MarchResult result;
         thread_local std::vector<uint32_t> marched;
         request.clear();
         marched.clear();
         for (std::size_t i = 0; i < r.size(); ++i) {
-            const Vec3<double> o = embree::toObject(transform, r.origin[i]);
-            const Vec3<double> d = rotateFrame(transform.rotation, r.direction[i]);
-            double t0, t1;
-            if (!clipToSphere(o, d, center, radius, t0, t1)) continue;
-            t1 = std::min(t1, r.t[i] / transform.scale);
-            if (!(t1 > t0)) continue;
-            request.add(o, d, t0, t1, r.epsBase[i] / transform.scale, r.epsSlope[i]);
+            embree::ObjectRay o;
+            if (!embree::clipToFractal(f->embree, r.origin[i], r.direction[i], r.t[i], o)) continue;
+            request.add(o.origin, o.direction, o.t0, o.t1, r.epsBase[i] / transform.scale,
+                        r.epsSlope[i]);
             // The glow is the penumbra of a light glowWidth radians wide, seen along the ray.
             if (glow) request.softness.push_back(float(1 / c.scene.render.glowWidth));
             marched.push_back(uint32_t(i));
@@ -306,8 +300,6 @@ bool isSoft(const LightDesc& light) { return light.radius > 0 || light.angle > 0
 void fractalShadow(const FractalInstance& f, const RaySet& r, const LightDesc& light,
                    const LeavingPoints& from, std::vector<float>& visibility, KernelStats& stats) {
     const Transform& transform = f.desc.transform;
-    const BoundingSphere<float>& b = f.prepared.bounds;
-    const Vec3<double> center{b.center.x, b.center.y, b.center.z};
     const bool soft = isSoft(light);
     thread_local MarchRequest request;
     thread_local MarchResult result;
@@ -317,15 +309,12 @@ void fractalShadow(const FractalInstance& f, const RaySet& r, const LightDesc& l
     for (std::size_t i = 0; i < r.size(); ++i) {
         if (r.id[i] == 0 || visibility[i] == 0) continue;
         const LightSample centre = lightCentre(light, from.marched[i]);
-        const Vec3<double> o = embree::toObject(transform, from.marched[i]);
-        const Vec3<double> d = rotateFrame(transform.rotation, centre.direction);
-        double t0, t1;
-        if (!clipToSphere(o, d, center, b.radius * 1.001, t0, t1)) continue;
-        t1 = std::min(t1, centre.distance / transform.scale);
-        if (!(t1 > t0)) continue;
+        embree::ObjectRay o;
+        if (!embree::clipToFractal(f.embree, from.marched[i], centre.direction, centre.distance, o))
+            continue;
         // A penumbra of the light's own angular size: the same width a surface's sampled
         // shadow has, so the two agree where they meet.
-        request.add(o, d, t0, t1, r.footprint(i) / transform.scale, 0);
+        request.add(o.origin, o.direction, o.t0, o.t1, r.footprint(i) / transform.scale, 0);
         if (soft)
             request.softness.push_back(float(1 / std::tan(lightAngularRadius(light, centre))));
         marched.push_back(uint32_t(i));
