@@ -113,8 +113,9 @@ void renderBands(const Scene& scene, const RenderOptions& options, RenderStats& 
     auto addFractal = [&](int id, const FractalDesc& desc) {
         auto f = std::make_unique<FractalInstance>(id, fractals.size(), desc, scene.render.maxSteps,
                                                    options.kernel);
+        if (f->prepared.bounds.empty) return;  // nothing of it can be hit, shadow or occlude
         fractalOfId[std::size_t(id)] = f.get();
-        if (!f->prepared.bounds.empty) fractals.push_back(std::move(f));
+        fractals.push_back(std::move(f));
     };
     addFractal(kFractalId, scene.fractal);
     bool surfaces = false;
