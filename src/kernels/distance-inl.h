@@ -62,6 +62,10 @@ struct Constants {
     V bailoutSquared, power, powerSquared;
     V maxIterations, insideIterations, logBailoutHalfInverse, inverseLog2Power;
     V zero, one, two, three, four, nine, quarter, infinity;
+    // 0, 1, 2, ...: built once. (Iota stores its lanes one by one and loads them as a vector, and
+    // that load stalls on store forwarding: measured at a fifth of the kernel's time when every
+    // refill built one.)
+    VI laneIndex;
 
     Constants(D d, const PreparedFractal<T>& f) {
         const Slice<T>& s = f.slice;
@@ -89,6 +93,7 @@ struct Constants {
         nine = hn::Set(d, T(9));
         quarter = hn::Set(d, T(0.25));
         infinity = hn::Set(d, std::numeric_limits<T>::infinity());
+        laneIndex = hn::Iota(hn::RebindToSigned<D>(), 0);
     }
 };
 
@@ -101,6 +106,7 @@ struct LaneGroup {
     using V = hn::Vec<D>;
     using VI = hn::Vec<hn::RebindToSigned<D>>;
     V z[4];
+    V v2;       // |vector part of z|^2
     V c[4];     // per-lane c (Mandelbrot only)
     V dz[4];    // z' (quaternion mode); dz[0] alone is |z'| or |z'|^2 in scalar mode
     V trap[5];  // min |z|^2, min |w|, |x|, |y|, |z|
@@ -212,14 +218,12 @@ HWY_INLINE void PolarPower(D d, const hn::Vec<D> z[4], hn::Vec<D> r2, hn::Vec<D>
     }
 }
 
-// One step of every lane of g: the escape test (recording lanes that finish now), then
-// z <- z^p + c and the derivative. Finished lanes keep iterating harmlessly; their results are
-// already recorded.
+// The escape test of every lane of g on its current z: lanes that finish now leave their records.
+// Finished lanes keep iterating harmlessly; their results are already recorded.
 template <class C, class D>
-HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g) {
+HWY_INLINE void Test(D d, const Constants<D>& k, LaneGroup<D>& g) {
     using V = hn::Vec<D>;
-    const V v2 = hn::MulAdd(g.z[3], g.z[3], hn::MulAdd(g.z[2], g.z[2], hn::Mul(g.z[1], g.z[1])));
-    const V r2 = hn::MulAdd(g.z[0], g.z[0], v2);
+    const V r2 = hn::MulAdd(g.z[0], g.z[0], g.v2);
     if constexpr (C::kTraps) {
         g.trap[0] = hn::Min(g.trap[0], r2);
         for (int i = 0; i < 4; ++i) g.trap[i + 1] = hn::Min(g.trap[i + 1], hn::Abs(g.z[i]));
@@ -233,14 +237,28 @@ HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g) {
     g.recordR2 = hn::IfThenElse(newlyDone, r2, g.recordR2);
     g.recordDerivative2 = hn::IfThenElse(newlyDone, DerivativeSquared<C>(g), g.recordDerivative2);
     g.recordIterations = hn::IfThenElse(newlyDone, g.elapsed, g.recordIterations);
-    g.elapsed = hn::Add(g.elapsed, k.one);
     if constexpr (C::kTraps) {
         for (int i = 0; i < 5; ++i)
             g.recordTrap[i] = hn::IfThenElse(newlyDone, g.trap[i], g.recordTrap[i]);
     }
     g.finished = hn::Or(g.finished, newlyDone);
     g.finishedCount = hn::CountTrue(d, g.finished);
+}
 
+// |v|^2 of z's vector part, which the next update and test share.
+template <class V>
+HWY_INLINE V VectorNormSquared(const V z[4]) {
+    return hn::MulAdd(z[3], z[3], hn::MulAdd(z[2], z[2], hn::Mul(z[1], z[1])));
+}
+
+// One step of every lane of g: z <- z^p + c and the derivative, then the escape test of the new
+// z. Updating first means a group stops on the step that finds its last escape, instead of
+// paying one more update after it (z_0 is tested when the lanes are filled).
+template <class C, class D>
+HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g) {
+    using V = hn::Vec<D>;
+    const V v2 = g.v2;
+    const V r2 = hn::MulAdd(g.z[0], g.z[0], v2);
     const V* c = C::kMandelbrot ? g.c : k.c;
     V zp[4];
     if constexpr (C::kPower == 2) {
@@ -298,6 +316,9 @@ HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g) {
         for (int i = 0; i < 4; ++i) g.z[i] = hn::Add(zp[i], c[i]);
     }
     if constexpr (C::kMandelbrot) g.dz[0] = hn::Add(g.dz[0], k.one);
+    g.elapsed = hn::Add(g.elapsed, k.one);
+    g.v2 = VectorNormSquared(g.z);
+    Test<C>(d, k, g);
 }
 
 // ---- Stream bookkeeping ----------------------------------------------------------------------
@@ -492,12 +513,10 @@ template <class C, class D>
 HWY_INLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>& stream) {
     const hn::RebindToSigned<D> di;
     using TI = hn::TFromD<decltype(di)>;
-    using VI = hn::Vec<decltype(di)>;
     const size_t lanes = hn::Lanes(d);
 
     Flush<C>(d, g, stream);
     const FreshLanes<C, D> fresh = NextPoints<C>(d, k, stream, lanes);
-    const VI lane = hn::Iota(di, TI(0));
     for (int i = 0; i < 4; ++i) {
         g.z[i] = C::kMandelbrot ? k.z0[i] : fresh.q[i];
         if constexpr (C::kMandelbrot) g.c[i] = fresh.q[i];
@@ -508,12 +527,14 @@ HWY_INLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>& s
     if constexpr (C::kTraps)
         for (int i = 0; i < 5; ++i) g.trap[i] = k.infinity;
     g.elapsed = k.zero;
-    g.index = hn::IfThenElse(hn::Lt(lane, hn::Set(di, TI(fresh.count))),
-                             hn::Iota(di, TI(stream.next)), hn::Set(di, TI(-1)));
+    g.index =
+        hn::IfThenElse(hn::Lt(k.laneIndex, hn::Set(di, TI(fresh.count))),
+                       hn::Add(k.laneIndex, hn::Set(di, TI(stream.next))), hn::Set(di, TI(-1)));
     g.blockStart = fresh.count == lanes ? stream.next : kNoBlock;
     stream.next += fresh.count;
     g.finished = hn::RebindMask(d, hn::Lt(g.index, hn::Zero(di)));
-    g.finishedCount = hn::CountTrue(d, g.finished);
+    g.v2 = VectorNormSquared(g.z);
+    Test<C>(d, k, g);  // z_0, which may already lie outside the bailout
 }
 
 // ---- The loop --------------------------------------------------------------------------------
@@ -532,6 +553,7 @@ HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& stream, uint64
     // branches (measured: 2 groups 1.32, 3 groups 1.43, 4 groups 1.51 Giter/s on AVX3).
     auto init = [&](LaneGroup<D>& g) {
         for (int i = 0; i < 4; ++i) g.z[i] = g.c[i] = g.dz[i] = k.zero;
+        g.v2 = k.zero;
         for (int i = 0; i < 5; ++i) g.trap[i] = g.recordTrap[i] = k.infinity;
         g.recordR2 = g.recordDerivative2 = g.recordIterations = k.zero;
         g.elapsed = k.zero;
