@@ -62,10 +62,6 @@ struct Constants {
     V bailoutSquared, power, powerSquared;
     V maxIterations, insideIterations, logBailoutHalfInverse, inverseLog2Power;
     V zero, one, two, three, four, nine, quarter, infinity;
-    // 0, 1, 2, ...: built once. (Iota stores its lanes one by one and loads them as a vector, and
-    // that load stalls on store forwarding: measured at a fifth of the kernel's time when every
-    // refill built one.)
-    VI laneIndex;
 
     Constants(D d, const PreparedFractal<T>& f) {
         const Slice<T>& s = f.slice;
@@ -93,31 +89,26 @@ struct Constants {
         nine = hn::Set(d, T(9));
         quarter = hn::Set(d, T(0.25));
         infinity = hn::Set(d, std::numeric_limits<T>::infinity());
-        laneIndex = hn::Iota(hn::RebindToSigned<D>(), 0);
     }
 };
 
 // ---- One vector of lanes ---------------------------------------------------------------------
 
-constexpr size_t kNoBlock = ~size_t(0);
-
 template <class D>
 struct LaneGroup {
     using V = hn::Vec<D>;
-    using VI = hn::Vec<hn::RebindToSigned<D>>;
     V z[4];
     V v2;       // |vector part of z|^2
     V c[4];     // per-lane c (Mandelbrot only)
     V dz[4];    // z' (quaternion mode); dz[0] alone is |z'| or |z'|^2 in scalar mode
     V trap[5];  // min |z|^2, min |w|, |x|, |y|, |z|
     V elapsed;  // n, the iterations the lane's point has had (exact in T up to 10^7)
-    VI index;   // the point in the lane, or -1 for an empty lane
     // What finished lanes left behind, until they are written out.
     V recordR2, recordDerivative2, recordIterations;
     V recordTrap[5];
     hn::Mask<D> finished;
     size_t finishedCount;
-    size_t blockStart;  // first point when the lanes hold points blockStart + lane; else kNoBlock
+    size_t first;  // the stream index of lane 0's point
 };
 
 // |z'|^2 in each mode.
@@ -329,54 +320,27 @@ HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g) {
 template <class D>
 struct Stream {
     using T = hn::TFromD<D>;
-    const T* x;
-    const T* y;
-    const T* z;
+    const T* q[4];  // the points mapped into 4D, padded by a vector
     size_t count;
     size_t next = 0;  // first point not yet handed to a lane
+    // One per point and a vector of padding, which takes the records of a last, partial block's
+    // empty lanes (and an idle group's) so that every flush is whole vectors.
     T* recordR2;
     T* recordDerivative2;
     T* recordIterations;
     T* recordTrap[5];  // null when traps are off
 };
 
-// Stores the records of g's finished, non-empty lanes. When the group holds one contiguous block
-// of points, all finished, they go out as whole vectors; otherwise lane by lane.
+// Stores the records of g's lanes at its block's place in the record arrays. The lanes past the
+// end of a partial block (and an idle group) write into the padding.
 template <class C, class D>
 HWY_INLINE void Flush(D d, const LaneGroup<D>& g, Stream<D>& stream) {
-    using T = hn::TFromD<D>;
-    const hn::RebindToSigned<D> di;
-    using TI = hn::TFromD<decltype(di)>;
-    constexpr size_t kMax = HWY_MAX_BYTES / sizeof(T);
-    const size_t lanes = hn::Lanes(d);
-
-    if (g.blockStart != kNoBlock && g.finishedCount == lanes) {
-        const size_t base = g.blockStart;
-        hn::StoreU(g.recordR2, d, stream.recordR2 + base);
-        hn::StoreU(g.recordDerivative2, d, stream.recordDerivative2 + base);
-        hn::StoreU(g.recordIterations, d, stream.recordIterations + base);
-        if constexpr (C::kTraps)
-            for (int t = 0; t < 5; ++t) hn::StoreU(g.recordTrap[t], d, stream.recordTrap[t] + base);
-        return;
-    }
-    HWY_ALIGN T r2[kMax], d2[kMax], n[kMax], trap[5][kMax];
-    HWY_ALIGN TI index[kMax];
-    hn::Store(g.recordR2, d, r2);
-    hn::Store(g.recordDerivative2, d, d2);
-    hn::Store(g.recordIterations, d, n);
+    const size_t base = g.first;
+    hn::StoreU(g.recordR2, d, stream.recordR2 + base);
+    hn::StoreU(g.recordDerivative2, d, stream.recordDerivative2 + base);
+    hn::StoreU(g.recordIterations, d, stream.recordIterations + base);
     if constexpr (C::kTraps)
-        for (int t = 0; t < 5; ++t) hn::Store(g.recordTrap[t], d, trap[t]);
-    const auto finishedI = hn::RebindMask(di, g.finished);
-    hn::Store(hn::IfThenElse(finishedI, g.index, hn::Set(di, TI(-1))), di, index);
-    for (size_t lane = 0; lane < lanes; ++lane) {
-        if (index[lane] < 0) continue;
-        const size_t i = static_cast<size_t>(index[lane]);
-        stream.recordR2[i] = r2[lane];
-        stream.recordDerivative2[i] = d2[lane];
-        stream.recordIterations[i] = n[lane];
-        if constexpr (C::kTraps)
-            for (int t = 0; t < 5; ++t) stream.recordTrap[t][i] = trap[t][lane];
-    }
+        for (int t = 0; t < 5; ++t) hn::StoreU(g.recordTrap[t], d, stream.recordTrap[t] + base);
 }
 
 // Records -> outputs for points [0, count) of a chunk whose outputs start at `out`. Returns the
@@ -390,6 +354,17 @@ HWY_NOINLINE uint64_t Finish(D d, const Constants<D>& k, const Stream<D>& stream
     constexpr size_t kMax = HWY_MAX_BYTES / sizeof(T);
     const size_t lanes = hn::Lanes(d);
     uint64_t useful = 0;
+    // The work of whole vectors adds up lane-wise in integers and is reduced every
+    // kVectorsPerSum vectors: a reduction per vector was a chain of shuffles as long as the rest
+    // of the loop. Eight vectors of at most 10^7 iterations per lane cannot overflow an int32 sum.
+    constexpr size_t kVectorsPerSum = 8;
+    hn::Vec<decltype(di)> usefulLanes = hn::Zero(di);
+    size_t summedVectors = 0;
+    auto reduceUseful = [&] {
+        useful += static_cast<uint64_t>(hn::GetLane(hn::SumOfLanes(di, usefulLanes)));
+        usefulLanes = hn::Zero(di);
+        summedVectors = 0;
+    };
     for (size_t i = 0; i < count; i += lanes) {
         const size_t valid = HWY_MIN(lanes, count - i);
         // The scratch arrays are padded to whole vectors; the padding holds harmless values.
@@ -416,7 +391,8 @@ HWY_NOINLINE uint64_t Finish(D d, const Constants<D>& k, const Stream<D>& stream
         }
         const V work = n;
         if (valid == lanes) {
-            useful += static_cast<uint64_t>(hn::GetLane(hn::SumOfLanes(d, work)));
+            usefulLanes = hn::Add(usefulLanes, hn::ConvertTo(di, work));
+            if (++summedVectors == kVectorsPerSum) reduceUseful();
             hn::StoreU(distance, d, out.distance + i);
             if (out.smoothIterations) hn::StoreU(smooth, d, out.smoothIterations + i);
             if (out.iterations) {
@@ -459,45 +435,8 @@ HWY_NOINLINE uint64_t Finish(D d, const Constants<D>& k, const Stream<D>& stream
             }
         }
     }
+    reduceUseful();
     return useful;
-}
-
-// The start state of the next `lanes` points of the stream (zeros past its end).
-template <class C, class D>
-struct FreshLanes {
-    hn::Vec<D> q[4];
-    size_t count;  // lanes that received a point
-};
-
-template <class C, class D>
-HWY_INLINE FreshLanes<C, D> NextPoints(D d, const Constants<D>& k, const Stream<D>& stream,
-                                       size_t wanted) {
-    using T = hn::TFromD<D>;
-    constexpr size_t kMax = HWY_MAX_BYTES / sizeof(T);
-    const size_t lanes = hn::Lanes(d);
-    FreshLanes<C, D> fresh;
-    fresh.count = HWY_MIN(wanted, stream.count - stream.next);
-    const T* px = stream.x + stream.next;
-    const T* py = stream.y + stream.next;
-    const T* pz = stream.z + stream.next;
-    HWY_ALIGN T padded[3][kMax];
-    if (stream.next + lanes > stream.count) {
-        for (size_t j = 0; j < lanes; ++j) {
-            const bool inside = j < fresh.count;
-            padded[0][j] = inside ? px[j] : T(0);
-            padded[1][j] = inside ? py[j] : T(0);
-            padded[2][j] = inside ? pz[j] : T(0);
-        }
-        px = padded[0];
-        py = padded[1];
-        pz = padded[2];
-    }
-    const hn::Vec<D> x = hn::LoadU(d, px), y = hn::LoadU(d, py), z = hn::LoadU(d, pz);
-    for (int i = 0; i < 4; ++i)
-        fresh.q[i] =
-            hn::MulAdd(z, k.basis[2][i],
-                       hn::MulAdd(y, k.basis[1][i], hn::MulAdd(x, k.basis[0][i], k.origin[i])));
-    return fresh;
 }
 
 // Replaces g's points, once every lane has finished, with the next block of the stream. The
@@ -511,15 +450,14 @@ HWY_INLINE FreshLanes<C, D> NextPoints(D d, const Constants<D>& k, const Stream<
 // the per-lane bookkeeping costs more than the idle lanes it saves. See README, Performance.
 template <class C, class D>
 HWY_INLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>& stream) {
-    const hn::RebindToSigned<D> di;
-    using TI = hn::TFromD<decltype(di)>;
     const size_t lanes = hn::Lanes(d);
 
     Flush<C>(d, g, stream);
-    const FreshLanes<C, D> fresh = NextPoints<C>(d, k, stream, lanes);
+    const size_t count = HWY_MIN(lanes, stream.count - stream.next);
     for (int i = 0; i < 4; ++i) {
-        g.z[i] = C::kMandelbrot ? k.z0[i] : fresh.q[i];
-        if constexpr (C::kMandelbrot) g.c[i] = fresh.q[i];
+        const hn::Vec<D> q = hn::LoadU(d, stream.q[i] + stream.next);
+        g.z[i] = C::kMandelbrot ? k.z0[i] : q;
+        if constexpr (C::kMandelbrot) g.c[i] = q;
     }
     g.dz[0] = C::kMandelbrot ? k.zero : k.one;
     if constexpr (C::kQuaternionDerivative)
@@ -527,23 +465,48 @@ HWY_INLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>& s
     if constexpr (C::kTraps)
         for (int i = 0; i < 5; ++i) g.trap[i] = k.infinity;
     g.elapsed = k.zero;
-    g.index =
-        hn::IfThenElse(hn::Lt(k.laneIndex, hn::Set(di, TI(fresh.count))),
-                       hn::Add(k.laneIndex, hn::Set(di, TI(stream.next))), hn::Set(di, TI(-1)));
-    g.blockStart = fresh.count == lanes ? stream.next : kNoBlock;
-    stream.next += fresh.count;
-    g.finished = hn::RebindMask(d, hn::Lt(g.index, hn::Zero(di)));
+    g.first = stream.next;
+    stream.next += count;
+    g.finished = hn::Not(hn::FirstN(d, count));  // lanes past the stream's end are empty
     g.v2 = VectorNormSquared(g.z);
     Test<C>(d, k, g);  // z_0, which may already lie outside the bailout
 }
 
 // ---- The loop --------------------------------------------------------------------------------
 
+// q = o + x e1 + y e2 + z e3 for a chunk's points, in one pass before the lanes start: as part of
+// each refill, these loads and multiplies sat on the path between one block and the next. Lanes
+// past the end map (0, 0, 0): a last, partial block reads whole vectors.
+template <class D, size_t kStride>
+HWY_INLINE void MapToSlice(D d, const Constants<D>& k, const hn::TFromD<D>* HWY_RESTRICT x,
+                           const hn::TFromD<D>* HWY_RESTRICT y, const hn::TFromD<D>* HWY_RESTRICT z,
+                           size_t n, hn::TFromD<D> (*mapped)[kStride]) {
+    using T = hn::TFromD<D>;
+    constexpr size_t kMax = HWY_MAX_BYTES / sizeof(T);
+    const size_t lanes = hn::Lanes(d);
+    auto map = [&](size_t i, hn::Vec<D> px, hn::Vec<D> py, hn::Vec<D> pz) {
+        for (int c = 0; c < 4; ++c)
+            hn::StoreU(hn::MulAdd(pz, k.basis[2][c],
+                                  hn::MulAdd(py, k.basis[1][c],
+                                             hn::MulAdd(px, k.basis[0][c], k.origin[c]))),
+                       d, mapped[c] + i);
+    };
+    size_t i = 0;
+    for (; i + lanes <= n; i += lanes)
+        map(i, hn::LoadU(d, x + i), hn::LoadU(d, y + i), hn::LoadU(d, z + i));
+    // The rest, and the padding vector after it.
+    HWY_ALIGN T padded[3][kMax] = {};
+    for (size_t j = 0; i + j < n; ++j) {
+        padded[0][j] = x[i + j];
+        padded[1][j] = y[i + j];
+        padded[2][j] = z[i + j];
+    }
+    map(i, hn::Load(d, padded[0]), hn::Load(d, padded[1]), hn::Load(d, padded[2]));
+}
+
 // One chunk of the stream through the lane groups.
 template <class C, class D>
 HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& stream, uint64_t& loops) {
-    const hn::RebindToSigned<D> di;
-    using TI = hn::TFromD<decltype(di)>;
     const size_t lanes = hn::Lanes(d);
 
     // Four groups in flight, as named locals: with Refill and Flush inlined, nothing takes their
@@ -557,10 +520,9 @@ HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& stream, uint64
         for (int i = 0; i < 5; ++i) g.trap[i] = g.recordTrap[i] = k.infinity;
         g.recordR2 = g.recordDerivative2 = g.recordIterations = k.zero;
         g.elapsed = k.zero;
-        g.index = hn::Set(di, TI(-1));
-        g.finished = hn::RebindMask(d, hn::Lt(g.index, hn::Zero(di)));
+        g.finished = hn::Not(hn::FirstN(d, 0));
         g.finishedCount = lanes;
-        g.blockStart = kNoBlock;
+        g.first = stream.count;  // the padding
     };
     LaneGroup<D> g0, g1, g2, g3;
     init(g0);
@@ -583,10 +545,7 @@ HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& stream, uint64
         Step<C>(d, k, g3);
         loops += 4;
     }
-    Flush<C>(d, g0, stream);
-    Flush<C>(d, g1, stream);
-    Flush<C>(d, g2, stream);
-    Flush<C>(d, g3, stream);
+    for (const LaneGroup<D>* g : {&g0, &g1, &g2, &g3}) Flush<C>(d, *g, stream);
 }
 
 // Points per chunk: the records of a chunk stay in L1/L2, and a chunk's step count stays small.
@@ -600,13 +559,18 @@ HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const 
     constexpr size_t kMax = HWY_MAX_BYTES / sizeof(T);
     const Constants<D> k(d, fractal);
     HWY_ALIGN T records[3 + 5][kChunkPoints + kMax];
+    HWY_ALIGN T mapped[4][kChunkPoints + kMax];
     uint64_t loops = 0, useful = 0;  // loops: group steps issued
     for (size_t start = 0; start < count; start += kChunkPoints) {
         const size_t n = HWY_MIN(kChunkPoints, count - start);
-        Stream<D> stream{
-            x + start,  y + start,  z + start,
-            n,          0,          records[0],
-            records[1], records[2], {records[3], records[4], records[5], records[6], records[7]}};
+        MapToSlice(d, k, x + start, y + start, z + start, n, mapped);
+        Stream<D> stream{{mapped[0], mapped[1], mapped[2], mapped[3]},
+                         n,
+                         0,
+                         records[0],
+                         records[1],
+                         records[2],
+                         {records[3], records[4], records[5], records[6], records[7]}};
         RunChunk<C>(d, k, stream, loops);
         // Finish reads whole vectors: give the lanes past the chunk's end defined values.
         for (auto& r : records)
