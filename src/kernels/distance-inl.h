@@ -320,7 +320,9 @@ HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g) {
 template <class D>
 struct Stream {
     using T = hn::TFromD<D>;
-    const T* q[4];  // the points mapped into 4D, padded by a vector
+    // The points in 4D, padded by a vector; q[0] is null when every w is 0 (the pure slice, whose
+    // x, y and z are read straight from the caller's arrays).
+    const T* q[4];
     size_t count;
     size_t next = 0;  // first point not yet handed to a lane
     // One per point and a vector of padding, which takes the records of a last, partial block's
@@ -455,7 +457,7 @@ HWY_INLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>& s
     Flush<C>(d, g, stream);
     const size_t count = HWY_MIN(lanes, stream.count - stream.next);
     for (int i = 0; i < 4; ++i) {
-        const hn::Vec<D> q = hn::LoadU(d, stream.q[i] + stream.next);
+        const hn::Vec<D> q = stream.q[i] ? hn::LoadU(d, stream.q[i] + stream.next) : k.zero;
         g.z[i] = C::kMandelbrot ? k.z0[i] : q;
         if constexpr (C::kMandelbrot) g.c[i] = q;
     }
@@ -560,10 +562,13 @@ HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const 
     const Constants<D> k(d, fractal);
     HWY_ALIGN T records[3 + 5][kChunkPoints + kMax];
     HWY_ALIGN T mapped[4][kChunkPoints + kMax];
+    const Slice<T> pure;
+    const bool pureSlice =
+        fractal.slice.origin == pure.origin && fractal.slice.basis[0] == pure.basis[0] &&
+        fractal.slice.basis[1] == pure.basis[1] && fractal.slice.basis[2] == pure.basis[2];
     uint64_t loops = 0, useful = 0;  // loops: group steps issued
     for (size_t start = 0; start < count; start += kChunkPoints) {
         const size_t n = HWY_MIN(kChunkPoints, count - start);
-        MapToSlice(d, k, x + start, y + start, z + start, n, mapped);
         Stream<D> stream{{mapped[0], mapped[1], mapped[2], mapped[3]},
                          n,
                          0,
@@ -571,6 +576,17 @@ HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const 
                          records[1],
                          records[2],
                          {records[3], records[4], records[5], records[6], records[7]}};
+        // The pure slice (the default) maps (x, y, z) to (0, x, y, z): a chunk of whole vectors
+        // is read where it lies. Copying it cost a tenth of the kernel's time on streams larger
+        // than L2, whose loads the refills otherwise overlap with the steps.
+        if (pureSlice && n % hn::Lanes(d) == 0) {
+            stream.q[0] = nullptr;
+            stream.q[1] = x + start;
+            stream.q[2] = y + start;
+            stream.q[3] = z + start;
+        } else {
+            MapToSlice(d, k, x + start, y + start, z + start, n, mapped);
+        }
         RunChunk<C>(d, k, stream, loops);
         // Finish reads whole vectors: give the lanes past the chunk's end defined values.
         for (auto& r : records)
