@@ -550,8 +550,14 @@ HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& stream, uint64
     for (const LaneGroup<D>* g : {&g0, &g1, &g2, &g3}) Flush<C>(d, *g, stream);
 }
 
-// Points per chunk: the records of a chunk stay in L1/L2, and a chunk's step count stays small.
-constexpr size_t kChunkPoints = 2048;
+// Points per chunk: 32 KiB per array, so that a chunk's records stay in L2 (12 arrays, 384 KiB
+// of stack), while the four groups' drain at each chunk's end (some groups idle while the last
+// blocks finish) stays rare: from 2048 to 8192 float points per chunk, the useful-lane fraction
+// went from 0.478 to 0.486 and the rate up 3%.
+template <class T>
+constexpr size_t ChunkPoints() {
+    return 32768 / sizeof(T);
+}
 
 template <class C, class D>
 HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const hn::TFromD<D>* x,
@@ -560,6 +566,7 @@ HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const 
     using T = hn::TFromD<D>;
     constexpr size_t kMax = HWY_MAX_BYTES / sizeof(T);
     const Constants<D> k(d, fractal);
+    constexpr size_t kChunkPoints = ChunkPoints<T>();
     HWY_ALIGN T records[3 + 5][kChunkPoints + kMax];
     HWY_ALIGN T mapped[4][kChunkPoints + kMax];
     const Slice<T> pure;
