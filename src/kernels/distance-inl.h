@@ -60,7 +60,8 @@ struct Constants {
     V z0[4];  // Mandelbrot start
     T exponent, exponentMinusOne;
     V bailoutSquared, power, powerSquared;
-    V maxIterations, insideIterations, logBailoutHalfInverse, inverseLog2Power;
+    size_t maxIterations;
+    V insideIterations, logBailoutHalfInverse, inverseLog2Power;
     V zero, one, two, three, four, nine, quarter, infinity;
 
     Constants(D d, const PreparedFractal<T>& f) {
@@ -77,7 +78,7 @@ struct Constants {
         exponentMinusOne = p - T(1);
         power = hn::Set(d, p);
         powerSquared = hn::Set(d, p * p);
-        maxIterations = hn::Set(d, T(f.params.maxIterations));
+        maxIterations = size_t(f.params.maxIterations);
         insideIterations = hn::Set(d, T(f.params.maxIterations + 1));
         logBailoutHalfInverse = hn::Set(d, T(0.5) / f.logBailout);
         inverseLog2Power = hn::Set(d, f.inverseLog2Power);
@@ -102,9 +103,12 @@ struct LaneGroup {
     V c[4];     // per-lane c (Mandelbrot only)
     V dz[4];    // z' (quaternion mode); dz[0] alone is |z'| or |z'|^2 in scalar mode
     V trap[5];  // min |z|^2, min |w|, |x|, |y|, |z|
-    V elapsed;  // n, the iterations the lane's point has had (exact in T up to 10^7)
+    // n, the updates the lane's point has had: counted while it is live, so that it is the
+    // lane's record as it finishes (exact in T up to 10^7).
+    V iterations;
+    size_t steps;  // the group's updates since its lanes were filled: the same for every lane
     // What finished lanes left behind, until they are written out.
-    V recordR2, recordDerivative2, recordIterations;
+    V recordR2, recordDerivative2;
     V recordTrap[5];
     hn::Mask<D> finished;
     size_t finishedCount;
@@ -220,14 +224,13 @@ HWY_INLINE void Test(D d, const Constants<D>& k, LaneGroup<D>& g) {
         for (int i = 0; i < 4; ++i) g.trap[i + 1] = hn::Min(g.trap[i + 1], hn::Abs(g.z[i]));
     }
     const auto escaped = hn::Gt(r2, k.bailoutSquared);
-    const auto done = hn::Or(escaped, hn::Eq(g.elapsed, k.maxIterations));
+    const auto done = hn::Or(escaped, hn::FirstN(d, g.steps == k.maxIterations ? hn::Lanes(d) : 0));
     const auto newlyDone = hn::AndNot(g.finished, done);
     // Branchless: with short orbits some lane finishes on most steps but not all, and a branch
     // on it mispredicts far more often than the masked moves cost (AVX-512 merges them free).
     // Whether the lane escaped is told later by its recorded |z|^2 against the bailout.
     g.recordR2 = hn::IfThenElse(newlyDone, r2, g.recordR2);
     g.recordDerivative2 = hn::IfThenElse(newlyDone, DerivativeSquared<C>(g), g.recordDerivative2);
-    g.recordIterations = hn::IfThenElse(newlyDone, g.elapsed, g.recordIterations);
     if constexpr (C::kTraps) {
         for (int i = 0; i < 5; ++i)
             g.recordTrap[i] = hn::IfThenElse(newlyDone, g.trap[i], g.recordTrap[i]);
@@ -307,7 +310,10 @@ HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g) {
         for (int i = 0; i < 4; ++i) g.z[i] = hn::Add(zp[i], c[i]);
     }
     if constexpr (C::kMandelbrot) g.dz[0] = hn::Add(g.dz[0], k.one);
-    g.elapsed = hn::Add(g.elapsed, k.one);
+    // Masked by the lanes still live (one merge-masked add on AVX-512): a finished lane's count
+    // stays its record, with no blend of its own and no per-lane step counter to compare.
+    g.iterations = hn::IfThenElse(g.finished, g.iterations, hn::Add(g.iterations, k.one));
+    g.steps += 1;
     g.v2 = VectorNormSquared(g.z);
     Test<C>(d, k, g);
 }
@@ -340,7 +346,7 @@ HWY_INLINE void Flush(D d, const LaneGroup<D>& g, Stream<D>& stream) {
     const size_t base = g.first;
     hn::StoreU(g.recordR2, d, stream.recordR2 + base);
     hn::StoreU(g.recordDerivative2, d, stream.recordDerivative2 + base);
-    hn::StoreU(g.recordIterations, d, stream.recordIterations + base);
+    hn::StoreU(g.iterations, d, stream.recordIterations + base);
     if constexpr (C::kTraps)
         for (int t = 0; t < 5; ++t) hn::StoreU(g.recordTrap[t], d, stream.recordTrap[t] + base);
 }
@@ -466,7 +472,8 @@ HWY_INLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>& s
         for (int i = 1; i < 4; ++i) g.dz[i] = k.zero;
     if constexpr (C::kTraps)
         for (int i = 0; i < 5; ++i) g.trap[i] = k.infinity;
-    g.elapsed = k.zero;
+    g.iterations = k.zero;
+    g.steps = 0;
     g.first = stream.next;
     stream.next += count;
     g.finished = hn::Not(hn::FirstN(d, count));  // lanes past the stream's end are empty
@@ -520,8 +527,8 @@ HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& stream, uint64
         for (int i = 0; i < 4; ++i) g.z[i] = g.c[i] = g.dz[i] = k.zero;
         g.v2 = k.zero;
         for (int i = 0; i < 5; ++i) g.trap[i] = g.recordTrap[i] = k.infinity;
-        g.recordR2 = g.recordDerivative2 = g.recordIterations = k.zero;
-        g.elapsed = k.zero;
+        g.recordR2 = g.recordDerivative2 = g.iterations = k.zero;
+        g.steps = 0;
         g.finished = hn::Not(hn::FirstN(d, 0));
         g.finishedCount = lanes;
         g.first = stream.count;  // the padding
