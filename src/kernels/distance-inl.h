@@ -9,11 +9,17 @@
 //   have similar orbits, so a vector takes a block of consecutive points (callers order them as
 //   4x2x2 bricks or packets of neighbouring rays) and is refilled from the stream when its last
 //   lane finishes.
-// - Branchless records. A lane that finishes leaves |z|^2, |z'|^2, n and its traps in record
-//   registers through masked moves, then iterates on harmlessly; Finish turns the records into
-//   outputs in one throughput-bound pass per chunk.
+// - Update, then test. A step applies f and then tests the new z, so a group stops on the step
+//   that finds its last escape; z_0 is tested when the lanes are filled.
+// - Branchless records. A lane that finishes leaves |z|^2 and |z'|^2 (and its traps) in record
+//   registers through masked moves, and its live-only update count is its n; it then iterates on
+//   harmlessly. Finish turns the records into outputs in one throughput-bound pass per chunk.
 // - Four vectors in flight. A step is a dependent chain of about 18 cycles (norm, compare,
-//   square); four independent lane groups cover it and the refills' branches.
+//   square); four independent lane groups cover it and the refills' branches (three or six
+//   groups measured slower: fewer leave the chain exposed, more spill).
+// - Cheap refills. The pure slice's points are read where they lie, other slices are mapped into
+//   4D a chunk at a time, and a refill builds nothing lane by lane (Highway's Iota stores its
+//   lanes one at a time, and the vector load after it stalled on store forwarding).
 //
 // Included by the per-precision translation units through foreach_target.h, so it has the
 // per-target include guard of Highway's skeleton-inl.h.
