@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "src/render/march_update.h"
+
 namespace qjulia::render {
 
 bool clipToSphere(const Vec3<double>& o, const Vec3<double>& d, const Vec3<double>& center,
@@ -70,33 +72,45 @@ void positionsAlong(const float* __restrict ox, const float* __restrict oy,
 
 }  // namespace
 
-// The rays still marching, structure-of-arrays.
+// The rays still marching, structure-of-arrays with the padding advanceLiveRays needs.
 struct LiveRays {
-    std::vector<float> ox, oy, oz, dx, dy, dz, t, previous, tFar, epsBase, epsSlope, softness;
+    std::vector<float> ox, oy, oz, dx, dy, dz, t, previous, tFar, epsBase, epsSlope, softness,
+        visibility;
+    std::vector<int32_t> steps;
     std::vector<uint32_t> index;
+    std::size_t count = 0;
 
-    std::size_t size() const { return index.size(); }
-    void clear() { resize(0); }
-    void resize(std::size_t n) {
-        for (auto* v : {&ox, &oy, &oz, &dx, &dy, &dz, &t, &previous, &tFar, &epsBase, &epsSlope})
-            v->resize(n);
-        if (!softness.empty() || n == 0) softness.resize(n);
-        index.resize(n);
+    // Room for n rays; only ever grows, like the batch.
+    void reserve(std::size_t n) {
+        const std::size_t size = n + kLiveRayPadding;
+        if (index.size() >= size) return;
+        for (auto* v : {&ox, &oy, &oz, &dx, &dy, &dz, &t, &previous, &tFar, &epsBase, &epsSlope,
+                        &softness, &visibility})
+            v->resize(size);
+        steps.resize(size);
+        index.resize(size);
     }
     void push(const MarchRequest& r, std::size_t i, float detail) {
-        ox.push_back(float(r.origin[i].x));
-        oy.push_back(float(r.origin[i].y));
-        oz.push_back(float(r.origin[i].z));
-        dx.push_back(float(r.direction[i].x));
-        dy.push_back(float(r.direction[i].y));
-        dz.push_back(float(r.direction[i].z));
-        t.push_back(float(r.tNear[i]));
-        previous.push_back(float(r.tNear[i]));
-        tFar.push_back(float(r.tFar[i]));
-        epsBase.push_back(float(r.epsBase[i]) * detail);
-        epsSlope.push_back(float(r.epsSlope[i]) * detail);
-        if (!r.softness.empty()) softness.push_back(r.softness[i]);
-        index.push_back(uint32_t(i));
+        const std::size_t k = count++;
+        ox[k] = float(r.origin[i].x);
+        oy[k] = float(r.origin[i].y);
+        oz[k] = float(r.origin[i].z);
+        dx[k] = float(r.direction[i].x);
+        dy[k] = float(r.direction[i].y);
+        dz[k] = float(r.direction[i].z);
+        t[k] = previous[k] = float(r.tNear[i]);
+        tFar[k] = float(r.tFar[i]);
+        epsBase[k] = float(r.epsBase[i]) * detail;
+        epsSlope[k] = float(r.epsSlope[i]) * detail;
+        softness[k] = r.softness.empty() ? 0.0f : r.softness[i];
+        visibility[k] = 1.0f;
+        steps[k] = 0;
+        index[k] = uint32_t(i);
+    }
+    LiveRayArrays arrays() {
+        return {ox.data(),       oy.data(),       oz.data(),         dx.data(),    dy.data(),
+                dz.data(),       t.data(),        previous.data(),   tFar.data(),  epsBase.data(),
+                epsSlope.data(), softness.data(), visibility.data(), steps.data(), index.data()};
     }
 };
 
@@ -129,7 +143,8 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
     // positions is one vectorisable loop and the update one pass without indirection. Float is
     // ample: positions need about 1e-7 relative where thresholds are 1e-3 of the distance.
     LiveRays& live = liveRays;
-    live.clear();
+    live.reserve(n);
+    live.count = 0;
     for (std::size_t i = 0; i < n; ++i) {
         if (!(rays.tFar[i] > rays.tNear[i])) continue;
         live.push(rays, i, float(detail_));
@@ -137,73 +152,37 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
     Batch& b = batch;
     thread_local std::vector<uint32_t> entered;
     thread_local std::vector<float> enteredLo, enteredHi;
+    thread_local std::vector<RayExit> exits;
 
-    while (live.size() > 0) {
-        const std::size_t m = live.size();
-        b.resize(m);
+    while (live.count > 0) {
+        const std::size_t m = live.count;
+        b.resize(m + kLiveRayPadding);  // advanceLiveRays reads the estimates in whole vectors
         positionsAlong(live.ox.data(), live.oy.data(), live.oz.data(), live.dx.data(),
                        live.dy.data(), live.dz.data(), live.t.data(), m, b.x.data(), b.y.data(),
                        b.z.data());
         evaluate(fractal_, kernel_, b, m, stats);
 
-        // Update and compact in one pass: ray k moves to slot `kept` if it goes on. Raw pointers,
-        // hoisted: through the thread-local vectors every access re-derived their addresses.
-        std::size_t kept = 0;
-        std::vector<uint32_t>& enteredRays = entered;
-        std::vector<float>& enteredFrom = enteredLo;
-        std::vector<float>& enteredTo = enteredHi;
-        enteredRays.clear();
-        enteredFrom.clear();
-        enteredTo.clear();
-        float *ox = live.ox.data(), *oy = live.oy.data(), *oz = live.oz.data();
-        float *dx = live.dx.data(), *dy = live.dy.data(), *dz = live.dz.data();
-        float *tLive = live.t.data(), *previous = live.previous.data(), *tFar = live.tFar.data();
-        float *epsBase = live.epsBase.data(), *epsSlope = live.epsSlope.data();
-        float* softness = live.softness.data();
-        float* visibility = result.visibility.data();
-        uint32_t* index = live.index.data();
-        const float* distance = b.distance.data();
-        int32_t* stepsOf = result.steps.data();
-        const int maxSteps = maxSteps_;
-        for (std::size_t k = 0; k < m; ++k) {
-            const uint32_t i = index[k];
-            const int32_t steps = ++stepsOf[i];
-            const float t = tLive[k];
-            const float de = distance[k];
-            if (de == 0) {  // inside the escape-time set: the ray has entered it
-                if (steps == 1) {
-                    result.hit[i] = 1;  // it starts inside
-                    result.t[i] = t;
-                } else {
-                    enteredRays.push_back(i);
-                    enteredFrom.push_back(previous[k]);
-                    enteredTo.push_back(t);
-                }
-                continue;
+        // Step the rays that go on and compact them; finish the others here, in their order.
+        exits.clear();
+        live.count =
+            advanceLiveRays(live.arrays(), b.distance.data(), m, maxSteps_, penumbra, exits);
+        entered.clear();
+        enteredLo.clear();
+        enteredHi.clear();
+        for (const RayExit& x : exits) {
+            result.steps[x.ray] = x.steps;
+            if (penumbra) result.visibility[x.ray] = x.visibility;
+            if (!x.inside) {  // it left its interval or used up its steps
+                result.t[x.ray] = x.next;
+            } else if (x.steps == 1) {  // it starts inside
+                result.hit[x.ray] = 1;
+                result.t[x.ray] = x.t;
+            } else {
+                entered.push_back(x.ray);
+                enteredLo.push_back(x.previous);
+                enteredHi.push_back(x.t);
             }
-            // Within eps of the set the estimate alone cannot tell a surface from a graze past a
-            // thin sheet: probe in quarter thresholds (or the estimate, if larger, which is safe)
-            // until the ray enters the set or the estimate grows again.
-            const float e = epsBase[k] + epsSlope[k] * t;
-            if (penumbra && t > 0) visibility[i] = std::min(visibility[i], softness[k] * de / t);
-            const float step = de >= e ? de : std::max(de, 0.25f * e);
-            const float next = t + step;
-            if (!(next <= tFar[k] && steps < maxSteps)) {
-                result.t[i] = next;
-                continue;
-            }
-            if (kept != k) {
-                ox[kept] = ox[k], oy[kept] = oy[k], oz[kept] = oz[k];
-                dx[kept] = dx[k], dy[kept] = dy[k], dz[kept] = dz[k];
-                tFar[kept] = tFar[k], epsBase[kept] = epsBase[k], epsSlope[kept] = epsSlope[k];
-                index[kept] = i;
-                if (penumbra) softness[kept] = softness[k];
-            }
-            previous[kept] = t;
-            tLive[kept] = next;
-            ++kept;
         }
-        live.resize(kept);
 
         if (!entered.empty()) {
             // ---- Bisection between the last outside point and the first inside one.

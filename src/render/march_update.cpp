@@ -1,0 +1,126 @@
+// src/render/march_update.cpp: the marcher's per-ray update in Highway SIMD, one vector of rays
+// at a time, in the shape of Highway's hwy/examples/skeleton.cc (foreach_target.h, HWY_EXPORT,
+// HWY_DYNAMIC_DISPATCH).
+//
+// For each live ray, with estimate DE at t and hit threshold e = epsBase + epsSlope t:
+//   DE = 0            the ray has entered the set: it leaves (the marcher bisects or hits);
+//   DE >= e           step DE (sphere tracing: DE bounds the distance to the set);
+//   DE < e            step max(DE, e / 4): probe a thin sheet in quarter thresholds;
+// and it leaves when t + step passes tFar or its steps reach maxSteps. With a penumbra, the
+// running min of k DE / t (Quilez) is kept. As a scalar loop this was a quarter of a frame, most
+// of it in mispredicted branches; here the decisions are masks, and the rays that go on are
+// compacted with Compress.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "src/render/march_update.cpp"
+#include "src/render/march_update.h"
+
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+#include "hwy/highway.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace qjulia::render::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// ---- Per target ------------------------------------------------------------------------------
+
+std::size_t AdvanceLiveRays(const LiveRayArrays& a, const float* distance, std::size_t count,
+                            int maxSteps, bool penumbra, std::vector<RayExit>* exits) {
+    const hn::ScalableTag<float> d;
+    const hn::RebindToSigned<decltype(d)> di;
+    const hn::RebindToUnsigned<decltype(d)> du;
+    constexpr std::size_t kMax = HWY_MAX_BYTES / sizeof(float);
+    const std::size_t lanes = hn::Lanes(d);
+    const auto zero = hn::Zero(d);
+    const auto quarter = hn::Set(d, 0.25f);
+    const auto oneStep = hn::Set(di, 1);
+    const auto stepLimit = hn::Set(di, maxSteps);
+
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < count; k += lanes) {
+        // Every array is loaded before any is stored: the compacted stores at kept <= k overwrite
+        // at most this vector's own entries.
+        const auto valid = hn::FirstN(d, count - k);
+        const auto de = hn::LoadU(d, distance + k);
+        const auto t = hn::LoadU(d, a.t + k);
+        const auto steps = hn::Add(hn::LoadU(di, a.steps + k), oneStep);
+        const auto inside = hn::Eq(de, zero);
+        const auto e =
+            hn::Add(hn::LoadU(d, a.epsBase + k), hn::Mul(hn::LoadU(d, a.epsSlope + k), t));
+        auto visibility = zero, softness = zero;
+        if (penumbra) {
+            visibility = hn::LoadU(d, a.visibility + k);
+            softness = hn::LoadU(d, a.softness + k);
+            const auto candidate = hn::Div(hn::Mul(softness, de), t);
+            const auto lower =
+                hn::And(hn::AndNot(inside, hn::Gt(t, zero)), hn::Lt(candidate, visibility));
+            visibility = hn::IfThenElse(lower, candidate, visibility);
+        }
+        const auto probe = hn::Mul(quarter, e);
+        const auto step =
+            hn::IfThenElse(hn::Ge(de, e), de, hn::IfThenElse(hn::Lt(de, probe), probe, de));
+        const auto next = hn::Add(t, step);
+        const auto tFar = hn::LoadU(d, a.tFar + k);
+        const auto goesOn = hn::And(hn::AndNot(inside, hn::And(valid, hn::Le(next, tFar))),
+                                    hn::RebindMask(d, hn::Lt(steps, stepLimit)));
+
+        const auto leaves = hn::AndNot(goesOn, valid);
+        if (!hn::AllFalse(d, leaves)) {
+            HWY_ALIGN float tLanes[kMax], nextLanes[kMax], visibilityLanes[kMax];
+            HWY_ALIGN int32_t stepLanes[kMax], leavesLanes[kMax], insideLanes[kMax];
+            hn::Store(t, d, tLanes);
+            hn::Store(next, d, nextLanes);
+            hn::Store(visibility, d, visibilityLanes);
+            hn::Store(steps, di, stepLanes);
+            hn::Store(hn::VecFromMask(di, hn::RebindMask(di, leaves)), di, leavesLanes);
+            hn::Store(hn::VecFromMask(di, hn::RebindMask(di, inside)), di, insideLanes);
+            for (std::size_t j = 0; j < lanes && k + j < count; ++j) {
+                if (!leavesLanes[j]) continue;
+                exits->push_back({a.index[k + j], stepLanes[j], tLanes[j], a.previous[k + j],
+                                  nextLanes[j], visibilityLanes[j], insideLanes[j] != 0});
+            }
+        }
+
+        const auto goesOnI = hn::RebindMask(di, goesOn);
+        const auto goesOnU = hn::RebindMask(du, goesOn);
+        auto compact = [&](float* p) {
+            hn::StoreU(hn::Compress(hn::LoadU(d, p + k), goesOn), d, p + kept);
+        };
+        compact(a.ox);
+        compact(a.oy);
+        compact(a.oz);
+        compact(a.dx);
+        compact(a.dy);
+        compact(a.dz);
+        compact(a.epsBase);
+        compact(a.epsSlope);
+        hn::StoreU(hn::Compress(tFar, goesOn), d, a.tFar + kept);
+        hn::StoreU(hn::Compress(t, goesOn), d, a.previous + kept);
+        hn::StoreU(hn::Compress(next, goesOn), d, a.t + kept);
+        hn::StoreU(hn::Compress(steps, goesOnI), di, a.steps + kept);
+        hn::StoreU(hn::Compress(hn::LoadU(du, a.index + k), goesOnU), du, a.index + kept);
+        if (penumbra) {
+            hn::StoreU(hn::Compress(softness, goesOn), d, a.softness + kept);
+            hn::StoreU(hn::Compress(visibility, goesOn), d, a.visibility + kept);
+        }
+        kept += hn::CountTrue(d, goesOn);
+    }
+    return kept;
+}
+
+}  // namespace qjulia::render::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+// ---- Dispatch (compiled once) ----------------------------------------------------------------
+
+#if HWY_ONCE
+namespace qjulia::render {
+
+HWY_EXPORT(AdvanceLiveRays);
+
+std::size_t advanceLiveRays(const LiveRayArrays& rays, const float* distance, std::size_t count,
+                            int maxSteps, bool penumbra, std::vector<RayExit>& exits) {
+    return HWY_DYNAMIC_DISPATCH(AdvanceLiveRays)(rays, distance, count, maxSteps, penumbra, &exits);
+}
+
+}  // namespace qjulia::render
+#endif  // HWY_ONCE

@@ -1,0 +1,47 @@
+// src/render/march_update.h: one round of the marcher's per-ray update, in SIMD.
+//
+// After a round's distance estimates, every live ray either goes on (it steps by the estimate,
+// or by a quarter threshold near the set; see marcher.h) or leaves the wavefront: it entered the
+// set, left its interval, or used up its steps. The rays that go on are compacted to the front
+// of the arrays; the others are reported, in order, for the marcher to finish one by one.
+//
+// Exactly the arithmetic of the scalar loop it replaced, operation for operation (the file is
+// compiled without FP contraction), so images are bit-identical with it and for any batch
+// position of a ray.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace qjulia::render {
+
+// Entries every array must hold past `count`: the last vector is loaded and stored whole.
+constexpr std::size_t kLiveRayPadding = 64;
+
+// The live rays, structure-of-arrays. softness and visibility are used only with a penumbra.
+struct LiveRayArrays {
+    float *ox, *oy, *oz, *dx, *dy, *dz;
+    float *t, *previous, *tFar, *epsBase, *epsSlope;
+    float *softness, *visibility;
+    int32_t* steps;   // distance evaluations so far
+    uint32_t* index;  // the ray's place in the MarchRequest
+};
+
+// A ray that left the wavefront this round.
+struct RayExit {
+    uint32_t ray;
+    int32_t steps;
+    float t;         // where the estimate was taken
+    float previous;  // the position before
+    float next;      // where it would have gone (for rays that left their interval)
+    float visibility;
+    bool inside;  // the estimate was 0: the ray entered the set
+};
+
+// Advances rays [0, count) by distance[0, count) (padded like the arrays); returns how many go
+// on, now at [0, returned), and appends the rest to `exits`.
+std::size_t advanceLiveRays(const LiveRayArrays& rays, const float* distance, std::size_t count,
+                            int maxSteps, bool penumbra, std::vector<RayExit>& exits);
+
+}  // namespace qjulia::render
