@@ -1,8 +1,13 @@
 // tests/render_test.cpp: the renderer: determinism across thread counts, scalar and SIMD kernels
-// agreeing, the thin-sheet graze test, and crops.
+// agreeing, the thin-sheet graze test, crops, and the marcher's SIMD update against its rules.
 #include <gtest/gtest.h>
 #include <oneapi/tbb/global_control.h>
 
+#include <algorithm>
+#include <random>
+#include <vector>
+
+#include "src/render/march_update.h"
 #include "src/render/marcher.h"
 #include "src/render/renderer.h"
 #include "src/scene/scene_loader.h"
@@ -146,6 +151,140 @@ TEST(Marcher, HitsASolidSetAndSkipsAGraze) {
     marcher.membership({{0, 0, 3 - (t + 0.01)}, {0, 0, 3 - (t - 0.01)}}, inside, nullptr);
     EXPECT_TRUE(inside[0]);
     EXPECT_FALSE(inside[1]);
+}
+
+}  // namespace
+}  // namespace qjulia::render
+
+namespace qjulia::render {
+namespace {
+
+// ---- The marcher's SIMD update against the rules, ray by ray --------------------------------
+
+namespace update {
+
+struct Rays {
+    std::vector<float> ox, oy, oz, dx, dy, dz, t, previous, tFar, epsBase, epsSlope, softness,
+        visibility;
+    std::vector<int32_t> steps;
+    std::vector<uint32_t> index;
+    explicit Rays(std::size_t n) {
+        for (auto* v : {&ox, &oy, &oz, &dx, &dy, &dz, &t, &previous, &tFar, &epsBase, &epsSlope,
+                        &softness, &visibility})
+            v->assign(n + kLiveRayPadding, 0.0f);
+        steps.assign(n + kLiveRayPadding, 0);
+        index.assign(n + kLiveRayPadding, 0);
+    }
+    LiveRayArrays arrays() {
+        return {ox.data(),       oy.data(),       oz.data(),         dx.data(),    dy.data(),
+                dz.data(),       t.data(),        previous.data(),   tFar.data(),  epsBase.data(),
+                epsSlope.data(), softness.data(), visibility.data(), steps.data(), index.data()};
+    }
+};
+
+}  // namespace update
+
+// The rules of marcher.h, written out for one ray at a time: what the SIMD pass must reproduce
+// bit for bit (kept rays in order, exits in order), for any count and any mix of outcomes.
+TEST(MarchUpdate, MatchesTheRulesRayByRay) {
+    std::mt19937 random(20261212);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    int exitsSeen = 0, insideSeen = 0, keptSeen = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+        const std::size_t n = std::size_t(random() % 70);
+        const bool penumbra = trial % 2 == 1;
+        const int maxSteps = 3 + int(random() % 5);
+        update::Rays rays(n), expected(n);
+        std::vector<float> distance(n + kLiveRayPadding, 0.0f);
+        for (std::size_t k = 0; k < n; ++k) {
+            for (auto* v : {&rays.ox, &rays.oy, &rays.oz, &rays.dx, &rays.dy, &rays.dz})
+                (*v)[k] = unit(random) * 2 - 1;
+            rays.t[k] = unit(random) * 3;
+            rays.previous[k] = rays.t[k] * 0.9f;
+            rays.tFar[k] = rays.t[k] + unit(random) * 0.5f;
+            rays.epsBase[k] = 1e-3f * unit(random);
+            rays.epsSlope[k] = 1e-2f * unit(random);
+            rays.softness[k] = 1 + 20 * unit(random);
+            rays.visibility[k] = unit(random);
+            rays.steps[k] = int32_t(random() % maxSteps);
+            rays.index[k] = uint32_t(1000 + k);
+            const float pick = unit(random);
+            // Inside, below the threshold (probing), or a plain sphere-tracing step.
+            distance[k] = pick < 0.15f ? 0.0f : (pick < 0.5f ? 1e-4f * unit(random) : unit(random));
+        }
+        // The model.
+        std::vector<RayExit> modelExits;
+        std::size_t kept = 0;
+        for (std::size_t k = 0; k < n; ++k) {
+            const float t = rays.t[k], de = distance[k];
+            const int32_t steps = rays.steps[k] + 1;
+            float visibility = rays.visibility[k];
+            if (de == 0) {
+                modelExits.push_back(
+                    {rays.index[k], steps, t, rays.previous[k], 0, visibility, true});
+                continue;
+            }
+            const float e = rays.epsBase[k] + rays.epsSlope[k] * t;
+            if (penumbra && t > 0) visibility = std::min(visibility, rays.softness[k] * de / t);
+            const float step = de >= e ? de : std::max(de, 0.25f * e);
+            const float next = t + step;
+            if (!(next <= rays.tFar[k] && steps < maxSteps)) {
+                modelExits.push_back(
+                    {rays.index[k], steps, t, rays.previous[k], next, visibility, false});
+                continue;
+            }
+            for (auto member :
+                 {&update::Rays::ox, &update::Rays::oy, &update::Rays::oz, &update::Rays::dx,
+                  &update::Rays::dy, &update::Rays::dz, &update::Rays::tFar, &update::Rays::epsBase,
+                  &update::Rays::epsSlope, &update::Rays::softness})
+                (expected.*member)[kept] = (rays.*member)[k];
+            expected.visibility[kept] = visibility;
+            expected.previous[kept] = t;
+            expected.t[kept] = next;
+            expected.steps[kept] = steps;
+            expected.index[kept] = rays.index[k];
+            ++kept;
+        }
+        std::vector<RayExit> exits;
+        const std::size_t got =
+            advanceLiveRays(rays.arrays(), distance.data(), n, maxSteps, penumbra, exits);
+        ASSERT_EQ(got, kept) << "trial " << trial;
+        ASSERT_EQ(exits.size(), modelExits.size()) << "trial " << trial;
+        for (std::size_t x = 0; x < exits.size(); ++x) {
+            const RayExit &a = exits[x], &b = modelExits[x];
+            EXPECT_EQ(a.ray, b.ray);
+            EXPECT_EQ(a.steps, b.steps);
+            EXPECT_EQ(a.inside, b.inside);
+            EXPECT_EQ(a.t, b.t);
+            EXPECT_EQ(a.previous, b.previous);
+            if (!b.inside) {
+                EXPECT_EQ(a.next, b.next);
+            }
+            if (penumbra) {
+                EXPECT_EQ(a.visibility, b.visibility);
+            }
+            insideSeen += b.inside;
+        }
+        for (std::size_t k = 0; k < kept; ++k) {
+            for (auto member :
+                 {&update::Rays::ox, &update::Rays::oy, &update::Rays::oz, &update::Rays::dx,
+                  &update::Rays::dy, &update::Rays::dz, &update::Rays::t, &update::Rays::previous,
+                  &update::Rays::tFar, &update::Rays::epsBase, &update::Rays::epsSlope})
+                ASSERT_EQ((rays.*member)[k], (expected.*member)[k]) << "trial " << trial;
+            ASSERT_EQ(rays.steps[k], expected.steps[k]);
+            ASSERT_EQ(rays.index[k], expected.index[k]);
+            if (penumbra) {
+                ASSERT_EQ(rays.softness[k], expected.softness[k]);
+                ASSERT_EQ(rays.visibility[k], expected.visibility[k]);
+            }
+        }
+        exitsSeen += int(exits.size());
+        keptSeen += int(kept);
+    }
+    // Every outcome occurred, many times.
+    EXPECT_GT(keptSeen, 1000);
+    EXPECT_GT(exitsSeen, 1000);
+    EXPECT_GT(insideSeen, 300);
 }
 
 }  // namespace
