@@ -6,13 +6,16 @@ add_library(qjulia_kernels STATIC
     kernels/distance_julia_f32.cpp
     kernels/distance_julia_f64.cpp
     kernels/distance_mandelbrot_f32.cpp
-    kernels/distance_mandelbrot_f64.cpp)
+    kernels/distance_mandelbrot_f64.cpp
+    kernels/gradient_julia.cpp)
 target_include_directories(qjulia_kernels PUBLIC ${PROJECT_SOURCE_DIR}/include
                                           PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_kernels PUBLIC qjulia_math PRIVATE hwy::hwy)
 # Every x86 target Highway 1.0.3 offers, AVX3_DL (AVX-512 VNNI/VBMI2, Ice Lake and Zen 4 on)
 # included. The lane groups hold vectors in structs, which SVE's sizeless types forbid, so the
 # SVE family stays off; NEON is the Arm target.
+# The SIMD dual-number orbit must round as the scalar Dual3 loop does: no FP contraction.
+set_source_files_properties(kernels/gradient_julia.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 target_compile_definitions(qjulia_kernels PRIVATE
     HWY_WANT_AVX3_DL
     "HWY_DISABLED_TARGETS=(HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128)")

@@ -4,6 +4,7 @@
 #include <qjulia/kernels.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <random>
 
@@ -164,6 +165,63 @@ TEST(DistanceEstimate, GradientMatchesCentralDifferences) {
     evaluateDistance(f, &x, &y, &z, 1, out);
     EXPECT_GT(distance, 0);
     EXPECT_GT(grad[0], 0) << "outward: the DE grows away from the set";
+}
+
+// The common case (Julia, power 2, scalar derivative, float) takes its gradient from the SIMD
+// dual-number orbit: it must give the reference's bits, for points at every distance from the
+// set (inside, on the surface, far out), several constants, a tilted 4D slice, and batch sizes
+// that end in partial vectors.
+TEST(DistanceEstimate, SimdGradientIsTheReferenceGradient) {
+    std::mt19937 random(1212);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+    int escapedPoints = 0, insidePoints = 0;
+    const Quaternion<float> constants[] = {
+        {-0.2f, 0.8f, 0, 0}, {-0.291f, -0.399f, 0.339f, 0.437f}, {-1.0f, 0.2f, 0, 0}};
+    for (int variant = 0; variant < 6; ++variant) {
+        FractalParams<float> params;
+        params.c = constants[variant % 3];
+        params.maxIterations = variant < 3 ? 12 : 40;
+        if (variant % 2 == 1) {  // a tilted slice through w
+            params.slice.origin = {0.1f, 0, 0, 0};
+            params.slice.basis[0] = Quaternion<float>{0.6f, 0.8f, 0, 0};
+            params.slice.basis[1] = Quaternion<float>::j();
+            params.slice.basis[2] = Quaternion<float>::k();
+        }
+        const PreparedFractal<float> f = prepareFractal(params);
+        for (std::size_t n : {std::size_t(1), std::size_t(15), std::size_t(16), std::size_t(333)}) {
+            std::vector<float> x(n), y(n), z(n);
+            for (std::size_t i = 0; i < n; ++i) {
+                const float scale = i % 3 == 0 ? 0.4f : (i % 3 == 1 ? 1.0f : 1.6f);
+                x[i] = scale * unit(random);
+                y[i] = scale * unit(random);
+                z[i] = scale * unit(random);
+            }
+            std::vector<float> g[2][3], distance[2];
+            std::vector<int32_t> iterations[2];
+            const Kernel kernels[2] = {Kernel::scalar(), Kernel::automatic()};
+            for (int k = 0; k < 2; ++k) {
+                DistanceOutputs<float> out;
+                distance[k].resize(n);
+                iterations[k].resize(n);
+                out.distance = distance[k].data();
+                out.iterations = iterations[k].data();
+                for (int a = 0; a < 3; ++a) {
+                    g[k][a].assign(n, -7.0f);
+                    out.gradient[a] = g[k][a].data();
+                }
+                evaluateDistance(f, x.data(), y.data(), z.data(), n, out, kernels[k]);
+            }
+            for (std::size_t i = 0; i < n; ++i) {
+                for (int a = 0; a < 3; ++a)
+                    ASSERT_EQ(std::bit_cast<uint32_t>(g[0][a][i]),
+                              std::bit_cast<uint32_t>(g[1][a][i]))
+                        << "variant " << variant << " n " << n << " point " << i << " axis " << a;
+                (iterations[0][i] > params.maxIterations ? insidePoints : escapedPoints)++;
+            }
+        }
+    }
+    EXPECT_GT(escapedPoints, 500);
+    EXPECT_GT(insidePoints, 100);
 }
 
 // ---- Slices and 4D rotations -----------------------------------------------------------------

@@ -5,10 +5,14 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include "hwy/highway.h"
 #include "src/kernels/dual.h"
+#include "src/kernels/gradient_julia.h"
 #include "src/kernels/reference.h"
 #include "src/kernels/simd.h"
 
@@ -149,10 +153,50 @@ void evaluateReference(const PreparedFractal<T>& f, const T* x, const T* y, cons
     }
 }
 
+// The common case's orbit comes from the SIMD dual loop, the estimate from it as the reference
+// computes it (Dual3): the same bits as iteratePoint, at a fraction of the cost.
+void gradientFromSimdOrbit(const PreparedFractal<float>& f, const float* x, const float* y,
+                           const float* z, std::size_t count, const DistanceOutputs<float>& out) {
+    using Dual = kernels::Dual3<float>;
+    thread_local std::vector<float> orbit;
+    thread_local std::vector<uint8_t> escaped;
+    orbit.resize(8 * count);
+    escaped.resize(count);
+    kernels::JuliaDualOrbit o;
+    for (int r = 0; r < 4; ++r) {
+        o.r2[r] = orbit.data() + r * count;
+        o.derivative2[r] = orbit.data() + (4 + r) * count;
+    }
+    o.escaped = escaped.data();
+    kernels::iterateJuliaDual(f, x, y, z, count, o);
+    const float inf = std::numeric_limits<float>::infinity();
+    for (std::size_t i = 0; i < count; ++i) {
+        Dual distance(0.0f);
+        if (escaped[i]) {
+            const Dual r2(o.r2[0][i], o.r2[1][i], o.r2[2][i], o.r2[3][i]);
+            const Dual derivativeSquared(o.derivative2[0][i], o.derivative2[1][i],
+                                         o.derivative2[2][i], o.derivative2[3][i]);
+            const Dual logR2 = log(r2);
+            if (derivativeSquared.value < inf)
+                distance = Dual(0.25f) * sqrt(r2 / derivativeSquared) * logR2;
+        }
+        for (int axis = 0; axis < 3; ++axis)
+            if (out.gradient[axis]) out.gradient[axis][i] = distance.d[axis];
+    }
+}
+
 // Forward-mode differentiation of the reference iteration: exact, and the same for every kernel.
 template <typename T>
 void evaluateGradient(const PreparedFractal<T>& f, const T* x, const T* y, const T* z,
-                      std::size_t count, const DistanceOutputs<T>& out) {
+                      std::size_t count, const DistanceOutputs<T>& out, Kernel kernel) {
+    if constexpr (std::is_same_v<T, float>) {
+        const FractalParams<float>& p = f.params;
+        if (kernel.target != Kernel::kScalar && p.formula == FractalFormula::Julia &&
+            p.power == 2 && p.derivative == DerivativeMode::Scalar) {
+            gradientFromSimdOrbit(f, x, y, z, count, out);
+            return;
+        }
+    }
     using Dual = kernels::Dual3<T>;
     for (std::size_t i = 0; i < count; ++i) {
         const kernels::PointResult<Dual> r = kernels::iteratePoint<T, Dual>(
@@ -199,7 +243,7 @@ void evaluateDistance(const PreparedFractal<T>& fractal, const T* x, const T* y,
         evaluateSimd(kernel, fractal, x, y, z, count, out, stats);
     }
     if (out.gradient[0] || out.gradient[1] || out.gradient[2])
-        evaluateGradient(fractal, x, y, z, count, out);
+        evaluateGradient(fractal, x, y, z, count, out, kernel);
 }
 
 template PreparedFractal<float> prepareFractal(const FractalParams<float>&);

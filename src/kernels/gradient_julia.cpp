@@ -1,0 +1,157 @@
+// src/kernels/gradient_julia.cpp: the orbit of quadratic Julia points in forward-mode dual
+// numbers, in Highway SIMD: the loop of the exact gradient (kernels.cpp, evaluateGradient).
+//
+// For z <- z^2 + c with the scalar derivative |z'|^2 <- 4 |z|^2 |z'|^2 (Hart, Sandin & Kauffman
+// 1989; seed eq. 4 for the square), every quantity carries its partials with respect to the
+// scene point (x, y, z), as Dual3 does in reference.h: (a b)' = a' b + a b'. The loop runs each
+// lane until its orbit escapes or reaches maxIterations and records |z|^2 and |z'|^2 there; the
+// caller turns them into DE = 0.25 sqrt(r2 / dr) ln r2 and its gradient with Dual3 itself.
+//
+// The operations are the reference's, one for one and in its order, and the file is compiled
+// without FP contraction: the gradient is bit-identical to the scalar dual-number loop, so the
+// kernel choice never changes a normal. Shape of Highway's hwy/examples/skeleton.cc.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "src/kernels/gradient_julia.cpp"
+#include "src/kernels/gradient_julia.h"
+
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+#include "hwy/highway.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace qjulia::kernels::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// ---- Dual numbers of vectors -----------------------------------------------------------------
+
+template <class D>
+struct VDual {
+    hn::Vec<D> value, d[3];
+};
+
+template <class D>
+HWY_INLINE VDual<D> Constant(D d, float c) {
+    const auto zero = hn::Zero(d);
+    return {hn::Set(d, c), {zero, zero, zero}};
+}
+template <class D>
+HWY_INLINE VDual<D> Add(const VDual<D>& a, const VDual<D>& b) {
+    return {hn::Add(a.value, b.value),
+            {hn::Add(a.d[0], b.d[0]), hn::Add(a.d[1], b.d[1]), hn::Add(a.d[2], b.d[2])}};
+}
+template <class D>
+HWY_INLINE VDual<D> Sub(const VDual<D>& a, const VDual<D>& b) {
+    return {hn::Sub(a.value, b.value),
+            {hn::Sub(a.d[0], b.d[0]), hn::Sub(a.d[1], b.d[1]), hn::Sub(a.d[2], b.d[2])}};
+}
+template <class D>
+HWY_INLINE VDual<D> Mul(const VDual<D>& a, const VDual<D>& b) {
+    VDual<D> r;
+    r.value = hn::Mul(a.value, b.value);
+    for (int i = 0; i < 3; ++i)
+        r.d[i] = hn::Add(hn::Mul(a.d[i], b.value), hn::Mul(a.value, b.d[i]));
+    return r;
+}
+template <class D>
+HWY_INLINE VDual<D> Select(hn::Mask<D> m, const VDual<D>& a, const VDual<D>& b) {
+    return {hn::IfThenElse(m, a.value, b.value),
+            {hn::IfThenElse(m, a.d[0], b.d[0]), hn::IfThenElse(m, a.d[1], b.d[1]),
+             hn::IfThenElse(m, a.d[2], b.d[2])}};
+}
+
+// ---- Per target ------------------------------------------------------------------------------
+
+void IterateJuliaDual(const PreparedFractal<float>& f, const float* x, const float* y,
+                      const float* z, std::size_t count, const JuliaDualOrbit& out) {
+    using D = hn::ScalableTag<float>;
+    const D d;
+    constexpr std::size_t kMax = HWY_MAX_BYTES / sizeof(float);
+    const std::size_t lanes = hn::Lanes(d);
+    const Slice<float>& s = f.slice;
+    const auto bailoutSquared = hn::Set(d, f.bailoutSquared);
+    const VDual<D> c[4] = {Constant(d, f.params.c.w), Constant(d, f.params.c.x),
+                           Constant(d, f.params.c.y), Constant(d, f.params.c.z)};
+    const VDual<D> four = Constant(d, 4.0f), one = Constant(d, 1.0f);
+    const int maxIterations = f.params.maxIterations;
+
+    for (std::size_t i = 0; i < count; i += lanes) {
+        HWY_ALIGN float px[kMax] = {}, py[kMax] = {}, pz[kMax] = {};
+        const std::size_t valid = count - i < lanes ? count - i : lanes;
+        for (std::size_t j = 0; j < valid; ++j) {
+            px[j] = x[i + j];
+            py[j] = y[i + j];
+            pz[j] = z[i + j];
+        }
+        // The point as duals: x' = (1, 0, 0), y' = (0, 1, 0), z' = (0, 0, 1).
+        VDual<D> p[3];
+        for (int a = 0; a < 3; ++a) {
+            p[a] = Constant(d, 0.0f);
+            p[a].d[a] = hn::Set(d, 1.0f);
+        }
+        p[0].value = hn::Load(d, px);
+        p[1].value = hn::Load(d, py);
+        p[2].value = hn::Load(d, pz);
+        // q = o + x e1 + y e2 + z e3, left to right as in reference.h.
+        VDual<D> zq[4];
+        const float* origin = &s.origin.w;
+        for (int k = 0; k < 4; ++k) {
+            const float b[3] = {(&s.basis[0].w)[k], (&s.basis[1].w)[k], (&s.basis[2].w)[k]};
+            zq[k] = Add(Add(Add(Constant(d, origin[k]), Mul(p[0], Constant(d, b[0]))),
+                            Mul(p[1], Constant(d, b[1]))),
+                        Mul(p[2], Constant(d, b[2])));
+        }
+        VDual<D> dr = one;
+        VDual<D> recordR2 = one, recordDr = one;
+        auto done = hn::Not(hn::FirstN(d, valid));
+        auto escaped = hn::Not(hn::FirstN(d, lanes));  // none
+        for (int n = 0;; ++n) {
+            const VDual<D> v2 = Add(Add(Mul(zq[1], zq[1]), Mul(zq[2], zq[2])), Mul(zq[3], zq[3]));
+            const VDual<D> r2 = Add(Mul(zq[0], zq[0]), v2);
+            const auto escapesNow = hn::AndNot(done, hn::Gt(r2.value, bailoutSquared));
+            escaped = hn::Or(escaped, escapesNow);
+            const auto finishes =
+                n == maxIterations ? hn::Not(done) : escapesNow;  // the reference's two breaks
+            recordR2 = Select(finishes, r2, recordR2);
+            recordDr = Select(finishes, dr, recordDr);
+            done = hn::Or(done, finishes);
+            if (hn::AllTrue(d, done)) break;
+            const VDual<D> twoW = Add(zq[0], zq[0]);
+            const VDual<D> zp[4] = {Sub(Mul(zq[0], zq[0]), v2), Mul(twoW, zq[1]), Mul(twoW, zq[2]),
+                                    Mul(twoW, zq[3])};
+            dr = Mul(dr, Mul(four, r2));
+            for (int k = 0; k < 4; ++k) zq[k] = Add(zp[k], c[k]);
+        }
+        HWY_ALIGN float lanesOut[8][kMax];
+        hn::Store(recordR2.value, d, lanesOut[0]);
+        for (int a = 0; a < 3; ++a) hn::Store(recordR2.d[a], d, lanesOut[1 + a]);
+        hn::Store(recordDr.value, d, lanesOut[4]);
+        for (int a = 0; a < 3; ++a) hn::Store(recordDr.d[a], d, lanesOut[5 + a]);
+        HWY_ALIGN int32_t escapedLanes[kMax];
+        const hn::RebindToSigned<D> di;
+        hn::Store(hn::VecFromMask(di, hn::RebindMask(di, escaped)), di, escapedLanes);
+        for (std::size_t j = 0; j < valid; ++j) {
+            for (int r = 0; r < 4; ++r) {
+                out.r2[r][i + j] = lanesOut[r][j];
+                out.derivative2[r][i + j] = lanesOut[4 + r][j];
+            }
+            out.escaped[i + j] = escapedLanes[j] != 0;
+        }
+    }
+}
+
+}  // namespace qjulia::kernels::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+// ---- Dispatch (compiled once) ----------------------------------------------------------------
+
+#if HWY_ONCE
+namespace qjulia::kernels {
+
+HWY_EXPORT(IterateJuliaDual);
+
+void iterateJuliaDual(const PreparedFractal<float>& fractal, const float* x, const float* y,
+                      const float* z, std::size_t count, const JuliaDualOrbit& out) {
+    HWY_DYNAMIC_DISPATCH(IterateJuliaDual)(fractal, x, y, z, count, out);
+}
+
+}  // namespace qjulia::kernels
+#endif  // HWY_ONCE
