@@ -30,13 +30,14 @@ target_link_libraries(qjulia_embree PUBLIC embree PRIVATE fmt::fmt)
 # ---- Scene reader, renderer, image output ----------------------------------------------------
 add_library(qjulia_render STATIC scene/scene_loader.cpp scene/sequence_loader.cpp scene/mesh_loader.cpp
                                  render/marcher.cpp render/march_update.cpp render/renderer.cpp render/tile.cpp
-                                 embree/scene.cpp io/image_writer.cpp
+                                 embree/scene.cpp io/image_writer.cpp io/half_pack.cpp
                                  io/image_reader.cpp anim/track.cpp anim/frames.cpp
                                  anim/manifest.cpp anim/contact_sheet.cpp)
 target_include_directories(qjulia_render PUBLIC ${PROJECT_SOURCE_DIR})
 # The marcher's SIMD update (Highway, every target like the kernels) must round exactly as the
-# scalar loop it replaced did: no FP contraction into FMAs.
-set_source_files_properties(render/march_update.cpp PROPERTIES
+# scalar loop it replaced did: no FP contraction into FMAs. The EXR writer's float-to-half
+# conversion is Highway too, with the same target list.
+set_source_files_properties(render/march_update.cpp io/half_pack.cpp PROPERTIES
     COMPILE_OPTIONS "-ffp-contract=off"
     COMPILE_DEFINITIONS "HWY_WANT_AVX3_DL;HWY_DISABLED_TARGETS=(HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128)")
 target_link_libraries(qjulia_render PUBLIC qjulia_kernels qjulia_embree OpenImageIO::OpenImageIO TBB::tbb

@@ -1,10 +1,18 @@
 // tests/io_test.cpp: images written through OpenImageIO: EXR channels, metadata and data windows
-// read back, previews, and atomic writes that leave nothing behind on failure.
+// read back, previews, atomic writes that leave nothing behind on failure, and RGBA halves that
+// every SIMD target rounds as Imath does.
+#include <Imath/half.h>
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+#include <hwy/targets.h>
 
+#include <bit>
+#include <cmath>
 #include <filesystem>
+#include <limits>
+#include <random>
 
+#include "src/io/half_pack.h"
 #include "src/io/image_writer.h"
 
 namespace qjulia::io {
@@ -186,6 +194,83 @@ TEST(ImageStream, AnAbandonedStreamLeavesNothingAndKeepsTheOldFile) {
     for (const auto& e : std::filesystem::directory_iterator(dir)) ++entries, (void)e;
     EXPECT_EQ(entries, 1) << "the temporary file is gone";
     EXPECT_EQ(std::filesystem::file_size(target), size) << "the old image is untouched";
+}
+
+// Floats that halves round awkwardly, then seeded random bit patterns over every exponent.
+std::vector<float> awkwardFloats() {
+    const float inf = std::numeric_limits<float>::infinity();
+    std::vector<float> v{0.0f,         -0.0f,    1.0f,         -1.0f,        inf,
+                         -inf,         65504.0f, 65519.996f,   65520.0f,     -65520.0f,
+                         1e10f,        -1e-10f,  0x1p-24f,     0x1p-25f,     0x1.8p-25f,
+                         0x1p-26f,     0x1p-14f, 0x1.ffcp-15f, 1 + 0x1p-11f, 1 + 0x3p-11f,
+                         1 + 0x1p-12f, 0.5f,     0.1f,         1.0f / 3};
+    std::mt19937 random(20261216);
+    for (int i = 0; i < 20000; ++i) {
+        float f = std::bit_cast<float>(uint32_t(random()));
+        if (std::isnan(f)) continue;  // NaN payloads are not pixels
+        v.push_back(f);
+        v.push_back(std::ldexp(std::uniform_real_distribution<float>(-1, 1)(random),
+                               int(random() % 40) - 28));  // the halves' own range, and near it
+    }
+    return v;
+}
+
+// The loop over targets is the equivalent of HWY_EXPORT_AND_TEST_P: each target this CPU runs.
+TEST(HalfPack, EveryTargetRoundsAsImath) {
+    const std::vector<float> in = awkwardFloats();
+    std::vector<uint16_t> expected(in.size());
+    for (std::size_t i = 0; i < in.size(); ++i) expected[i] = Imath::half(in[i]).bits();
+    struct RestoreTargets {
+        ~RestoreTargets() { hwy::SetSupportedTargetsForTest(0); }
+    } restore;  // even when an assertion returns early
+    int targets = 0;
+    for (const int64_t target : hwy::SupportedAndGeneratedTargets()) {
+        hwy::SetSupportedTargetsForTest(target);
+        SCOPED_TRACE(hwy::TargetName(target));
+        ++targets;
+        // Lengths that end on and off a whole vector.
+        for (const std::size_t count : {std::size_t(0), std::size_t(1), std::size_t(15),
+                                        std::size_t(16), std::size_t(17), in.size()}) {
+            std::vector<uint16_t> out(count + 1, 0xdead);
+            floatsToHalves(in.data(), count, out.data());
+            for (std::size_t i = 0; i < count; ++i)
+                ASSERT_EQ(out[i], expected[i]) << "float " << in[i] << " (" << i << ")";
+            EXPECT_EQ(out[count], 0xdead) << "nothing past the end";
+        }
+    }
+    EXPECT_GE(targets, 1);
+}
+
+// RGBA is stored as half floats, rounded as Imath rounds, with AOVs beside it or without.
+TEST(ImageWriter, RgbaIsStoredAsImathHalves) {
+    render::Framebuffer fb = smallFramebuffer(13, 7);
+    std::mt19937 random(7);
+    for (float& value : fb.rgba)
+        value = std::ldexp(std::uniform_real_distribution<float>(0, 1)(random),
+                           int(random() % 24) - 16);
+    for (const std::vector<std::string>& aovs :
+         {std::vector<std::string>{}, std::vector<std::string>{"Z", "N"}}) {
+        WriteRequest r;
+        r.framebuffer = &fb;
+        r.fullWidth = 13;
+        r.fullHeight = 7;
+        r.aovs = aovs;
+        const std::string path = scratch("halves.exr").string();
+        writeImage(path, r);
+        auto in = OIIO::ImageInput::open(path);
+        ASSERT_TRUE(in) << OIIO::geterror();
+        EXPECT_EQ(in->spec().channelformat(0), OIIO::TypeDesc::HALF);
+        std::vector<uint16_t> stored(fb.rgba.size());
+        ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::HALF, stored.data()));
+        for (std::size_t i = 0; i < stored.size(); ++i)
+            ASSERT_EQ(stored[i], Imath::half(fb.rgba[i]).bits())
+                << fb.rgba[i] << " at " << i << ", " << aovs.size() << " AOVs";
+        if (!aovs.empty()) {
+            std::vector<float> depth(fb.depth.size());
+            ASSERT_TRUE(in->read_image(0, 0, 4, 5, OIIO::TypeDesc::FLOAT, depth.data()));
+            EXPECT_EQ(depth, fb.depth);
+        }
+    }
 }
 
 }  // namespace

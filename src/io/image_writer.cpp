@@ -1,17 +1,20 @@
 // src/io/image_writer.cpp
 #include "src/io/image_writer.h"
 
-#include <Imath/half.h>
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+
+#include "src/io/half_pack.h"
 
 namespace qjulia::io {
 
@@ -96,6 +99,8 @@ std::string hashText(const std::string& text) {
     return fmt::format("{:016x}", h);
 }
 
+void encodeOnWritingThread() { OIIO::attribute("exr_threads", -1); }
+
 std::string temporaryPathFor(const std::string& path) {
     // Unique across the hosts of a farm writing to one shared folder, and across threads: host,
     // process and a counter. The extension stays, since OpenImageIO picks the format by it.
@@ -111,9 +116,26 @@ std::string temporaryPathFor(const std::string& path) {
 // ---- Streaming -------------------------------------------------------------------------------
 
 struct ImageStream::State {
+    // The temporary file, through a stdio buffer of our own size. OpenEXR writes each line block
+    // on its own (a scanline when uncompressed): through OpenImageIO's 4 KiB stdio buffer that
+    // is hundreds of write calls per frame, and system calls are dear on a VM.
+    static constexpr std::size_t kFileBufferBytes = std::size_t(1) << 20;
+    FILE* file = nullptr;
+    std::vector<char> fileBuffer;
+    std::unique_ptr<OIIO::Filesystem::IOFile> proxy;
     std::unique_ptr<OIIO::ImageOutput> out;
     Channels channels;
-    std::vector<unsigned char> packed;  // one band in the file's channel formats
+    std::vector<uint16_t> halves;       // one band's RGBA, as half floats
+    std::vector<unsigned char> packed;  // one band in the file's channel formats, with AOVs
+
+    // Closes everything; false if the file's last bytes could not be written.
+    bool close() {
+        out.reset();
+        proxy.reset();
+        const bool flushed = !file || std::fclose(file) == 0;
+        file = nullptr;
+        return flushed;
+    }
 };
 
 ImageStream::ImageStream(const std::string& path, const WriteRequest& request, int width,
@@ -138,6 +160,17 @@ ImageStream::ImageStream(const std::string& path, const WriteRequest& request, i
     temporary_ = temporaryPathFor(path);
     state_->out = OIIO::ImageOutput::create(temporary_);
     if (!state_->out) throw IoError(fmt::format("cannot write {}: {}", path, OIIO::geterror()));
+    // EXR only: libtiff reads back what it wrote, which a write-only stream cannot give.
+    if (format_ == ImageFormat::Exr && state_->out->supports("ioproxy")) {
+        state_->file = std::fopen(temporary_.c_str(), "wb");
+        if (!state_->file)
+            throw IoError(fmt::format("cannot write {}: {}", path, std::strerror(errno)));
+        state_->fileBuffer.resize(State::kFileBufferBytes);
+        std::setvbuf(state_->file, state_->fileBuffer.data(), _IOFBF, state_->fileBuffer.size());
+        state_->proxy = std::make_unique<OIIO::Filesystem::IOFile>(
+            state_->file, OIIO::Filesystem::IOProxy::Write);
+        state_->out->set_ioproxy(state_->proxy.get());
+    }
 
     OIIO::ImageSpec spec;
     if (format_ == ImageFormat::Exr) {
@@ -188,7 +221,7 @@ ImageStream::~ImageStream() {
 }
 
 void ImageStream::abandon() {
-    if (state_->out) state_->out.reset();  // closes the file
+    state_->close();
     std::error_code ignored;
     if (!temporary_.empty()) std::filesystem::remove(temporary_, ignored);
 }
@@ -201,23 +234,26 @@ void ImageStream::write(const render::Framebuffer& band, int y) {
         // Packed in the file's own channel formats (half RGBA, then float AOVs): OpenImageIO's
         // generic float-to-half conversion cost more than the ZIP compression.
         const Channels& c = state_->channels;
-        const std::size_t pixelBytes =
-            4 * sizeof(Imath::half) + (c.names.size() - 4) * sizeof(float);
-        state_->packed.resize(pixels * pixelBytes);
-        for (std::size_t p = 0; p < pixels; ++p) {
-            unsigned char* pixel = state_->packed.data() + p * pixelBytes;
-            for (int a = 0; a < 4; ++a) {
-                const Imath::half h(band.rgba[4 * p + a]);
-                std::memcpy(pixel + a * sizeof(Imath::half), &h, sizeof h);
+        state_->halves.resize(4 * pixels);
+        floatsToHalves(band.rgba.data(), 4 * pixels, state_->halves.data());
+        const void* pixelData = state_->halves.data();
+        if (!c.aovs.empty()) {
+            const std::size_t pixelBytes =
+                4 * sizeof(uint16_t) + (c.names.size() - 4) * sizeof(float);
+            state_->packed.resize(pixels * pixelBytes);
+            for (std::size_t p = 0; p < pixels; ++p) {
+                unsigned char* pixel = state_->packed.data() + p * pixelBytes;
+                std::memcpy(pixel, &state_->halves[4 * p], 4 * sizeof(uint16_t));
+                unsigned char* aov = pixel + 4 * sizeof(uint16_t);
+                for (const auto& [buffer, width] : c.aovs) {
+                    std::memcpy(aov, (band.*buffer).data() + p * width, width * sizeof(float));
+                    aov += width * sizeof(float);
+                }
             }
-            unsigned char* aov = pixel + 4 * sizeof(Imath::half);
-            for (const auto& [buffer, width] : c.aovs) {
-                std::memcpy(aov, (band.*buffer).data() + p * width, width * sizeof(float));
-                aov += width * sizeof(float);
-            }
+            pixelData = state_->packed.data();
         }
         ok = state_->out->write_scanlines(y0, y0 + band.height, 0, OIIO::TypeDesc::UNKNOWN,
-                                          state_->packed.data());
+                                          pixelData);
     } else {
         const int channels = format_ == ImageFormat::Jpeg ? 3 : 4;
         state_->packed.resize(pixels * channels);
@@ -240,7 +276,8 @@ void ImageStream::write(const render::Framebuffer& band, int y) {
 void ImageStream::commit() {
     if (!state_->out->close())
         throw IoError(fmt::format("cannot write {}: {}", path_, state_->out->geterror()));
-    state_->out.reset();
+    if (!state_->close())
+        throw IoError(fmt::format("cannot write {}: {}", path_, std::strerror(errno)));
     std::error_code error;
     std::filesystem::rename(temporary_, path_, error);
     if (error) throw IoError(fmt::format("cannot write {}: {}", path_, error.message()));

@@ -75,6 +75,11 @@ class ImageStream {
     std::unique_ptr<State> state_;
 };
 
+// From now on OpenEXR compresses on the thread that writes, not on its own thread pool. For a
+// writer that runs beside a render already using every core (qjulia animate): the pool hands
+// each line block over with a semaphore and a wake-up, which cost more CPU than the encoding.
+void encodeOnWritingThread();
+
 // `.name.tmp-HOST-PID-N.ext` beside `path`: unique across the hosts of a farm and the threads of a
 // process.
 std::string temporaryPathFor(const std::string& path);
