@@ -128,13 +128,22 @@ struct ImageStream::State {
     std::vector<uint16_t> halves;       // one band's RGBA, as half floats
     std::vector<unsigned char> packed;  // one band in the file's channel formats, with AOVs
 
-    // Closes everything; false if the file's last bytes could not be written.
+    // Closes everything; false, with errno set, if any of the file's bytes could not be written.
+    // A failed flush inside a seek (OpenEXR seeks back to write its offset table) only sets the
+    // stream's error flag, which fclose does not report: hence ferror first.
     bool close() {
         out.reset();
         proxy.reset();
-        const bool flushed = !file || std::fclose(file) == 0;
+        if (!file) return true;
+        int error = 0;
+        if (std::fflush(file) != 0)
+            error = errno;
+        else if (std::ferror(file))
+            error = errno ? errno : EIO;  // the failed flush's own errno, unless overwritten
+        if (std::fclose(file) != 0 && error == 0) error = errno;
         file = nullptr;
-        return flushed;
+        errno = error;
+        return error == 0;
     }
 };
 
