@@ -44,7 +44,8 @@ for pid in "${pids[@]}"; do wait "$pid" || fail "a shard started alongside other
 [ "$(ls parallel/new/f_*.exr | wc -l)" -eq 8 ] || fail "parallel shards left $(ls parallel/new)"
 SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=3 "$qjulia" animate anim.toml -o 'env/f_####.exr' -q
 [ "$(ls env/*.exr | wc -l)" -eq 3 ] || fail "SLURM_ARRAY_TASK_ID 1 of 3 should render frames 1, 4, 7"
-grep -q '"status": "done"' full/f.manifest.json || fail "manifest has no done frames"
+[ "$(grep -c '"status": "done"' full/f.manifest.json)" -eq 8 ] ||
+    fail "the manifest logs $(grep -c '"status": "done"' full/f.manifest.json) of 8 frames as done"
 
 # ---- --status: complete, then stale when the scene changes, missing when a file goes.
 "$qjulia" animate anim.toml --status >status.txt || fail "--status of a full run: $(cat status.txt)"

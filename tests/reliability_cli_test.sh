@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # tests/reliability_cli_test.sh QJULIA WORKDIR: interruption and faults, for real.
 #   - SIGINT and SIGTERM during a render stop it within 1 s, exit 130 / 143, remove the
-#     temporary file and leave the existing output untouched; the same for animate;
+#     temporary file and leave the existing output untouched; the same for animate, whose
+#     manifest still logs every frame it finished;
 #   - two renders writing one path at once leave one complete image, one or the other;
 #   - a full disk (a 64 KiB tmpfs) is an I/O error, exit 1, with no partial file.
 set -euo pipefail
@@ -80,7 +81,38 @@ took=$(($(now) - sent))
 [ "$took" -lt 1000 ] || fail "animate SIGINT: took $took ms"
 ! ls anim/.f_*.tmp-* >/dev/null 2>&1 || fail "animate left a temporary file"
 for f in anim/f_*.exr; do iinfo "$f" >/dev/null || fail "$f is partial"; done
-echo "animate SIGINT: stopped in $took ms with $(ls anim/f_*.exr | wc -l) whole frames"
+# The manifest takes finished frames in batches: the interrupted run still logs every one.
+whole=$(ls anim/f_*.exr | wc -l)
+logged=$(grep -c '"status": "done"' anim/f.manifest.json || true)
+[ "$logged" -eq "$whole" ] || fail "animate SIGINT: $whole whole frames, $logged logged as done"
+echo "animate SIGINT: stopped in $took ms with $whole whole frames, each logged as done"
+
+# ---- The manifest, batched, still logs every frame an interrupted run finished ------------
+# Frames of a few milliseconds: many are finished but not yet logged when the signal comes.
+cat >quick.toml <<'TOML'
+[image]
+width = 64
+height = 48
+[output]
+path = "quick/f_####.exr"
+[animation]
+frames = 3000
+[[animation.track]]
+key = "fractal.rotation_4d.degrees"
+keys = [{ frame = 0, value = 0.0 }, { frame = 3000, value = 360.0 }]
+TOML
+"$qjulia" animate quick.toml -q >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 400); do [ "$(ls quick/f_*.exr 2>/dev/null | wc -l)" -ge 20 ] && break; sleep 0.05; done
+kill -INT "$pid"
+code=0
+wait "$pid" || code=$?
+[ "$code" -eq 130 ] || fail "quick animate SIGINT: exit $code"
+whole=$(ls quick/f_*.exr | wc -l)
+[ "$whole" -ge 20 ] && [ "$whole" -lt 3000 ] || fail "the signal came at $whole frames"
+logged=$(grep -c '"status": "done"' quick/f.manifest.json || true)
+[ "$logged" -eq "$whole" ] || fail "quick animate SIGINT: $whole whole frames, $logged logged as done"
+echo "quick animate SIGINT: $whole frames, each logged as done"
 
 # ---- Two renders, one path ----------------------------------------------------------------
 "$qjulia" render "$scene" -o a.exr --width 320 --height 180 -q --set 'fractal.c=[-0.2,0.8,0,0]' >/dev/null
@@ -106,6 +138,14 @@ if mount -t tmpfs -o size=64k tmpfs full 2>/dev/null; then
     "$qjulia" render "$scene" -o full/big.exr --width 512 --height 512 -q 2>err.txt || code=$?
     [ "$code" -eq 1 ] || fail "full disk: exit $code, expected 1"
     grep -q "cannot write full/big.exr" err.txt || fail "full disk: $(cat err.txt)"
+    [ -z "$(ls -A full)" ] || fail "full disk left files: $(ls -A full)"
+    # A file under the writer's 1 MiB buffer fails only when the buffer goes out, at close.
+    code=0
+    "$qjulia" render "$scene" -o full/small.exr --width 128 --height 128 -q \
+        --set 'output.compression="none"' 2>small.txt || code=$?
+    [ "$code" -eq 1 ] || fail "full disk, small file: exit $code, expected 1"
+    grep -q "cannot write full/small.exr: No space left on device" small.txt ||
+        fail "full disk, small file: $(cat small.txt)"
     [ -z "$(ls -A full)" ] || fail "full disk left files: $(ls -A full)"
     umount full
     trap - EXIT

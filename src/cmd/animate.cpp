@@ -173,7 +173,7 @@ int reportStatus(const Plan& plan) {
 struct Totals {
     int rendered = 0, skipped = 0, failed = 0;
     double renderSeconds = 0, megapixels = 0;
-    double sceneSeconds = 0, writeSeconds = 0, manifestSeconds = 0;
+    double sceneSeconds = 0, setupSeconds = 0, writeSeconds = 0, manifestSeconds = 0;
 };
 
 int renderItems(const Plan& plan, const AnimateArgs& args) {
@@ -213,15 +213,26 @@ int renderItems(const Plan& plan, const AnimateArgs& args) {
                    plan.items.size(), line, 100.0 * double(finished) / double(plan.items.size()),
                    eta);
     };
-    auto updateLog = [&](const anim::FrameRecord& record) {
-        if (args.discard) return;
+    // Finished frames reach the manifest in batches, at most twice a second and at the end: a
+    // locked read-merge-write per frame cost a third of the writer's time. What a batch holds
+    // back is no loss if the run dies: --resume and --status judge frames by their files.
+    std::vector<anim::FrameRecord> unlogged;
+    Clock::time_point lastLogged = Clock::now();
+    auto flushLog = [&] {
+        if (args.discard || unlogged.empty()) return;
         const Clock::time_point step = Clock::now();
         try {
-            anim::updateManifest(manifest, info, {record});
+            anim::updateManifest(manifest, info, unlogged);
         } catch (const std::runtime_error& e) {
             if (manifestError.empty()) manifestError = e.what();
         }
+        unlogged.clear();
+        lastLogged = Clock::now();
         totals.manifestSeconds += secondsSince(step);
+    };
+    auto updateLog = [&](const anim::FrameRecord& record) {
+        unlogged.push_back(record);
+        if (secondsSince(lastLogged) >= 0.5) flushLog();
     };
 
     // --resume: what is finished already is skipped; the rest is queued in the manifest at once
@@ -244,7 +255,8 @@ int renderItems(const Plan& plan, const AnimateArgs& args) {
         anim::updateManifest(manifest, info, queued);
     }
 
-    {
+    io::encodeOnWritingThread();  // the render has every core already
+    try {
         anim::SerialWorker writer;  // frame f is written while f+1 renders
         for (const int item : toRender) {
             const std::string path = plan.pattern->pathFor(plan.sequence.indices(item));
@@ -294,13 +306,18 @@ int renderItems(const Plan& plan, const AnimateArgs& args) {
                 updateLog(record);
                 (record.status == "done" ? totals.rendered : totals.failed)++;
                 totals.renderSeconds += stats->seconds;
+                totals.setupSeconds += stats->setupSeconds;
                 totals.megapixels += double(fb->width) * fb->height * 1e-6;
                 report(fmt::format("{} {} rendered in {:.3f} s", path, plan.sequence.label(item),
                                    stats->seconds));
             });
         }
         writer.drain();
+    } catch (...) {
+        flushLog();  // the writer has finished what it held: log those frames, then stop
+        throw;
     }
+    flushLog();
 
     // The writes overlap the next frame's render, so they cost what they take from it, not their
     // own time: the overhead is measured against a --discard run (README, "Batch rendering").
@@ -314,10 +331,10 @@ int renderItems(const Plan& plan, const AnimateArgs& args) {
         shard);
     if (worked && !args.quiet)
         fmt::print(stderr,
-                   "qjulia: per frame: scene {:.2f} ms; in the background: image write {:.2f} ms, "
-                   "manifest {:.2f} ms\n",
-                   1e3 * totals.sceneSeconds / worked, 1e3 * totals.writeSeconds / worked,
-                   1e3 * totals.manifestSeconds / worked);
+                   "qjulia: per frame: scene {:.2f} ms, render setup {:.2f} ms; in the background: "
+                   "image write {:.2f} ms, manifest {:.2f} ms\n",
+                   1e3 * totals.sceneSeconds / worked, 1e3 * totals.setupSeconds / worked,
+                   1e3 * totals.writeSeconds / worked, 1e3 * totals.manifestSeconds / worked);
     if (!manifestError.empty()) {
         fmt::print(stderr, "qjulia: error: {}\n", manifestError);
         return kFailure;

@@ -135,6 +135,8 @@ void renderBands(const Scene& scene, const RenderOptions& options, RenderStats& 
         device.emplace();
         embreeScene.emplace(*device, scene.objects, objects);
     }
+    stats.setupSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     // Only the AOVs the scene asks for (id is always kept: tests and masks use it).
     auto wanted = [&](const char* name) {
         const auto& aovs = scene.output.aovs;

@@ -67,7 +67,8 @@ struct Framebuffer {
 };
 
 struct RenderStats {
-    double seconds = 0;
+    double seconds = 0;       // the whole call, setup included
+    double setupSeconds = 0;  // before the first pixel: fractals prepared, Embree scene built
     KernelStats kernel;
     std::string kernelName;
 };
