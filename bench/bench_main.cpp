@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
     qjulia::bench::registerKernelBenchmarks();
     qjulia::bench::registerNormalBenchmarks();
     qjulia::bench::registerRenderBenchmarks();
+    qjulia::bench::registerWriteBenchmarks();
     benchmark::Initialize(&restCount, rest.data());
     if (benchmark::ReportUnrecognizedArguments(restCount, rest.data())) return 1;
     qjulia::bench::SummaryReporter reporter;

@@ -20,6 +20,7 @@ void registerTable1Benchmarks();
 void registerKernelBenchmarks();
 void registerNormalBenchmarks();
 void registerRenderBenchmarks();
+void registerWriteBenchmarks();
 // After the run: Giter/s, useful-lane fraction and speed-up over scalar for each kernel case.
 void printKernelSummary();
 
