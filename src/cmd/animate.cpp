@@ -2,6 +2,7 @@
 // sharded across a job array.
 #include <fmt/format.h>
 #include <oneapi/tbb/global_control.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -32,6 +33,14 @@ using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point start) {
     return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// CPU seconds of the calling thread, or of the whole process: what batch work takes from the
+// render, which a busy machine's wall times blur (they include waiting for a core).
+double cpuSeconds(clockid_t clock) {
+    timespec t{};
+    clock_gettime(clock, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
 std::string hostName() {
@@ -174,6 +183,7 @@ struct Totals {
     int rendered = 0, skipped = 0, failed = 0;
     double renderSeconds = 0, megapixels = 0;
     double sceneSeconds = 0, setupSeconds = 0, writeSeconds = 0, manifestSeconds = 0;
+    double writeCpuSeconds = 0, manifestCpuSeconds = 0;
 };
 
 int renderItems(const Plan& plan, const AnimateArgs& args) {
@@ -221,6 +231,7 @@ int renderItems(const Plan& plan, const AnimateArgs& args) {
     auto flushLog = [&] {
         if (args.discard || unlogged.empty()) return;
         const Clock::time_point step = Clock::now();
+        const double stepCpu = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
         try {
             anim::updateManifest(manifest, info, unlogged);
         } catch (const std::runtime_error& e) {
@@ -229,6 +240,7 @@ int renderItems(const Plan& plan, const AnimateArgs& args) {
         unlogged.clear();
         lastLogged = Clock::now();
         totals.manifestSeconds += secondsSince(step);
+        totals.manifestCpuSeconds += cpuSeconds(CLOCK_THREAD_CPUTIME_ID) - stepCpu;
     };
     auto updateLog = [&](const anim::FrameRecord& record) {
         unlogged.push_back(record);
@@ -291,6 +303,7 @@ int renderItems(const Plan& plan, const AnimateArgs& args) {
                                     stats->kernelName,        stats->seconds,   item,
                                     plan.sequence.label(item)};
                 const Clock::time_point step = Clock::now();
+                const double stepCpu = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
                 try {
                     if (!args.discard) io::writeImage(path, request);
                     record.status = "done";
@@ -301,6 +314,7 @@ int renderItems(const Plan& plan, const AnimateArgs& args) {
                 }
                 std::lock_guard<std::mutex> lock(totalsMutex);
                 totals.writeSeconds += secondsSince(step);
+                totals.writeCpuSeconds += cpuSeconds(CLOCK_THREAD_CPUTIME_ID) - stepCpu;
                 record.seconds = secondsSince(frameStart);
                 record.updated = anim::utcNow();
                 updateLog(record);
@@ -320,7 +334,8 @@ int renderItems(const Plan& plan, const AnimateArgs& args) {
     flushLog();
 
     // The writes overlap the next frame's render, so they cost what they take from it, not their
-    // own time: the overhead is measured against a --discard run (README, "Batch rendering").
+    // own time: the overhead is their CPU, checked against a --discard run (README, "Batch
+    // rendering").
     const double wall = secondsSince(start);
     const int worked = totals.rendered + totals.failed;
     fmt::print(
@@ -329,12 +344,23 @@ int renderItems(const Plan& plan, const AnimateArgs& args) {
         totals.rendered, totals.skipped, totals.failed, wall, worked ? wall / worked : 0.0,
         worked ? totals.renderSeconds / worked : 0.0, wall > 0 ? totals.megapixels / wall : 0.0,
         shard);
-    if (worked && !args.quiet)
-        fmt::print(stderr,
-                   "qjulia: per frame: scene {:.2f} ms, render setup {:.2f} ms; in the background: "
-                   "image write {:.2f} ms, manifest {:.2f} ms\n",
-                   1e3 * totals.sceneSeconds / worked, 1e3 * totals.setupSeconds / worked,
-                   1e3 * totals.writeSeconds / worked, 1e3 * totals.manifestSeconds / worked);
+    if (worked && !args.quiet) {
+        // What the batch adds to a frame's wall time: the serial scene and setup steps, and the
+        // background's CPU, which the render's threads give up a share each of.
+        const double threads =
+            double(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+        const double overhead = totals.sceneSeconds + totals.setupSeconds +
+                                (totals.writeCpuSeconds + totals.manifestCpuSeconds) / threads;
+        fmt::print(
+            stderr,
+            "qjulia: per frame: scene {:.2f} ms, render setup {:.2f} ms; in the background: "
+            "image write {:.2f} ms ({:.2f} ms CPU), manifest {:.2f} ms ({:.2f} ms CPU); batch "
+            "overhead {:.1f}% of the frame time\n",
+            1e3 * totals.sceneSeconds / worked, 1e3 * totals.setupSeconds / worked,
+            1e3 * totals.writeSeconds / worked, 1e3 * totals.writeCpuSeconds / worked,
+            1e3 * totals.manifestSeconds / worked, 1e3 * totals.manifestCpuSeconds / worked,
+            wall > 0 ? 100 * overhead / wall : 0.0);
+    }
     if (!manifestError.empty()) {
         fmt::print(stderr, "qjulia: error: {}\n", manifestError);
         return kFailure;
