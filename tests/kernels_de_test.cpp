@@ -196,26 +196,33 @@ TEST(DistanceEstimate, SimdGradientIsTheReferenceGradient) {
                 y[i] = scale * unit(random);
                 z[i] = scale * unit(random);
             }
-            std::vector<float> g[2][3], distance[2];
-            std::vector<int32_t> iterations[2];
-            const Kernel kernels[2] = {Kernel::scalar(), Kernel::automatic()};
-            for (int k = 0; k < 2; ++k) {
+            // The reference first, then Highway's choice and every pinned target (the
+            // equivalent of HWY_EXPORT_AND_TEST_P).
+            std::vector<Kernel> kernels{Kernel::scalar(), Kernel::automatic()};
+            for (Kernel k : availableSimdKernels()) kernels.push_back(k);
+            const std::size_t runs = kernels.size();
+            std::vector<std::vector<float>> g[3], distance(runs);
+            for (auto& axis : g) axis.resize(runs);
+            std::vector<std::vector<int32_t>> iterations(runs);
+            for (std::size_t k = 0; k < runs; ++k) {
                 DistanceOutputs<float> out;
                 distance[k].resize(n);
                 iterations[k].resize(n);
                 out.distance = distance[k].data();
                 out.iterations = iterations[k].data();
                 for (int a = 0; a < 3; ++a) {
-                    g[k][a].assign(n, -7.0f);
-                    out.gradient[a] = g[k][a].data();
+                    g[a][k].assign(n, -7.0f);
+                    out.gradient[a] = g[a][k].data();
                 }
                 evaluateDistance(f, x.data(), y.data(), z.data(), n, out, kernels[k]);
             }
             for (std::size_t i = 0; i < n; ++i) {
-                for (int a = 0; a < 3; ++a)
-                    ASSERT_EQ(std::bit_cast<uint32_t>(g[0][a][i]),
-                              std::bit_cast<uint32_t>(g[1][a][i]))
-                        << "variant " << variant << " n " << n << " point " << i << " axis " << a;
+                for (std::size_t k = 1; k < runs; ++k)
+                    for (int a = 0; a < 3; ++a)
+                        ASSERT_EQ(std::bit_cast<uint32_t>(g[a][0][i]),
+                                  std::bit_cast<uint32_t>(g[a][k][i]))
+                            << kernelName(kernels[k]) << ", variant " << variant << " n " << n
+                            << " point " << i << " axis " << a;
                 (iterations[0][i] > params.maxIterations ? insidePoints : escapedPoints)++;
             }
         }

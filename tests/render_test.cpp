@@ -187,6 +187,8 @@ struct Rays {
 // The rules of marcher.h, written out for one ray at a time: what the SIMD pass must reproduce
 // bit for bit (kept rays in order, exits in order), for any count and any mix of outcomes.
 TEST(MarchUpdate, MatchesTheRulesRayByRay) {
+    std::vector<Kernel> kernels{Kernel::automatic(), Kernel::scalar()};
+    for (Kernel k : availableSimdKernels()) kernels.push_back(k);
     std::mt19937 random(20261212);
     std::uniform_real_distribution<float> unit(0.0f, 1.0f);
     int exitsSeen = 0, insideSeen = 0, keptSeen = 0;
@@ -245,41 +247,49 @@ TEST(MarchUpdate, MatchesTheRulesRayByRay) {
             expected.index[kept] = rays.index[k];
             ++kept;
         }
-        std::vector<RayExit> exits;
-        const std::size_t got =
-            advanceLiveRays(rays.arrays(), distance.data(), n, maxSteps, penumbra, exits);
-        ASSERT_EQ(got, kept) << "trial " << trial;
-        ASSERT_EQ(exits.size(), modelExits.size()) << "trial " << trial;
-        for (std::size_t x = 0; x < exits.size(); ++x) {
-            const RayExit &a = exits[x], &b = modelExits[x];
-            EXPECT_EQ(a.ray, b.ray);
-            EXPECT_EQ(a.steps, b.steps);
-            EXPECT_EQ(a.inside, b.inside);
-            EXPECT_EQ(a.t, b.t);
-            EXPECT_EQ(a.previous, b.previous);
-            if (!b.inside) {
-                EXPECT_EQ(a.next, b.next);
+        // Each pinned target (the equivalent of HWY_EXPORT_AND_TEST_P), the fallback that
+        // --kernel scalar runs, and Highway's own choice, each on a fresh copy of the rays.
+        for (const Kernel kernel : kernels) {
+            SCOPED_TRACE(kernelName(kernel));
+            update::Rays work = rays;
+            std::vector<RayExit> exits;
+            const std::size_t got = advanceLiveRays(work.arrays(), distance.data(), n, maxSteps,
+                                                    penumbra, exits, kernel.target);
+            ASSERT_EQ(got, kept) << "trial " << trial;
+            ASSERT_EQ(exits.size(), modelExits.size()) << "trial " << trial;
+            for (std::size_t x = 0; x < exits.size(); ++x) {
+                const RayExit &a = exits[x], &b = modelExits[x];
+                EXPECT_EQ(a.ray, b.ray);
+                EXPECT_EQ(a.steps, b.steps);
+                EXPECT_EQ(a.inside, b.inside);
+                EXPECT_EQ(a.t, b.t);
+                EXPECT_EQ(a.previous, b.previous);
+                if (!b.inside) {
+                    EXPECT_EQ(a.next, b.next);
+                }
+                if (penumbra) {
+                    EXPECT_EQ(a.visibility, b.visibility);
+                }
+                if (kernel == kernels.front()) insideSeen += b.inside;
             }
-            if (penumbra) {
-                EXPECT_EQ(a.visibility, b.visibility);
+            for (std::size_t k = 0; k < kept; ++k) {
+                for (auto member : {&update::Rays::ox, &update::Rays::oy, &update::Rays::oz,
+                                    &update::Rays::dx, &update::Rays::dy, &update::Rays::dz,
+                                    &update::Rays::t, &update::Rays::previous, &update::Rays::tFar,
+                                    &update::Rays::epsBase, &update::Rays::epsSlope})
+                    ASSERT_EQ((work.*member)[k], (expected.*member)[k]) << "trial " << trial;
+                ASSERT_EQ(work.steps[k], expected.steps[k]);
+                ASSERT_EQ(work.index[k], expected.index[k]);
+                if (penumbra) {
+                    ASSERT_EQ(work.softness[k], expected.softness[k]);
+                    ASSERT_EQ(work.visibility[k], expected.visibility[k]);
+                }
             }
-            insideSeen += b.inside;
+            if (kernel == kernels.front()) {
+                exitsSeen += int(exits.size());
+                keptSeen += int(kept);
+            }
         }
-        for (std::size_t k = 0; k < kept; ++k) {
-            for (auto member :
-                 {&update::Rays::ox, &update::Rays::oy, &update::Rays::oz, &update::Rays::dx,
-                  &update::Rays::dy, &update::Rays::dz, &update::Rays::t, &update::Rays::previous,
-                  &update::Rays::tFar, &update::Rays::epsBase, &update::Rays::epsSlope})
-                ASSERT_EQ((rays.*member)[k], (expected.*member)[k]) << "trial " << trial;
-            ASSERT_EQ(rays.steps[k], expected.steps[k]);
-            ASSERT_EQ(rays.index[k], expected.index[k]);
-            if (penumbra) {
-                ASSERT_EQ(rays.softness[k], expected.softness[k]);
-                ASSERT_EQ(rays.visibility[k], expected.visibility[k]);
-            }
-        }
-        exitsSeen += int(exits.size());
-        keptSeen += int(kept);
     }
     // Every outcome occurred, many times.
     EXPECT_GT(keptSeen, 1000);

@@ -32,6 +32,7 @@ HWY_AFTER_NAMESPACE();
 // ---- Dispatch (compiled once) ----------------------------------------------------------------
 
 #if HWY_ONCE
+#include "src/kernels/dispatch.h"
 #include "src/kernels/simd.h"
 
 namespace qjulia::kernels {
@@ -42,17 +43,7 @@ void QJULIA_KERNEL_ENTRY(int64_t target, const PreparedFractal<QJULIA_KERNEL_T>&
                          const QJULIA_KERNEL_T* x, const QJULIA_KERNEL_T* y,
                          const QJULIA_KERNEL_T* z, std::size_t count,
                          const DistanceOutputs<QJULIA_KERNEL_T>& out, KernelStats* stats) {
-    if (target == Kernel::kAuto) {
-        HWY_DYNAMIC_DISPATCH(QJULIA_KERNEL_NAME)(fractal, x, y, z, count, out, stats);
-        return;
-    }
-    // The table HWY_EXPORT built holds one slot per dynamic target, in the order of the target
-    // bits, then the fallback (EMU128 or SCALAR) last: the same index ChosenTarget computes.
-    const bool fallback = target == HWY_EMU128 || target == HWY_SCALAR;
-    const std::size_t slot = fallback ? HWY_MAX_DYNAMIC_TARGETS + 1
-                                      : hwy::Num0BitsBelowLS1Bit_Nonzero64(
-                                            static_cast<uint64_t>(HWY_CHOSEN_TARGET_SHIFT(target)));
-    HWY_DISPATCH_TABLE(QJULIA_KERNEL_NAME)[slot](fractal, x, y, z, count, out, stats);
+    QJULIA_DISPATCH(QJULIA_KERNEL_NAME, target)(fractal, x, y, z, count, out, stats);
 }
 
 }  // namespace qjulia::kernels

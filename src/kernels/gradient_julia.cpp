@@ -144,13 +144,16 @@ HWY_AFTER_NAMESPACE();
 // ---- Dispatch (compiled once) ----------------------------------------------------------------
 
 #if HWY_ONCE
+#include "src/kernels/dispatch.h"
+
 namespace qjulia::kernels {
 
 HWY_EXPORT(IterateJuliaDual);
 
-void iterateJuliaDual(const PreparedFractal<float>& fractal, const float* x, const float* y,
-                      const float* z, std::size_t count, const JuliaDualOrbit& out) {
-    HWY_DYNAMIC_DISPATCH(IterateJuliaDual)(fractal, x, y, z, count, out);
+void iterateJuliaDual(int64_t target, const PreparedFractal<float>& fractal, const float* x,
+                      const float* y, const float* z, std::size_t count,
+                      const JuliaDualOrbit& out) {
+    QJULIA_DISPATCH(IterateJuliaDual, target)(fractal, x, y, z, count, out);
 }
 
 }  // namespace qjulia::kernels

@@ -18,7 +18,9 @@ struct JuliaDualOrbit {
     uint8_t* escaped;  // 0 when the orbit reached maxIterations inside the bailout
 };
 
-void iterateJuliaDual(const PreparedFractal<float>& fractal, const float* x, const float* y,
-                      const float* z, std::size_t count, const JuliaDualOrbit& out);
+// `target`: a Kernel::target value, as the distance kernels take it (Kernel::kScalar runs
+// Highway's fallback).
+void iterateJuliaDual(int64_t target, const PreparedFractal<float>& fractal, const float* x,
+                      const float* y, const float* z, std::size_t count, const JuliaDualOrbit& out);
 
 }  // namespace qjulia::kernels

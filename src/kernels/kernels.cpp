@@ -155,8 +155,9 @@ void evaluateReference(const PreparedFractal<T>& f, const T* x, const T* y, cons
 
 // The common case's orbit comes from the SIMD dual loop, the estimate from it as the reference
 // computes it (Dual3): the same bits as iteratePoint, at a fraction of the cost.
-void gradientFromSimdOrbit(const PreparedFractal<float>& f, const float* x, const float* y,
-                           const float* z, std::size_t count, const DistanceOutputs<float>& out) {
+void gradientFromSimdOrbit(Kernel kernel, const PreparedFractal<float>& f, const float* x,
+                           const float* y, const float* z, std::size_t count,
+                           const DistanceOutputs<float>& out) {
     using Dual = kernels::Dual3<float>;
     thread_local std::vector<float> orbit;
     thread_local std::vector<uint8_t> escaped;
@@ -168,7 +169,7 @@ void gradientFromSimdOrbit(const PreparedFractal<float>& f, const float* x, cons
         o.derivative2[r] = orbit.data() + (4 + r) * count;
     }
     o.escaped = escaped.data();
-    kernels::iterateJuliaDual(f, x, y, z, count, o);
+    kernels::iterateJuliaDual(kernel.target, f, x, y, z, count, o);
     const float inf = std::numeric_limits<float>::infinity();
     for (std::size_t i = 0; i < count; ++i) {
         Dual distance(0.0f);
@@ -193,7 +194,7 @@ void evaluateGradient(const PreparedFractal<T>& f, const T* x, const T* y, const
         const FractalParams<float>& p = f.params;
         if (kernel.target != Kernel::kScalar && p.formula == FractalFormula::Julia &&
             p.power == 2 && p.derivative == DerivativeMode::Scalar) {
-            gradientFromSimdOrbit(f, x, y, z, count, out);
+            gradientFromSimdOrbit(kernel, f, x, y, z, count, out);
             return;
         }
     }

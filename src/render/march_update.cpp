@@ -113,13 +113,17 @@ HWY_AFTER_NAMESPACE();
 // ---- Dispatch (compiled once) ----------------------------------------------------------------
 
 #if HWY_ONCE
+#include "src/kernels/dispatch.h"
+
 namespace qjulia::render {
 
 HWY_EXPORT(AdvanceLiveRays);
 
 std::size_t advanceLiveRays(const LiveRayArrays& rays, const float* distance, std::size_t count,
-                            int maxSteps, bool penumbra, std::vector<RayExit>& exits) {
-    return HWY_DYNAMIC_DISPATCH(AdvanceLiveRays)(rays, distance, count, maxSteps, penumbra, &exits);
+                            int maxSteps, bool penumbra, std::vector<RayExit>& exits,
+                            int64_t target) {
+    return QJULIA_DISPATCH(AdvanceLiveRays, target)(rays, distance, count, maxSteps, penumbra,
+                                                    &exits);
 }
 
 }  // namespace qjulia::render

@@ -40,8 +40,11 @@ struct RayExit {
 };
 
 // Advances rays [0, count) by distance[0, count) (padded like the arrays); returns how many go
-// on, now at [0, returned), and appends the rest to `exits`.
+// on, now at [0, returned), and appends the rest to `exits`. `target` is the render's
+// Kernel::target: a pinned --kernel runs this pass on the same Highway target (Kernel::kScalar
+// on Highway's fallback).
 std::size_t advanceLiveRays(const LiveRayArrays& rays, const float* distance, std::size_t count,
-                            int maxSteps, bool penumbra, std::vector<RayExit>& exits);
+                            int maxSteps, bool penumbra, std::vector<RayExit>& exits,
+                            int64_t target);
 
 }  // namespace qjulia::render

@@ -164,8 +164,8 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
 
         // Step the rays that go on and compact them; finish the others here, in their order.
         exits.clear();
-        live.count =
-            advanceLiveRays(live.arrays(), b.distance.data(), m, maxSteps_, penumbra, exits);
+        live.count = advanceLiveRays(live.arrays(), b.distance.data(), m, maxSteps_, penumbra,
+                                     exits, kernel_.target);
         entered.clear();
         enteredLo.clear();
         enteredHi.clear();
