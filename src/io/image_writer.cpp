@@ -121,12 +121,14 @@ struct ImageStream::State {
     // is hundreds of write calls per frame, and system calls are dear on a VM.
     static constexpr std::size_t kFileBufferBytes = std::size_t(1) << 20;
     FILE* file = nullptr;
-    std::vector<char> fileBuffer;
+    std::unique_ptr<char[]> fileBuffer;  // not zeroed: a small file touches few of its pages
     std::unique_ptr<OIIO::Filesystem::IOFile> proxy;
     std::unique_ptr<OIIO::ImageOutput> out;
     Channels channels;
     std::vector<uint16_t> halves;       // one band's RGBA, as half floats
     std::vector<unsigned char> packed;  // one band in the file's channel formats, with AOVs
+
+    ~State() { close(); }  // the FILE before the buffer it writes through
 
     // Closes everything; false, with errno set, if any of the file's bytes could not be written.
     // A failed flush inside a seek (OpenEXR seeks back to write its offset table) only sets the
@@ -174,8 +176,8 @@ ImageStream::ImageStream(const std::string& path, const WriteRequest& request, i
         state_->file = std::fopen(temporary_.c_str(), "wb");
         if (!state_->file)
             throw IoError(fmt::format("cannot write {}: {}", path, std::strerror(errno)));
-        state_->fileBuffer.resize(State::kFileBufferBytes);
-        std::setvbuf(state_->file, state_->fileBuffer.data(), _IOFBF, state_->fileBuffer.size());
+        state_->fileBuffer.reset(new char[State::kFileBufferBytes]);
+        std::setvbuf(state_->file, state_->fileBuffer.get(), _IOFBF, State::kFileBufferBytes);
         state_->proxy = std::make_unique<OIIO::Filesystem::IOFile>(
             state_->file, OIIO::Filesystem::IOProxy::Write);
         state_->out->set_ioproxy(state_->proxy.get());
