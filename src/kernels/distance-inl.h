@@ -48,6 +48,10 @@ namespace hn = hwy::HWY_NAMESPACE;
 // kPower: 2 or 3 for the exact products, 0 for the general polar form.
 template <bool kMandelbrot_, int kPower_, bool kQuaternionDerivative_, bool kTraps_>
 struct Config {
+    // A scalar |z'| (one vector) stays frozen in finished lanes, so it is its own record: a blend
+    // per step either way, but one live vector fewer per group, and four groups' state is more
+    // than AVX-512's 32 registers. A quaternion z' (four vectors) leaves a record of |z'|^2.
+    static constexpr bool kFrozenDerivative = !kQuaternionDerivative_;
     static constexpr bool kMandelbrot = kMandelbrot_;
     static constexpr int kPower = kPower_;
     static constexpr bool kQuaternionDerivative = kQuaternionDerivative_;
@@ -114,7 +118,7 @@ struct LaneGroup {
     V iterations;
     size_t steps;  // the group's updates since its lanes were filled: the same for every lane
     // What finished lanes left behind, until they are written out.
-    V recordR2, recordDerivative2;
+    V recordR2, recordDerivative2;  // the second only with a quaternion z' (kFrozenDerivative)
     V recordTrap[5];
     hn::Mask<D> finished;
     size_t finishedCount;
@@ -236,7 +240,9 @@ HWY_INLINE void Test(D d, const Constants<D>& k, LaneGroup<D>& g) {
     // on it mispredicts far more often than the masked moves cost (AVX-512 merges them free).
     // Whether the lane escaped is told later by its recorded |z|^2 against the bailout.
     g.recordR2 = hn::IfThenElse(newlyDone, r2, g.recordR2);
-    g.recordDerivative2 = hn::IfThenElse(newlyDone, DerivativeSquared<C>(g), g.recordDerivative2);
+    if constexpr (!C::kFrozenDerivative)
+        g.recordDerivative2 =
+            hn::IfThenElse(newlyDone, DerivativeSquared<C>(g), g.recordDerivative2);
     if constexpr (C::kTraps) {
         for (int i = 0; i < 5; ++i)
             g.recordTrap[i] = hn::IfThenElse(newlyDone, g.trap[i], g.recordTrap[i]);
@@ -260,6 +266,7 @@ HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g) {
     const V v2 = g.v2;
     const V r2 = hn::MulAdd(g.z[0], g.z[0], v2);
     const V* c = C::kMandelbrot ? g.c : k.c;
+    const V derivativeBefore = g.dz[0];
     V zp[4];
     if constexpr (C::kPower == 2) {
         const V twoW = hn::Add(g.z[0], g.z[0]);
@@ -316,6 +323,8 @@ HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g) {
         for (int i = 0; i < 4; ++i) g.z[i] = hn::Add(zp[i], c[i]);
     }
     if constexpr (C::kMandelbrot) g.dz[0] = hn::Add(g.dz[0], k.one);
+    if constexpr (C::kFrozenDerivative)
+        g.dz[0] = hn::IfThenElse(g.finished, derivativeBefore, g.dz[0]);
     // Masked by the lanes still live (one merge-masked add on AVX-512): a finished lane's count
     // stays its record, with no blend of its own and no per-lane step counter to compare.
     g.iterations = hn::IfThenElse(g.finished, g.iterations, hn::Add(g.iterations, k.one));
@@ -351,7 +360,8 @@ template <class C, class D>
 HWY_INLINE void Flush(D d, const LaneGroup<D>& g, Stream<D>& stream) {
     const size_t base = g.first;
     hn::StoreU(g.recordR2, d, stream.recordR2 + base);
-    hn::StoreU(g.recordDerivative2, d, stream.recordDerivative2 + base);
+    hn::StoreU(C::kFrozenDerivative ? DerivativeSquared<C>(g) : g.recordDerivative2, d,
+               stream.recordDerivative2 + base);
     hn::StoreU(g.iterations, d, stream.recordIterations + base);
     if constexpr (C::kTraps)
         for (int t = 0; t < 5; ++t) hn::StoreU(g.recordTrap[t], d, stream.recordTrap[t] + base);
