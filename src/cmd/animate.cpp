@@ -35,11 +35,11 @@ double secondsSince(Clock::time_point start) {
     return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// CPU seconds of the calling thread, or of the whole process: what batch work takes from the
-// render, which a busy machine's wall times blur (they include waiting for a core).
-double cpuSeconds(clockid_t clock) {
+// CPU seconds of the calling thread: what batch work takes from the render, which a busy
+// machine's wall times blur (they include waiting for a core).
+double threadCpuSeconds() {
     timespec t{};
-    clock_gettime(clock, &t);
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
     return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
@@ -231,7 +231,7 @@ int renderItems(const Plan& plan, const AnimateArgs& args) {
     auto flushLog = [&] {
         if (args.discard || unlogged.empty()) return;
         const Clock::time_point step = Clock::now();
-        const double stepCpu = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
+        const double stepCpu = threadCpuSeconds();
         try {
             anim::updateManifest(manifest, info, unlogged);
         } catch (const std::runtime_error& e) {
@@ -240,7 +240,7 @@ int renderItems(const Plan& plan, const AnimateArgs& args) {
         unlogged.clear();
         lastLogged = Clock::now();
         totals.manifestSeconds += secondsSince(step);
-        totals.manifestCpuSeconds += cpuSeconds(CLOCK_THREAD_CPUTIME_ID) - stepCpu;
+        totals.manifestCpuSeconds += threadCpuSeconds() - stepCpu;
     };
     auto updateLog = [&](const anim::FrameRecord& record) {
         unlogged.push_back(record);
@@ -303,7 +303,7 @@ int renderItems(const Plan& plan, const AnimateArgs& args) {
                                     stats->kernelName,        stats->seconds,   item,
                                     plan.sequence.label(item)};
                 const Clock::time_point step = Clock::now();
-                const double stepCpu = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
+                const double stepCpu = threadCpuSeconds();
                 try {
                     if (!args.discard) io::writeImage(path, request);
                     record.status = "done";
@@ -314,7 +314,7 @@ int renderItems(const Plan& plan, const AnimateArgs& args) {
                 }
                 std::lock_guard<std::mutex> lock(totalsMutex);
                 totals.writeSeconds += secondsSince(step);
-                totals.writeCpuSeconds += cpuSeconds(CLOCK_THREAD_CPUTIME_ID) - stepCpu;
+                totals.writeCpuSeconds += threadCpuSeconds() - stepCpu;
                 record.seconds = secondsSince(frameStart);
                 record.updated = anim::utcNow();
                 updateLog(record);
