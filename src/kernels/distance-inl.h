@@ -11,12 +11,14 @@
 //   lane finishes.
 // - Update, then test. A step applies f and then tests the new z, so a group stops on the step
 //   that finds its last escape; z_0 is tested when the lanes are filled.
-// - Branchless records. A lane that finishes leaves |z|^2 and |z'|^2 (and its traps) in record
-//   registers through masked moves, and its live-only update count is its n; it then iterates on
-//   harmlessly. Finish turns the records into outputs in one throughput-bound pass per chunk.
-// - Four vectors in flight. A step is a dependent chain of about 18 cycles (norm, compare,
-//   square); four independent lane groups cover it and the refills' branches (three or six
-//   groups measured slower: fewer leave the chain exposed, more spill).
+// - Branchless records. A lane that finishes keeps |z|^2, |z'| and its count n frozen in place
+//   (its z iterates on harmlessly), so they are its record; a quaternion z' and the traps leave
+//   records by masked moves. AVX-512 merges each live-lane result in the operation itself
+//   (masked-inl.h). Finish turns the records into outputs in one throughput-bound pass per chunk.
+// - Four vectors in flight, refilled in pairs. A step is a dependent chain of about 25 cycles;
+//   four independent lane groups cover it. Whether a group is done is data, so each refill
+//   branch mispredicts, at the cost of several steps; refilling two neighbouring groups at once
+//   halves the mispredicts for a few more idle lanes.
 // - Cheap refills. The pure slice's points are read where they lie, other slices are mapped into
 //   4D a chunk at a time, and a refill builds nothing lane by lane (Highway's Iota stores its
 //   lanes one at a time, and the vector load after it stalled on store forwarding).
@@ -38,6 +40,7 @@
 
 #include "hwy/contrib/math/math-inl.h"
 #include "hwy/highway.h"
+#include "src/kernels/masked-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace qjulia::kernels::HWY_NAMESPACE {
@@ -52,6 +55,15 @@ struct Config {
     // per step either way, but one live vector fewer per group, and four groups' state is more
     // than AVX-512's 32 registers. A quaternion z' (four vectors) leaves a record of |z'|^2.
     static constexpr bool kFrozenDerivative = !kQuaternionDerivative_;
+    // Julia z^2 + c tracks |z'|^2 <- 4 |z|^2 |z'|^2 as |z'|^2 / 4^n: one multiply per step
+    // instead of two, in a loop bound by its multiplies. Scaling by a power of two is exact, so
+    // the record times 4^n is bit for bit the reference's product. Every 16 steps the live lanes
+    // take back 4^16, which keeps the scaled value within 2^30 of the true one (no early
+    // underflow), and Finish multiplies by the 4^(n mod 16) that is left.
+    static constexpr bool kDeferredFour = kPower_ == 2 && !kMandelbrot_ && !kQuaternionDerivative_;
+    // Refill the lane groups two at a time (RunChunk) where a step is cheap enough that a
+    // mispredicted refill costs more than the lanes a pair leaves idle.
+    static constexpr bool kPairedRefills = !kQuaternionDerivative_;
     static constexpr bool kMandelbrot = kMandelbrot_;
     static constexpr int kPower = kPower_;
     static constexpr bool kQuaternionDerivative = kQuaternionDerivative_;
@@ -70,9 +82,11 @@ struct Constants {
     V z0[4];  // Mandelbrot start
     T exponent, exponentMinusOne;
     V bailoutSquared, power, powerSquared;
+    T stayThreshold[2];  // a lane stays live while |z|^2 <= this; [1] on the last step
     size_t maxIterations;
     V insideIterations, logBailoutHalfInverse, inverseLog2Power;
     V zero, one, two, three, four, nine, quarter, infinity;
+    V fourToThe16;  // kDeferredFour's periodic rescale
 
     Constants(D d, const PreparedFractal<T>& f) {
         const Slice<T>& s = f.slice;
@@ -84,6 +98,8 @@ struct Constants {
         }
         const T p = f.params.power;
         bailoutSquared = hn::Set(d, f.bailoutSquared);
+        stayThreshold[0] = f.bailoutSquared;
+        stayThreshold[1] = T(-1);
         exponent = p;
         exponentMinusOne = p - T(1);
         power = hn::Set(d, p);
@@ -98,6 +114,7 @@ struct Constants {
         three = hn::Set(d, T(3));
         four = hn::Set(d, T(4));
         nine = hn::Set(d, T(9));
+        fourToThe16 = hn::Set(d, T(4294967296.0));
         quarter = hn::Set(d, T(0.25));
         infinity = hn::Set(d, std::numeric_limits<T>::infinity());
     }
@@ -109,7 +126,12 @@ template <class D>
 struct LaneGroup {
     using V = hn::Vec<D>;
     V z[4];
-    V v2;       // |vector part of z|^2
+    // |z|^2 of the current z, from its escape test; frozen once the lane finishes, so that it is
+    // also the lane's record (a finished lane's z iterates on into garbage, which r2 then
+    // ignores). The next step reads it for the derivative and for w^2 - |v|^2 = 2 w w - |z|^2:
+    // keeping |v|^2 instead cost the step one more FMA to rebuild |z|^2, and a separate record
+    // one more register per group, of which four groups have none to spare.
+    V r2;
     V c[4];     // per-lane c (Mandelbrot only)
     V dz[4];    // z' (quaternion mode); dz[0] alone is |z'| or |z'|^2 in scalar mode
     V trap[5];  // min |z|^2, min |w|, |x|, |y|, |z|
@@ -118,11 +140,10 @@ struct LaneGroup {
     V iterations;
     size_t steps;  // the group's updates since its lanes were filled: the same for every lane
     // What finished lanes left behind, until they are written out.
-    V recordR2, recordDerivative2;  // the second only with a quaternion z' (kFrozenDerivative)
+    V recordDerivative2;  // only with a quaternion z' (kFrozenDerivative)
     V recordTrap[5];
-    hn::Mask<D> finished;
-    size_t finishedCount;
-    size_t first;  // the stream index of lane 0's point
+    hn::Mask<D> live;  // lanes whose point is still iterating
+    size_t first;      // the stream index of lane 0's point
 };
 
 // |z'|^2 in each mode.
@@ -223,38 +244,48 @@ HWY_INLINE void PolarPower(D d, const hn::Vec<D> z[4], hn::Vec<D> r2, hn::Vec<D>
     }
 }
 
-// The escape test of every lane of g on its current z: lanes that finish now leave their records.
-// Finished lanes keep iterating harmlessly; their results are already recorded.
-template <class C, class D>
-HWY_INLINE void Test(D d, const Constants<D>& k, LaneGroup<D>& g) {
-    using V = hn::Vec<D>;
-    const V r2 = hn::MulAdd(g.z[0], g.z[0], g.v2);
-    if constexpr (C::kTraps) {
-        g.trap[0] = hn::Min(g.trap[0], r2);
-        for (int i = 0; i < 4; ++i) g.trap[i + 1] = hn::Min(g.trap[i + 1], hn::Abs(g.z[i]));
-    }
-    const auto escaped = hn::Gt(r2, k.bailoutSquared);
-    const auto done = hn::Or(escaped, hn::FirstN(d, g.steps == k.maxIterations ? hn::Lanes(d) : 0));
-    const auto newlyDone = hn::AndNot(g.finished, done);
-    // Branchless: with short orbits some lane finishes on most steps but not all, and a branch
-    // on it mispredicts far more often than the masked moves cost (AVX-512 merges them free).
-    // Whether the lane escaped is told later by its recorded |z|^2 against the bailout.
-    g.recordR2 = hn::IfThenElse(newlyDone, r2, g.recordR2);
-    if constexpr (!C::kFrozenDerivative)
-        g.recordDerivative2 =
-            hn::IfThenElse(newlyDone, DerivativeSquared<C>(g), g.recordDerivative2);
-    if constexpr (C::kTraps) {
-        for (int i = 0; i < 5; ++i)
-            g.recordTrap[i] = hn::IfThenElse(newlyDone, g.trap[i], g.recordTrap[i]);
-    }
-    g.finished = hn::Or(g.finished, newlyDone);
-    g.finishedCount = hn::CountTrue(d, g.finished);
-}
-
-// |v|^2 of z's vector part, which the next update and test share.
+// |v|^2 of z's vector part.
 template <class V>
 HWY_INLINE V VectorNormSquared(const V z[4]) {
     return hn::MulAdd(z[3], z[3], hn::MulAdd(z[2], z[2], hn::Mul(z[1], z[1])));
+}
+
+// The escape test of every lane of g on its current z: a lane stays live while |z|^2 is within
+// the bailout and the group has steps left. Lanes that finish keep their records in place
+// (|z|^2, |z'| and n are frozen; a quaternion z' and the traps leave records here); they iterate
+// on harmlessly until the whole group is refilled. Whether a lane escaped is told later by its
+// recorded |z|^2 against the bailout.
+template <class C, class D>
+HWY_INLINE void Test(D d, const Constants<D>& k, LaneGroup<D>& g) {
+    using V = hn::Vec<D>;
+    const auto live = g.live;
+    // |z|^2 into the live lanes; AVX-512 merges it there in each operation, others blend once.
+    if constexpr (kMaskedNative<V>) {
+        g.r2 = MulWhere(live, g.z[1], g.z[1], g.r2);
+        g.r2 = MulAddWhere(live, g.z[2], g.z[2], g.r2);
+        g.r2 = MulAddWhere(live, g.z[3], g.z[3], g.r2);
+        g.r2 = MulAddWhere(live, g.z[0], g.z[0], g.r2);
+    } else {
+        g.r2 = hn::IfThenElse(live, hn::MulAdd(g.z[0], g.z[0], VectorNormSquared(g.z)), g.r2);
+    }
+    if constexpr (C::kTraps) {
+        g.trap[0] = hn::Min(g.trap[0], g.r2);
+        for (int i = 0; i < 4; ++i) g.trap[i + 1] = hn::Min(g.trap[i + 1], hn::Abs(g.z[i]));
+    }
+    // The iteration limit is folded into the compare: on the group's last step the threshold is
+    // -1, which no |z|^2 is within (a mask merged into every test, or a branch, cost more).
+    const V threshold = hn::Set(d, k.stayThreshold[g.steps == k.maxIterations]);
+    g.live = LessEqualWhere(live, g.r2, threshold);
+    if constexpr (!C::kFrozenDerivative || C::kTraps) {
+        const auto newlyDone = hn::AndNot(g.live, live);
+        if constexpr (!C::kFrozenDerivative)
+            g.recordDerivative2 =
+                hn::IfThenElse(newlyDone, DerivativeSquared<C>(g), g.recordDerivative2);
+        if constexpr (C::kTraps) {
+            for (int i = 0; i < 5; ++i)
+                g.recordTrap[i] = hn::IfThenElse(newlyDone, g.trap[i], g.recordTrap[i]);
+        }
+    }
 }
 
 // One step of every lane of g: z <- z^p + c and the derivative, then the escape test of the new
@@ -263,8 +294,7 @@ HWY_INLINE V VectorNormSquared(const V z[4]) {
 template <class C, class D>
 HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g) {
     using V = hn::Vec<D>;
-    const V v2 = g.v2;
-    const V r2 = hn::MulAdd(g.z[0], g.z[0], v2);
+    const V r2 = g.r2;
     const V* c = C::kMandelbrot ? g.c : k.c;
     const V derivativeBefore = g.dz[0];
     V zp[4];
@@ -277,15 +307,20 @@ HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g) {
         } else if constexpr (C::kMandelbrot) {
             g.dz[0] = hn::Mul(hn::Mul(k.two, hn::Sqrt(r2)), g.dz[0]);
         } else {
-            g.dz[0] = hn::Mul(g.dz[0], hn::Mul(k.four, r2));
+            static_assert(C::kDeferredFour);
+            const auto live = g.live;
+            g.dz[0] = MulWhere(live, g.dz[0], r2, g.dz[0]);
+            // Live lanes have had g.steps + 1 updates after this one: 16 of them take 4^16 back.
+            if (HWY_UNLIKELY(((g.steps + 1) & 15) == 0))
+                g.dz[0] = MulWhere(live, g.dz[0], k.fourToThe16, g.dz[0]);
         }
-        zp[0] = hn::MulAdd(g.z[0], g.z[0], hn::Sub(c[0], v2));
+        zp[0] = hn::MulAdd(twoW, g.z[0], hn::Sub(c[0], r2));
         for (int i = 1; i < 4; ++i) zp[i] = hn::MulAdd(twoW, g.z[i], c[i]);
         for (int i = 0; i < 4; ++i) g.z[i] = zp[i];
     } else {
         if constexpr (C::kPower == 3) {
             const V twoW = hn::Add(g.z[0], g.z[0]);
-            const V z2[4] = {hn::MulSub(g.z[0], g.z[0], v2), hn::Mul(twoW, g.z[1]),
+            const V z2[4] = {hn::MulSub(twoW, g.z[0], r2), hn::Mul(twoW, g.z[1]),
                              hn::Mul(twoW, g.z[2]), hn::Mul(twoW, g.z[3])};
             Multiply(z2, g.z, zp);
             if constexpr (C::kQuaternionDerivative) {
@@ -300,14 +335,14 @@ HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g) {
         } else if constexpr (C::kQuaternionDerivative) {
             V zpm1[4];
             V normPower;
-            PolarPower(d, g.z, r2, v2, k.exponentMinusOne, zpm1, normPower);
+            PolarPower(d, g.z, r2, VectorNormSquared(g.z), k.exponentMinusOne, zpm1, normPower);
             Multiply(zpm1, g.z, zp);
             V product[4];
             Multiply(zpm1, g.dz, product);
             for (int i = 0; i < 4; ++i) g.dz[i] = hn::Mul(product[i], k.power);
         } else {
             V normPower;
-            PolarPower(d, g.z, r2, v2, k.exponent, zp, normPower);
+            PolarPower(d, g.z, r2, VectorNormSquared(g.z), k.exponent, zp, normPower);
             const auto nonZero = hn::Gt(r2, k.zero);
             if constexpr (C::kMandelbrot) {
                 const V ratio = hn::IfThenElseZero(
@@ -323,13 +358,12 @@ HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g) {
         for (int i = 0; i < 4; ++i) g.z[i] = hn::Add(zp[i], c[i]);
     }
     if constexpr (C::kMandelbrot) g.dz[0] = hn::Add(g.dz[0], k.one);
-    if constexpr (C::kFrozenDerivative)
-        g.dz[0] = hn::IfThenElse(g.finished, derivativeBefore, g.dz[0]);
-    // Masked by the lanes still live (one merge-masked add on AVX-512): a finished lane's count
-    // stays its record, with no blend of its own and no per-lane step counter to compare.
-    g.iterations = hn::IfThenElse(g.finished, g.iterations, hn::Add(g.iterations, k.one));
+    if constexpr (C::kFrozenDerivative && !C::kDeferredFour)
+        g.dz[0] = hn::IfThenElse(g.live, g.dz[0], derivativeBefore);
+    // Counted in the live lanes only: a finished lane's count stays its record, with no per-lane
+    // step counter to compare.
+    g.iterations = AddWhere(g.live, g.iterations, k.one, g.iterations);
     g.steps += 1;
-    g.v2 = VectorNormSquared(g.z);
     Test<C>(d, k, g);
 }
 
@@ -359,12 +393,27 @@ struct Stream {
 template <class C, class D>
 HWY_INLINE void Flush(D d, const LaneGroup<D>& g, Stream<D>& stream) {
     const size_t base = g.first;
-    hn::StoreU(g.recordR2, d, stream.recordR2 + base);
+    hn::StoreU(g.r2, d, stream.recordR2 + base);
     hn::StoreU(C::kFrozenDerivative ? DerivativeSquared<C>(g) : g.recordDerivative2, d,
                stream.recordDerivative2 + base);
     hn::StoreU(g.iterations, d, stream.recordIterations + base);
     if constexpr (C::kTraps)
         for (int t = 0; t < 5; ++t) hn::StoreU(g.recordTrap[t], d, stream.recordTrap[t] + base);
+}
+
+// 4^(n mod 16) for whole counts n, built in the exponent field: what kDeferredFour's scaled
+// |z'|^2 still lacks after n updates.
+template <class D>
+HWY_INLINE hn::Vec<D> FourToTheResidue(D d, hn::Vec<D> n) {
+    using T = hn::TFromD<D>;
+    using TI = hwy::MakeSigned<T>;
+    const hn::RebindToSigned<D> di;
+    constexpr int kMantissaBits = std::numeric_limits<T>::digits - 1;
+    constexpr TI kExponentBias = TI(std::numeric_limits<T>::max_exponent - 1);
+    const auto residue = hn::And(hn::ConvertTo(di, n), hn::Set(di, TI(15)));
+    // 2^(2 r): the exponent field holds bias + 2 r.
+    return hn::BitCast(d, hn::Add(hn::ShiftLeft<kMantissaBits + 1>(residue),
+                                  hn::Set(di, TI(kExponentBias << kMantissaBits))));
 }
 
 // Records -> outputs for points [0, count) of a chunk whose outputs start at `out`. Returns the
@@ -393,8 +442,9 @@ HWY_NOINLINE uint64_t Finish(D d, const Constants<D>& k, const Stream<D>& stream
         const size_t valid = HWY_MIN(lanes, count - i);
         // The scratch arrays are padded to whole vectors; the padding holds harmless values.
         const V r2 = hn::LoadU(d, stream.recordR2 + i);
-        const V d2 = hn::LoadU(d, stream.recordDerivative2 + i);
         const V n = hn::LoadU(d, stream.recordIterations + i);
+        V d2 = hn::LoadU(d, stream.recordDerivative2 + i);
+        if constexpr (C::kDeferredFour) d2 = hn::Mul(d2, FourToTheResidue(d, n));
         const auto escaped = hn::Gt(r2, k.bailoutSquared);
         const V iterations = hn::IfThenElse(escaped, n, k.insideIterations);
         const V logR2 = hn::Log(d, hn::IfThenElse(escaped, r2, k.one));
@@ -492,9 +542,8 @@ HWY_INLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>& s
     g.steps = 0;
     g.first = stream.next;
     stream.next += count;
-    g.finished = hn::Not(hn::FirstN(d, count));  // lanes past the stream's end are empty
-    g.v2 = VectorNormSquared(g.z);
-    Test<C>(d, k, g);  // z_0, which may already lie outside the bailout
+    g.live = hn::FirstN(d, count);  // lanes past the stream's end are empty
+    Test<C>(d, k, g);               // z_0, which may already lie outside the bailout
 }
 
 // ---- The loop --------------------------------------------------------------------------------
@@ -532,21 +581,26 @@ HWY_INLINE void MapToSlice(D d, const Constants<D>& k, const hn::TFromD<D>* HWY_
 // One chunk of the stream through the lane groups.
 template <class C, class D>
 HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& stream, uint64_t& loops) {
-    const size_t lanes = hn::Lanes(d);
-
     // Four groups in flight, as named locals: with Refill and Flush inlined, nothing takes their
     // address and the compiler keeps the hot state in registers. (An array of groups, or state in
     // memory, puts a store-to-load round trip on every step's dependency chain.) One step is a
-    // chain of about 18 cycles; four independent chains cover it and the refills' mispredicted
-    // branches (measured: 2 groups 1.32, 3 groups 1.43, 4 groups 1.51 Giter/s on AVX3).
+    // chain of about 25 cycles; four independent chains cover it (measured: 2 groups 1.32,
+    // 3 groups 1.43, 4 groups 1.51 Giter/s on AVX3, before the refills went by pairs).
+    //
+    // The groups are refilled in pairs, when both of a pair's lanes are all done. Whether a
+    // group is done is data, so the refill branch mispredicts about once per refill, and a
+    // mispredict costs several steps' worth of work here: with every group forced to a
+    // predictable 33 steps, a step took 5.6 cycles, against 9.4 with the refills as they come.
+    // A pair's two blocks are neighbours with alike orbits, so it waits little for its slower
+    // half: the useful-lane fraction fell from 0.61 to 0.52 but the rate rose 4-10%. All four
+    // groups at once (0.42) was slower again.
     auto init = [&](LaneGroup<D>& g) {
         for (int i = 0; i < 4; ++i) g.z[i] = g.c[i] = g.dz[i] = k.zero;
-        g.v2 = k.zero;
+        g.r2 = k.zero;
         for (int i = 0; i < 5; ++i) g.trap[i] = g.recordTrap[i] = k.infinity;
-        g.recordR2 = g.recordDerivative2 = g.iterations = k.zero;
+        g.recordDerivative2 = g.iterations = k.zero;
         g.steps = 0;
-        g.finished = hn::Not(hn::FirstN(d, 0));
-        g.finishedCount = lanes;
+        g.live = hn::FirstN(d, 0);
         g.first = stream.count;  // the padding
     };
     LaneGroup<D> g0, g1, g2, g3;
@@ -554,23 +608,40 @@ HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& stream, uint64
     init(g1);
     init(g2);
     init(g3);
+    uint64_t groupSteps = 0;  // a local: an add through `loops` went to memory every round
     auto refillIfDue = [&](LaneGroup<D>& g) {
-        if (g.finishedCount == lanes && stream.next < stream.count) Refill<C>(d, k, g, stream);
+        if (hn::AllFalse(d, g.live) && stream.next < stream.count) Refill<C>(d, k, g, stream);
+    };
+    auto refillPairIfDue = [&](LaneGroup<D>& a, LaneGroup<D>& b) {
+        if (hn::AllFalse(d, hn::Or(a.live, b.live)) && stream.next < stream.count) {
+            Refill<C>(d, k, a, stream);
+            Refill<C>(d, k, b, stream);
+        }
     };
     for (;;) {
-        refillIfDue(g0);
-        refillIfDue(g1);
-        refillIfDue(g2);
-        refillIfDue(g3);
-        if (g0.finishedCount + g1.finishedCount + g2.finishedCount + g3.finishedCount == 4 * lanes)
-            break;
+        if constexpr (C::kPairedRefills) {
+            refillPairIfDue(g0, g1);
+            refillPairIfDue(g2, g3);
+        } else {
+            refillIfDue(g0);
+            refillIfDue(g1);
+            refillIfDue(g2);
+            refillIfDue(g3);
+        }
+        if (hn::AllFalse(d, hn::Or(hn::Or(g0.live, g1.live), hn::Or(g2.live, g3.live)))) break;
         Step<C>(d, k, g0);
         Step<C>(d, k, g1);
         Step<C>(d, k, g2);
         Step<C>(d, k, g3);
-        loops += 4;
+        groupSteps += 4;
     }
-    for (const LaneGroup<D>* g : {&g0, &g1, &g2, &g3}) Flush<C>(d, *g, stream);
+    loops += groupSteps;
+    // One call per group, not a loop over their addresses, which would give the groups a home in
+    // memory.
+    Flush<C>(d, g0, stream);
+    Flush<C>(d, g1, stream);
+    Flush<C>(d, g2, stream);
+    Flush<C>(d, g3, stream);
 }
 
 // Points per chunk: 32 KiB per array, so that a chunk's records stay in L2 (12 arrays, 384 KiB
