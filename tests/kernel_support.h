@@ -4,6 +4,7 @@
 #include <qjulia/kernels.h>
 
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace qjulia::testing {
@@ -41,6 +42,11 @@ template <typename T>
 struct FormulaCase {
     std::string name;
     FractalParams<T> params;
+    // The least useful-lane fraction the SIMD kernels may reach: long orbits leave more lanes
+    // waiting for the slowest of their block.
+    double minUsefulLaneFraction = 0.3;
+    // The most points (float only) set aside as within rounding of the surface.
+    double maxIllConditionedFraction = 0.01;
 };
 
 template <typename T>
@@ -54,6 +60,12 @@ std::vector<FormulaCase<T>> formulaCases() {
         return p;
     };
     cases.push_back({"julia2-scalar", julia(2, DerivativeMode::Scalar, 12)});
+    // Orbits past 16 steps (and 32 and 48 in double), where the SIMD kernels take 4^16 back out
+    // of their scaled |z'|^2 (distance-inl.h, kDeferredFour). Float stops at 24, and 2% of its
+    // points lie within float rounding of the surface there (deeper, more: 3.5% at 64).
+    cases.push_back({"julia2-scalar-deep",
+                     julia(2, DerivativeMode::Scalar, std::is_same_v<T, float> ? 24 : 64), 0.15,
+                     0.025});
     cases.push_back({"julia2-quaternion", julia(2, DerivativeMode::Quaternion, 12)});
     FractalParams<T> cubic = julia(3, DerivativeMode::Scalar, 10);
     cubic.c = {-0.1, 0.6, 0.2, 0};

@@ -86,7 +86,8 @@ TYPED_TEST(KernelAgreement, EveryTargetMatchesTheReference) {
         const std::vector<bool> conditioned = wellConditioned(formula.params, points);
         const auto illConditioned = std::count(conditioned.begin(), conditioned.end(), false);
         // Those points are few, and all within rounding of the surface.
-        EXPECT_LE(illConditioned, static_cast<long>(points.size() / 100)) << formula.name;
+        EXPECT_LE(double(illConditioned), formula.maxIllConditionedFraction * double(points.size()))
+            << formula.name;
         this->RecordProperty(formula.name + "_ill_conditioned", std::to_string(illConditioned));
         for (Kernel kernel : kernels) {
             SCOPED_TRACE(formula.name + " on " + kernelName(kernel));
@@ -129,7 +130,7 @@ TYPED_TEST(KernelAgreement, EveryTargetMatchesTheReference) {
                                                      double(reference.stats.usefulLaneIterations));
             EXPECT_LE(usefulDifference, 0.001 * double(reference.stats.usefulLaneIterations));
             EXPECT_GE(simd.stats.issuedLaneIterations, simd.stats.usefulLaneIterations);
-            EXPECT_GT(simd.stats.usefulLaneFraction(), 0.3);
+            EXPECT_GT(simd.stats.usefulLaneFraction(), formula.minUsefulLaneFraction);
             EXPECT_EQ(simd.stats.points, points.size());
         }
     }
