@@ -48,6 +48,10 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 // ---- Compile-time configuration --------------------------------------------------------------
 
+// Where the deferred factor 4 of Config::kDeferredFour pays: on AVX2 its periodic rescale
+// branch cost more than the multiply it saves (8% at 256 iterations).
+constexpr bool kDeferredFourTarget = HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL;
+
 // kPower: 2 or 3 for the exact products, 0 for the general polar form.
 template <bool kMandelbrot_, int kPower_, bool kQuaternionDerivative_, bool kTraps_>
 struct Config {
@@ -60,9 +64,10 @@ struct Config {
     // the record times 4^n is bit for bit the reference's product. Every 16 steps the live lanes
     // take back 4^16, which keeps the scaled value within 2^30 of the true one (no early
     // underflow), and Finish multiplies by the 4^(n mod 16) that is left.
-    static constexpr bool kDeferredFour = kPower_ == 2 && !kMandelbrot_ && !kQuaternionDerivative_;
-    // Refill the lane groups two at a time (RunChunk) where a step is cheap enough that a
-    // mispredicted refill costs more than the lanes a pair leaves idle.
+    static constexpr bool kDeferredFour =
+        kPower_ == 2 && !kMandelbrot_ && !kQuaternionDerivative_ && kDeferredFourTarget;
+    // Refill the lane groups two at a time (RunChunk) where a step is cheap enough, and orbits
+    // short enough, that a mispredicted refill costs more than the lanes a pair leaves idle.
     static constexpr bool kPairedRefills = !kQuaternionDerivative_;
     static constexpr bool kMandelbrot = kMandelbrot_;
     static constexpr int kPower = kPower_;
@@ -306,8 +311,9 @@ HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g) {
             for (int i = 0; i < 4; ++i) g.dz[i] = hn::Mul(product[i], k.two);
         } else if constexpr (C::kMandelbrot) {
             g.dz[0] = hn::Mul(hn::Mul(k.two, hn::Sqrt(r2)), g.dz[0]);
+        } else if constexpr (!C::kDeferredFour) {
+            g.dz[0] = hn::Mul(g.dz[0], hn::Mul(k.four, r2));
         } else {
-            static_assert(C::kDeferredFour);
             const auto live = g.live;
             g.dz[0] = MulWhere(live, g.dz[0], r2, g.dz[0]);
             // Live lanes have had g.steps + 1 updates after this one: 16 of them take 4^16 back.
@@ -608,6 +614,9 @@ HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& stream, uint64
     init(g1);
     init(g2);
     init(g3);
+    // Long orbits spread a pair's two lengths further apart and make the mispredicts rarer per
+    // step: at 256 iterations pairs were 18% slower. The standard 32 gains from them.
+    const bool paired = C::kPairedRefills && k.maxIterations <= 48;
     uint64_t groupSteps = 0;  // a local: an add through `loops` went to memory every round
     auto refillIfDue = [&](LaneGroup<D>& g) {
         if (hn::AllFalse(d, g.live) && stream.next < stream.count) Refill<C>(d, k, g, stream);
@@ -619,7 +628,7 @@ HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& stream, uint64
         }
     };
     for (;;) {
-        if constexpr (C::kPairedRefills) {
+        if (paired) {
             refillPairIfDue(g0, g1);
             refillPairIfDue(g2, g3);
         } else {
