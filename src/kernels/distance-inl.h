@@ -624,7 +624,9 @@ HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& stream, uint64
     auto refillPairIfDue = [&](LaneGroup<D>& a, LaneGroup<D>& b) {
         if (hn::AllFalse(d, hn::Or(a.live, b.live)) && stream.next < stream.count) {
             Refill<C>(d, k, a, stream);
-            Refill<C>(d, k, b, stream);
+            // The first may have taken the stream's last points; a refill past its end would
+            // read past the caller's arrays (the pure slice is read in place, unpadded).
+            if (stream.next < stream.count) Refill<C>(d, k, b, stream);
         }
     };
     for (;;) {
