@@ -29,7 +29,7 @@ target_link_libraries(qjulia_embree PUBLIC embree PRIVATE fmt::fmt)
 
 # ---- Scene reader, renderer, image output ----------------------------------------------------
 add_library(qjulia_render STATIC scene/scene_loader.cpp scene/sequence_loader.cpp scene/mesh_loader.cpp
-                                 render/marcher.cpp render/march_update.cpp render/renderer.cpp render/tile.cpp
+                                 render/beams.cpp render/marcher.cpp render/march_update.cpp render/renderer.cpp render/tile.cpp
                                  embree/scene.cpp io/image_writer.cpp io/half_pack.cpp
                                  io/image_reader.cpp anim/track.cpp anim/frames.cpp
                                  anim/manifest.cpp anim/contact_sheet.cpp)

@@ -91,6 +91,10 @@ struct LiveRays {
         index.resize(size);
     }
     void push(const MarchRequest& r, std::size_t i, float detail) {
+        push(r, i, detail, r.tNear[i], 0);
+    }
+    void push(const MarchRequest& r, std::size_t i, float detail, double tStart,
+              int32_t stepsSoFar) {
         const std::size_t k = count++;
         ox[k] = float(r.origin[i].x);
         oy[k] = float(r.origin[i].y);
@@ -98,13 +102,13 @@ struct LiveRays {
         dx[k] = float(r.direction[i].x);
         dy[k] = float(r.direction[i].y);
         dz[k] = float(r.direction[i].z);
-        t[k] = previous[k] = float(r.tNear[i]);
+        t[k] = previous[k] = float(tStart);
         tFar[k] = float(r.tFar[i]);
         epsBase[k] = float(r.epsBase[i]) * detail;
         epsSlope[k] = float(r.epsSlope[i]) * detail;
         softness[k] = r.softness.empty() ? 0.0f : r.softness[i];
         visibility[k] = 1.0f;
-        steps[k] = 0;
+        steps[k] = stepsSoFar;
         index[k] = uint32_t(i);
     }
     LiveRayArrays arrays() {
@@ -174,6 +178,9 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
             if (penumbra) result.visibility[x.ray] = x.visibility;
             if (!x.inside) {  // it left its interval or used up its steps
                 result.t[x.ray] = x.next;
+            } else if (x.steps == 1 && !rays.fallback.empty() &&
+                       rays.fallback[x.ray] < rays.tNear[x.ray]) {
+                live.push(rays, x.ray, float(detail_), rays.fallback[x.ray], x.steps);
             } else if (x.steps == 1) {  // it starts inside
                 result.hit[x.ray] = 1;
                 result.t[x.ray] = x.t;

@@ -28,6 +28,11 @@ struct MarchRequest {
     std::vector<double> epsBase, epsSlope;
     // Penumbra sharpness k per ray, or empty for none (then MarchResult::visibility is empty).
     std::vector<float> softness;
+    // Per ray, or empty: where to march from instead if the ray's first point is already inside.
+    // A ray that starts where a shared cone left it (beams.h) starts over from its own entry then:
+    // at a low iteration limit the estimate can overshoot into the set, and only a ray's own march
+    // has an outside point to bisect back to.
+    std::vector<double> fallback;
 
     std::size_t size() const { return origin.size(); }
     void add(const Vec3<double>& o, const Vec3<double>& d, double t0, double t1, double base,
@@ -49,6 +54,7 @@ struct MarchRequest {
         epsBase.clear();
         epsSlope.clear();
         softness.clear();
+        fallback.clear();
     }
 };
 

@@ -174,6 +174,7 @@ void renderBands(const Scene& scene, const RenderOptions& options, RenderStats& 
                               options.kernel,
                               embreeScene ? &*embreeScene : nullptr,
                               options.fractalThroughEmbree,
+                              options.primaryCones,
                               band,
                               options.cancel};
         // One job per tile, each with its own stats slot. The loop body captures nothing: all it

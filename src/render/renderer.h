@@ -38,6 +38,9 @@ struct RenderOptions {
     // Primary rays find the fractal through Embree (as user geometry) instead of the wavefront
     // marcher: the same image, for measuring what Embree costs (README, performance).
     bool fractalThroughEmbree = false;
+    // Primary rays start where their block's shared cone left them (beams.h). Off, every ray
+    // marches from its own entry into the bounding sphere: for tests and for measuring the cones.
+    bool primaryCones = true;
 };
 
 // The render was cancelled through RenderOptions::cancel.

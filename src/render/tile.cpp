@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "src/render/beams.h"
 #include "src/render/shading.h"
 
 namespace qjulia::render {
@@ -65,22 +66,47 @@ bool hasSurfaces(const Context& c) { return c.embree && c.embree->hasSurfaces();
 
 // ---- Stage 1: tracing ------------------------------------------------------------------------
 
+// Where each primary ray's pixel is, for its block's cone (beams.h): ray i is pixel
+// (x0 + pixel[i] % width, y0 + pixel[i] / width).
+struct PrimaryPixels {
+    const std::vector<int>& pixel;
+    int x0, y0, width;
+};
+
 // The fractals by the wavefront marcher, each in its object space, for rays that have not hit
-// anything nearer yet.
-void marchFractals(const Context& c, RaySet& r, KernelStats& stats) {
+// anything nearer yet. With cones (one PrimaryBeams per fractal), each ray starts where its
+// block's cone left it.
+void marchFractals(const Context& c, RaySet& r, KernelStats& stats,
+                   const std::vector<PrimaryBeams>& beams, const PrimaryPixels& pixels) {
     const bool glow = c.scene.render.glowColor != Vec3<double>{0, 0, 0};
-    for (const auto& f : c.fractals) {
+    for (std::size_t fi = 0; fi < c.fractals.size(); ++fi) {
+        const auto& f = c.fractals[fi];
         const Transform& transform = f->desc.transform;
+        const PrimaryBeams* coned = fi < beams.size() ? &beams[fi] : nullptr;
         thread_local MarchRequest request;
+        thread_local std::vector<int32_t> sharedSteps;  // the cone's, per marched ray
         thread_local MarchResult result;
         thread_local std::vector<uint32_t> marched;
         request.clear();
         marched.clear();
+        sharedSteps.clear();
         for (std::size_t i = 0; i < r.size(); ++i) {
             embree::ObjectRay o;
             if (!embree::clipToFractal(f->embree, r.origin[i], r.direction[i], r.t[i], o)) continue;
+            int32_t coneSteps = 0;
+            if (coned) {
+                request.fallback.push_back(o.t0);
+                const int p = pixels.pixel[i];
+                const Beam& beam =
+                    coned->at(pixels.x0 + p % pixels.width, pixels.y0 + p / pixels.width);
+                if (beam.useful && o.t0 >= beam.earliestEntry) {
+                    o.t0 = std::max(o.t0, beam.t);
+                    coneSteps = beam.steps;
+                }
+            }
             request.add(o.origin, o.direction, o.t0, o.t1, r.epsBase[i] / transform.scale,
                         r.epsSlope[i]);
+            sharedSteps.push_back(coneSteps);
             // The glow is the penumbra of a light glowWidth radians wide, seen along the ray.
             if (glow) request.softness.push_back(float(1 / c.scene.render.glowWidth));
             marched.push_back(uint32_t(i));
@@ -88,7 +114,7 @@ void marchFractals(const Context& c, RaySet& r, KernelStats& stats) {
         f->marcher.march(request, result, &stats);
         for (std::size_t k = 0; k < marched.size(); ++k) {
             const uint32_t i = marched[k];
-            r.steps[i] += result.steps[k];
+            r.steps[i] += result.steps[k] + sharedSteps[k];
             if (glow) r.openness[i] *= result.visibility[k];
             if (!result.hit[k]) continue;
             r.t[i] = result.t[k] * transform.scale;
@@ -542,6 +568,14 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
     thread_local std::vector<Color> sum;
     sum.assign(tilePixels, Color{0, 0, 0});
 
+    // The primary rays' cones: the same for every sample, since they bound whole pixels.
+    thread_local std::vector<PrimaryBeams> beams;
+    const bool marched = !(c.fractalThroughEmbree && c.embree);
+    beams.resize(marched && c.primaryCones ? c.fractals.size() : 0);
+    for (std::size_t f = 0; f < beams.size(); ++f)
+        beams[f].march(c.camera, scene.image.width, scene.image.height, c.fractals[f]->prepared,
+                       c.fractals[f]->desc.transform, c.kernel, tx0, ty0, tx1, ty1, stats);
+
     for (int s = 0; s < samples; ++s) {
         if (c.cancel && c.cancel->load(std::memory_order_relaxed)) return;
         rays.clear();
@@ -573,7 +607,7 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
         if (c.fractalThroughEmbree && c.embree) {
             traceEmbree(c, rays, embree::kEverythingMask, stats);
         } else {
-            marchFractals(c, rays, stats);
+            marchFractals(c, rays, stats, beams, PrimaryPixels{rayPixel, tx0, ty0, tileWidth});
             if (hasSurfaces(c)) traceEmbree(c, rays, embree::kSurfaceMask, stats);
         }
         completeHits(c, rays, stats);

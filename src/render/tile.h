@@ -54,6 +54,7 @@ struct Context {
     Kernel kernel;
     const embree::Scene* embree;  // null when the scene has no [[object]]s
     bool fractalThroughEmbree;
+    bool primaryCones;
     Crop crop;  // the pixels `fb` holds: the band being rendered
     const std::atomic<int>* cancel;
 };
