@@ -157,9 +157,10 @@ TEST(ImageStream, BandsMakeTheSameFileAsAWholeWrite) {
             render::Framebuffer band;
             band.width = 8;
             band.height = std::min(3, 10 - y0);
-            auto rows = [&](const std::vector<float>& v, int channels) {
-                return std::vector<float>(v.begin() + std::size_t(y0) * 8 * channels,
-                                          v.begin() + std::size_t(y0 + band.height) * 8 * channels);
+            auto rows = [&](const render::PixelBuffer& v, int channels) {
+                return render::PixelBuffer(
+                    v.begin() + std::size_t(y0) * 8 * channels,
+                    v.begin() + std::size_t(y0 + band.height) * 8 * channels);
             };
             band.rgba = rows(fb.rgba, 4);
             band.depth = rows(fb.depth, 1);
@@ -266,7 +267,7 @@ TEST(ImageWriter, RgbaIsStoredAsImathHalves) {
             ASSERT_EQ(stored[i], Imath::half(fb.rgba[i]).bits())
                 << fb.rgba[i] << " at " << i << ", " << aovs.size() << " AOVs";
         if (!aovs.empty()) {
-            std::vector<float> depth(fb.depth.size());
+            render::PixelBuffer depth(fb.depth.size());
             ASSERT_TRUE(in->read_image(0, 0, 4, 5, OIIO::TypeDesc::FLOAT, depth.data()));
             EXPECT_EQ(depth, fb.depth);
         }

@@ -24,7 +24,7 @@ Framebuffer render(const Scene& s, int threads = 2, bool throughEmbree = false) 
     return renderScene(s, options, stats);
 }
 
-Vec3<double> aovVector(const std::vector<float>& v, std::size_t p) {
+Vec3<double> aovVector(const render::PixelBuffer& v, std::size_t p) {
     return {v[3 * p], v[3 * p + 1], v[3 * p + 2]};
 }
 

@@ -90,7 +90,7 @@ TEST(Renderer, BandsRenderTheSamePixels) {
     const Framebuffer whole = renderScene(s, options, stats);
     for (const int rows : {32, 13, 1}) {
         options.bandRows = rows;
-        std::vector<float> rgba, depth, normal;
+        PixelBuffer rgba, depth, normal;
         int next = 0;
         renderBands(s, options, stats, [&](Framebuffer& band, int y) {
             ASSERT_EQ(y, next) << "bands arrive in order";

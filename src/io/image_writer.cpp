@@ -48,7 +48,7 @@ void stampSequence(OIIO::ImageSpec& spec, const ImageMetadata& metadata) {
 // buffer each comes from.
 struct Channels {
     std::vector<std::string> names{"R", "G", "B", "A"};
-    std::vector<std::pair<std::vector<float> render::Framebuffer::*, int>> aovs;
+    std::vector<std::pair<render::PixelBuffer render::Framebuffer::*, int>> aovs;
 };
 
 Channels exrChannels(const std::vector<std::string>& aovs) {

@@ -154,16 +154,20 @@ void renderBands(const Scene& scene, const RenderOptions& options, RenderStats& 
         fb.width = crop.width();
         fb.height = bandY1 - bandY0;
         const std::size_t pixels = std::size_t(fb.width) * fb.height;
-        fb.rgba.assign(4 * pixels, 0);
-        fb.id.assign(pixels, 0);
-        if (wanted("Z")) fb.depth.assign(pixels, std::numeric_limits<float>::infinity());
-        if (wanted("N")) fb.normal.assign(3 * pixels, 0);
-        if (wanted("P")) fb.position.assign(3 * pixels, 0);
-        if (wanted("iterations")) fb.iterations.assign(pixels, 0);
-        if (wanted("steps")) fb.steps.assign(pixels, 0);
-        if (wanted("albedo")) fb.albedo.assign(3 * pixels, 0);
-        if (wanted("shadow")) fb.shadow.assign(pixels, 0);
-        if (wanted("ao")) fb.ao.assign(pixels, 0);
+        // Uninitialised (pixel_buffer.h): the tiles write every pixel of each.
+        resizeUninitialised(fb.rgba, 4 * pixels);
+        resizeUninitialised(fb.id, pixels);
+        auto aov = [&](const char* name, PixelBuffer& buffer, std::size_t perPixel) {
+            if (wanted(name)) resizeUninitialised(buffer, perPixel * pixels);
+        };
+        aov("Z", fb.depth, 1);
+        aov("N", fb.normal, 3);
+        aov("P", fb.position, 3);
+        aov("iterations", fb.iterations, 1);
+        aov("steps", fb.steps, 1);
+        aov("albedo", fb.albedo, 3);
+        aov("shadow", fb.shadow, 1);
+        aov("ao", fb.ao, 1);
 
         const Crop band{crop.x0, bandY0, crop.x1, bandY1};
         const int bandTilesY = (band.height() + kTileSize - 1) / kTileSize;

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "src/render/pixel_buffer.h"
+
 namespace qjulia::render {
 
 // A sub-rectangle of the image, [x0, x1) x [y0, y1).
@@ -55,18 +57,19 @@ constexpr std::size_t kBandBytes = std::size_t(64) << 20;
 
 // Channel-interleaved float buffers over the crop. AOV buffers that were not asked for are
 // empty.
+// Every buffer holds one value (or 3, or 4) per pixel of the band, all written by the tiles.
 struct Framebuffer {
     int width = 0, height = 0;
-    std::vector<float> rgba;        // 4 per pixel, linear
-    std::vector<float> depth;       // Z: distance along the ray; +inf for misses
-    std::vector<float> normal;      // 3 per pixel, world space
-    std::vector<float> position;    // 3 per pixel, world space
-    std::vector<float> id;          // 0 background, 1 fractal, 2 + i [[object]] i
-    std::vector<float> iterations;  // smooth iteration count at the hit
-    std::vector<float> steps;       // march steps of the pixel's first sample
-    std::vector<float> albedo;      // 3 per pixel: the surface colour before lighting
-    std::vector<float> shadow;      // intensity-weighted visibility of the lights, 1 = lit
-    std::vector<float> ao;          // ambient occlusion, 1 = open
+    PixelBuffer rgba;        // 4 per pixel, linear
+    PixelBuffer depth;       // Z: distance along the ray; +inf for misses
+    PixelBuffer normal;      // 3 per pixel, world space
+    PixelBuffer position;    // 3 per pixel, world space
+    PixelBuffer id;          // 0 background, 1 fractal, 2 + i [[object]] i
+    PixelBuffer iterations;  // smooth iteration count at the hit
+    PixelBuffer steps;       // march steps of the pixel's first sample
+    PixelBuffer albedo;      // 3 per pixel: the surface colour before lighting
+    PixelBuffer shadow;      // intensity-weighted visibility of the lights, 1 = lit
+    PixelBuffer ao;          // ambient occlusion, 1 = open
 };
 
 struct RenderStats {

@@ -621,18 +621,21 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
             const int px = tx0 + rayPixel[i] % tileWidth - c.crop.x0;
             const int py = ty0 + rayPixel[i] / tileWidth - c.crop.y0;
             const std::size_t o = std::size_t(py) * fb.width + px;
+            // Every buffer, misses included: they are not zeroed beforehand (pixel_buffer.h).
+            const bool hit = rays.id[i] != 0;
             if (!fb.steps.empty()) fb.steps[o] = float(rays.steps[i]);
-            if (rays.id[i] == 0) continue;
-            if (!fb.depth.empty()) fb.depth[o] = float(rays.t[i]);
-            for (int a = 0; a < 3; ++a) {
-                if (!fb.normal.empty()) fb.normal[3 * o + a] = float(rays.normal[i][a]);
-                if (!fb.position.empty()) fb.position[3 * o + a] = float(rays.point[i][a]);
-                if (!fb.albedo.empty()) fb.albedo[3 * o + a] = float(rays.albedo[i][a]);
-            }
             fb.id[o] = float(rays.id[i]);
-            if (!fb.iterations.empty()) fb.iterations[o] = rays.smooth[i];
-            if (!fb.shadow.empty()) fb.shadow[o] = shaded.shadow[i];
-            if (!fb.ao.empty()) fb.ao[o] = shaded.ao[i];
+            if (!fb.depth.empty())
+                fb.depth[o] = hit ? float(rays.t[i]) : std::numeric_limits<float>::infinity();
+            for (int a = 0; a < 3; ++a) {
+                if (!fb.normal.empty()) fb.normal[3 * o + a] = hit ? float(rays.normal[i][a]) : 0;
+                if (!fb.position.empty())
+                    fb.position[3 * o + a] = hit ? float(rays.point[i][a]) : 0;
+                if (!fb.albedo.empty()) fb.albedo[3 * o + a] = hit ? float(rays.albedo[i][a]) : 0;
+            }
+            if (!fb.iterations.empty()) fb.iterations[o] = hit ? rays.smooth[i] : 0;
+            if (!fb.shadow.empty()) fb.shadow[o] = hit ? shaded.shadow[i] : 0;
+            if (!fb.ao.empty()) fb.ao[o] = hit ? shaded.ao[i] : 0;
         }
     }
     for (int p = 0; p < tilePixels; ++p) {
