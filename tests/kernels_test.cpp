@@ -199,6 +199,48 @@ TYPED_TEST(KernelAgreement, ScalarDerivativeEqualsQuaternionDerivativeForJulia) 
     }
 }
 
+// A point's results depend on the point alone: not on the batch it comes in, its place in a
+// vector, or whether the slice's points are read in place (axis-aligned slices) or mapped first.
+// Each batch is copied into arrays of exactly its length, so a read past the end shows under ASan.
+TEST(KernelBatches, ResultsDoNotDependOnTheBatch) {
+    using T = float;
+    FractalParams<T> pure, axisPermuted, tilted;
+    axisPermuted.slice.basis[0] = Quaternion<T>::one();  // x + y i + z j, read in place
+    axisPermuted.slice.basis[1] = Quaternion<T>::i();
+    axisPermuted.slice.basis[2] = Quaternion<T>::j();
+    tilted.slice.basis[0] = {0.6f, 0.8f, 0, 0};  // mapped
+    tilted.slice.basis[1] = {0, 0, 1, 0};
+    tilted.slice.basis[2] = {0, 0, 0, 1};
+    std::vector<Kernel> kernels = availableSimdKernels();
+    kernels.push_back(Kernel::scalar());
+    for (const FractalParams<T>* params : {&pure, &axisPermuted, &tilted}) {
+        const PreparedFractal<T> f = prepareFractal(*params);
+        auto points = gridInBounds(f, 28);  // past one 8192-point chunk
+        while (points.size() % 16 != 7) {   // and ending in a partial vector
+            points.x.pop_back(), points.y.pop_back(), points.z.pop_back();
+        }
+        ASSERT_GT(points.size(), 8300u);
+        for (Kernel kernel : kernels) {
+            const Results<T> whole = evaluateAll(f, points, kernel);
+            const std::size_t batches[][2] = {{0, 1}, {3, 15}, {5, 17}, {40, 33}, {100, 8197}};
+            for (const auto& [start, length] : batches) {
+                testing::PointSet<T> part;
+                for (std::size_t j = start; j < start + length; ++j)
+                    part.add(points.x[j], points.y[j], points.z[j]);
+                const Results<T> r = evaluateAll(f, part, kernel);
+                for (std::size_t j = 0; j < length; ++j) {
+                    ASSERT_EQ(r.iterations[j], whole.iterations[start + j])
+                        << kernelName(kernel) << " batch " << start << "+" << length;
+                    ASSERT_EQ(r.distance[j], whole.distance[start + j])
+                        << kernelName(kernel) << " batch " << start << "+" << length;
+                    ASSERT_EQ(r.smooth[j], whole.smooth[start + j])
+                        << kernelName(kernel) << " batch " << start << "+" << length;
+                }
+            }
+        }
+    }
+}
+
 TEST(KernelSelection, NamesParseAndRoundTrip) {
     Kernel k;
     ASSERT_TRUE(parseKernel("scalar", k));

@@ -381,11 +381,14 @@ HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g) {
 template <class D>
 struct Stream {
     using T = hn::TFromD<D>;
-    // The points in 4D, padded by a vector; q[0] is null when every w is 0 (the pure slice, whose
-    // x, y and z are read straight from the caller's arrays).
+    // The points in 4D, padded by a vector; null where a component is 0 for every point. An
+    // axis-aligned slice's components are read straight from the caller's arrays, and then the
+    // last, partial block reads `tail`, a padded copy, instead (the caller's arrays end there).
     const T* q[4];
     size_t count;
-    size_t next = 0;  // first point not yet handed to a lane
+    size_t wholeEnd;   // where the partial block starts
+    const T* tail[4];  // its points, a vector of each, when q reads the caller's arrays
+    size_t next = 0;   // first point not yet handed to a lane
     // One per point and a vector of padding, which takes the records of a last, partial block's
     // empty lanes (and an idle group's) so that every flush is whole vectors.
     T* recordR2;
@@ -535,7 +538,10 @@ HWY_INLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>& s
     Flush<C>(d, g, stream);
     const size_t count = HWY_MIN(lanes, stream.count - stream.next);
     for (int i = 0; i < 4; ++i) {
-        const hn::Vec<D> q = stream.q[i] ? hn::LoadU(d, stream.q[i] + stream.next) : k.zero;
+        const hn::Vec<D> q =
+            !stream.q[i] ? k.zero
+                         : hn::LoadU(d, stream.next < stream.wholeEnd ? stream.q[i] + stream.next
+                                                                      : stream.tail[i]);
         g.z[i] = C::kMandelbrot ? k.z0[i] : q;
         if constexpr (C::kMandelbrot) g.c[i] = q;
     }
@@ -664,6 +670,30 @@ constexpr size_t ChunkPoints() {
     return 32768 / sizeof(T);
 }
 
+// Which input array feeds each 4D component, when the slice is axis-aligned (origin 0, each
+// basis vector a distinct unit axis, as the pure slice and the classic x + y i + z j are):
+// axisOf[c] is 0, 1 or 2 for x, y or z, or -1 where the component is 0. False for other slices,
+// which MapToSlice maps.
+template <class T>
+bool AxisAlignedSlice(const Slice<T>& slice, int axisOf[4]) {
+    if (!(slice.origin == Quaternion<T>{0, 0, 0, 0})) return false;
+    for (int c = 0; c < 4; ++c) axisOf[c] = -1;
+    for (int b = 0; b < 3; ++b) {
+        int one = -1;
+        for (int c = 0; c < 4; ++c) {
+            const T v = slice.basis[b][c];
+            if (v == T(1) && one < 0 && axisOf[c] < 0) {
+                one = c;
+            } else if (v != T(0)) {
+                return false;
+            }
+        }
+        if (one < 0) return false;
+        axisOf[one] = b;
+    }
+    return true;
+}
+
 template <class C, class D>
 HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const hn::TFromD<D>* x,
                       const hn::TFromD<D>* y, const hn::TFromD<D>* z, size_t count,
@@ -674,28 +704,37 @@ HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const 
     constexpr size_t kChunkPoints = ChunkPoints<T>();
     HWY_ALIGN T records[3 + 5][kChunkPoints + kMax];
     HWY_ALIGN T mapped[4][kChunkPoints + kMax];
-    const Slice<T> pure;
-    const bool pureSlice =
-        fractal.slice.origin == pure.origin && fractal.slice.basis[0] == pure.basis[0] &&
-        fractal.slice.basis[1] == pure.basis[1] && fractal.slice.basis[2] == pure.basis[2];
+    int axisOf[4];
+    const bool inPlace = AxisAlignedSlice(fractal.slice, axisOf);
+    const size_t lanes = hn::Lanes(d);
+    HWY_ALIGN T tail[3][kMax];       // an in-place chunk's last, partial block, padded
     uint64_t loops = 0, useful = 0;  // loops: group steps issued
     for (size_t start = 0; start < count; start += kChunkPoints) {
         const size_t n = HWY_MIN(kChunkPoints, count - start);
         Stream<D> stream{{mapped[0], mapped[1], mapped[2], mapped[3]},
                          n,
+                         n,  // every block reads q
+                         {},
                          0,
                          records[0],
                          records[1],
                          records[2],
                          {records[3], records[4], records[5], records[6], records[7]}};
-        // The pure slice (the default) maps (x, y, z) to (0, x, y, z): a chunk of whole vectors
-        // is read where it lies. Copying it cost a tenth of the kernel's time on streams larger
-        // than L2, whose loads the refills otherwise overlap with the steps.
-        if (pureSlice && n % hn::Lanes(d) == 0) {
-            stream.q[0] = nullptr;
-            stream.q[1] = x + start;
-            stream.q[2] = y + start;
-            stream.q[3] = z + start;
+        // An axis-aligned slice (the pure slice (x, y, z) -> (0, x, y, z) is the default) reads
+        // a chunk where it lies: copying it cost a tenth of the kernel's time on streams larger
+        // than L2, whose loads the refills otherwise overlap with the steps, and mapping every
+        // small batch of the renderer's marcher a twentieth of a frame.
+        if (inPlace) {
+            const T* input[3] = {x + start, y + start, z + start};
+            stream.wholeEnd = n / lanes * lanes;
+            for (int b = 0; b < 3; ++b) {
+                for (size_t j = 0; j < lanes; ++j)
+                    tail[b][j] = stream.wholeEnd + j < n ? input[b][stream.wholeEnd + j] : T(0);
+            }
+            for (int c = 0; c < 4; ++c) {
+                stream.q[c] = axisOf[c] < 0 ? nullptr : input[axisOf[c]];
+                stream.tail[c] = axisOf[c] < 0 ? nullptr : tail[axisOf[c]];
+            }
         } else {
             MapToSlice(d, k, x + start, y + start, z + start, n, mapped);
         }
