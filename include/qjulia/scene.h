@@ -47,6 +47,11 @@ struct Transform {
     Vec3<double> translate{0, 0, 0};
     Quaternion<double> rotation{1, 0, 0, 0};  // unit
     double scale = 1;
+
+    bool isIdentity() const {
+        return translate == Vec3<double>{0, 0, 0} && rotation == Quaternion<double>{1, 0, 0, 0} &&
+               scale == 1;
+    }
 };
 
 enum class Coloring { Flat, Trap, Iterations };

@@ -46,7 +46,8 @@ void PrimaryBeams::march(const Camera& camera, int imageWidth, int imageHeight,
     auto objectRay = [&](double px, double py) {
         const Ray world = camera.ray(px, py);
         return Ray{embree::toObject(transform, world.origin),
-                   rotateFrame(transform.rotation, world.direction)};
+                   transform.isIdentity() ? world.direction
+                                          : rotateFrame(transform.rotation, world.direction)};
     };
 
     // ---- Each block's cone, from its corner rays.

@@ -66,15 +66,17 @@ std::size_t AdvanceLiveRays(const LiveRayArrays& a, const float* distance, std::
         const auto leaves = hn::AndNot(goesOn, valid);
         if (!hn::AllFalse(d, leaves)) {
             HWY_ALIGN float tLanes[kMax], nextLanes[kMax], visibilityLanes[kMax];
-            HWY_ALIGN int32_t stepLanes[kMax], leavesLanes[kMax], insideLanes[kMax];
+            HWY_ALIGN int32_t stepLanes[kMax], insideLanes[kMax];
             hn::Store(t, d, tLanes);
             hn::Store(next, d, nextLanes);
             hn::Store(visibility, d, visibilityLanes);
             hn::Store(steps, di, stepLanes);
-            hn::Store(hn::VecFromMask(di, hn::RebindMask(di, leaves)), di, leavesLanes);
             hn::Store(hn::VecFromMask(di, hn::RebindMask(di, inside)), di, insideLanes);
-            for (std::size_t j = 0; j < lanes && k + j < count; ++j) {
-                if (!leavesLanes[j]) continue;
+            // Over the leaving lanes' bits: a test per lane mispredicted on every vector.
+            uint64_t bits = 0;
+            hn::StoreMaskBits(d, leaves, reinterpret_cast<uint8_t*>(&bits));
+            for (; bits != 0; bits &= bits - 1) {
+                const std::size_t j = std::size_t(__builtin_ctzll(bits));
                 exits->push_back({a.index[k + j], stepLanes[j], tLanes[j], a.previous[k + j],
                                   nextLanes[j], visibilityLanes[j], insideLanes[j] != 0});
             }
