@@ -645,12 +645,26 @@ HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& stream, uint64
             refillIfDue(g2);
             refillIfDue(g3);
         }
-        if (hn::AllFalse(d, hn::Or(hn::Or(g0.live, g1.live), hn::Or(g2.live, g3.live)))) break;
+        if (stream.next >= stream.count) break;
         Step<C>(d, k, g0);
         Step<C>(d, k, g1);
         Step<C>(d, k, g2);
         Step<C>(d, k, g3);
         groupSteps += 4;
+    }
+    // The drain: with no points left to hand out, only the groups with live lanes step. Stepping
+    // all four had idle groups cost as much as busy ones, which on the renderer's small batches
+    // (a third of its kernel calls have under 64 points) was most of a call.
+    auto stepIfLive = [&](LaneGroup<D>& g) {
+        if (hn::AllFalse(d, g.live)) return false;
+        Step<C>(d, k, g);
+        ++groupSteps;
+        return true;
+    };
+    for (;;) {
+        const bool any0 = stepIfLive(g0), any1 = stepIfLive(g1);
+        const bool any2 = stepIfLive(g2), any3 = stepIfLive(g3);
+        if (!(any0 || any1 || any2 || any3)) break;
     }
     loops += groupSteps;
     // One call per group, not a loop over their addresses, which would give the groups a home in
