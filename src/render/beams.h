@@ -29,10 +29,10 @@
 namespace qjulia::render {
 
 struct Beam {
-    bool useful = false;   // whether the cone cleared anything
-    double t = 0;          // object space: every ray of the block is clear up to here
-    double earliestEntry;  // ... if its sphere entry is no earlier than this
-    int32_t steps = 0;     // distance evaluations the cone took
+    bool useful = false;       // whether the cone cleared anything
+    double t = 0;              // object space: every ray of the block is clear up to here
+    double earliestEntry = 0;  // ... if its sphere entry is no earlier than this
+    int32_t steps = 0;         // distance evaluations the cone took
 };
 
 class PrimaryBeams {
