@@ -3,7 +3,8 @@
 //
 // The including .cpp defines QJULIA_KERNEL_T (float or double), QJULIA_KERNEL_MANDELBROT (0 or 1),
 // QJULIA_KERNEL_NAME (the per-target function) and QJULIA_KERNEL_ENTRY (the plain wrapper
-// declared in simd.h). The maths and the lane management are in distance-inl.h.
+// declared in simd.h). The lane management is in distance-inl.h, one vector's step in
+// lane_group-inl.h.
 //
 // No include guard: foreach_target.h includes this file once per target.
 
