@@ -266,7 +266,11 @@ HWY_INLINE void MapToSlice(D d, const Constants<D>& k, const hn::TFromD<D>* HWY_
 
 // One chunk of the stream through the lane groups.
 template <class C, class D>
-HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& stream, uint64_t& loops) {
+HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& chunk, uint64_t& loops) {
+    // A local copy whose address is never taken: the records' vector stores may alias anything
+    // (Highway's unaligned vector types are may_alias), so through the reference every store
+    // reloaded the stream's pointers.
+    Stream<D> stream = chunk;
     // Four groups in flight, as named locals: with Refill and Flush inlined, nothing takes their
     // address and the compiler keeps the hot state in registers. (An array of groups, or state in
     // memory, puts a store-to-load round trip on every step's dependency chain.) One step is a
@@ -347,6 +351,7 @@ HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& stream, uint64
     Flush<C>(d, g1, stream);
     Flush<C>(d, g2, stream);
     Flush<C>(d, g3, stream);
+    chunk.next = stream.next;
 }
 
 // Points per chunk: 32 KiB per array, so that a chunk's records stay in L2 (12 arrays, 384 KiB
