@@ -50,6 +50,12 @@ struct Config {
     // Refill the lane groups two at a time (RunChunk) where a step is cheap enough, and orbits
     // short enough, that a mispredicted refill costs more than the lanes a pair leaves idle.
     static constexpr bool kPairedRefills = !kQuaternionDerivative_;
+    // |z|^2 in Test as (z0^2 + z1^2) + (z2^2 + z3^2), two chains of two and an add: 11 cycles
+    // where four chained multiply-adds take 16, on the path from one step's z to the next. It
+    // pays where that path bounds the step, z^2 with a scalar |z'| (AVX3_DL: +21-23% on the
+    // quadratic cases, +3% on Mandelbrot), and costs where the step is bound by its multiplies,
+    // as with a quaternion z' (-13%) or z^3 (-3%), which keep the chain of four.
+    static constexpr bool kPairwiseNorm = kPower_ == 2 && !kQuaternionDerivative_;
     static constexpr bool kMandelbrot = kMandelbrot_;
     static constexpr int kPower = kPower_;
     static constexpr bool kQuaternionDerivative = kQuaternionDerivative_;
@@ -245,15 +251,22 @@ template <class C, class D>
 HWY_INLINE void Test(D d, const Constants<D>& k, LaneGroup<D>& g) {
     using V = hn::Vec<D>;
     const auto live = g.live;
-    // |z|^2 into the live lanes, as (z0^2 + z1^2) + (z2^2 + z3^2): two chains of two and an add,
-    // 11 cycles where four chained multiply-adds took 16, on the path from one step's z to the
-    // next (AVX3_DL +20%). AVX-512 merges it into the live lanes in the add, others blend.
-    const V low = hn::MulAdd(g.z[0], g.z[0], hn::Mul(g.z[1], g.z[1]));
-    const V high = hn::MulAdd(g.z[2], g.z[2], hn::Mul(g.z[3], g.z[3]));
-    if constexpr (kMaskedNative<V>) {
-        g.r2 = AddWhere(live, low, high, g.r2);
+    // |z|^2 into the live lanes. AVX-512 merges it there in each operation, others blend once.
+    if constexpr (C::kPairwiseNorm) {
+        const V low = hn::MulAdd(g.z[0], g.z[0], hn::Mul(g.z[1], g.z[1]));
+        const V high = hn::MulAdd(g.z[2], g.z[2], hn::Mul(g.z[3], g.z[3]));
+        if constexpr (kMaskedNative<V>) {
+            g.r2 = AddWhere(live, low, high, g.r2);
+        } else {
+            g.r2 = hn::IfThenElse(live, hn::Add(low, high), g.r2);
+        }
+    } else if constexpr (kMaskedNative<V>) {
+        g.r2 = MulWhere(live, g.z[1], g.z[1], g.r2);
+        g.r2 = MulAddWhere(live, g.z[2], g.z[2], g.r2);
+        g.r2 = MulAddWhere(live, g.z[3], g.z[3], g.r2);
+        g.r2 = MulAddWhere(live, g.z[0], g.z[0], g.r2);
     } else {
-        g.r2 = hn::IfThenElse(live, hn::Add(low, high), g.r2);
+        g.r2 = hn::IfThenElse(live, hn::MulAdd(g.z[0], g.z[0], VectorNormSquared(g.z)), g.r2);
     }
     if constexpr (C::kTraps) {
         g.trap[0] = hn::Min(g.trap[0], g.r2);
