@@ -124,10 +124,14 @@ struct LightDisc {
 // Quilez's cosine palette tinted by the material colour: the default, and the look of the
 // scenes made before named palettes.
 inline Color cosinePalette(double t, const Color& tint) {
+    // cos 2pi(t + phase) for the three phases 0, 0.33 and 0.67, from one sine and cosine of 2pi t
+    // by the angle-addition formula: three library cosines per shaded point were 3.5% of a frame.
     const double twoPi = 6.283185307179586;
-    const Color p{0.5 + 0.5 * std::cos(twoPi * (t + 0.00)),
-                  0.5 + 0.5 * std::cos(twoPi * (t + 0.33)),
-                  0.5 + 0.5 * std::cos(twoPi * (t + 0.67))};
+    const double angle = twoPi * t, c = std::cos(angle), s = std::sin(angle);
+    const double cosG = -0.48175367410171543, sinG = 0.8763066800438635;   // of 2pi 0.33
+    const double cosB = -0.48175367410171527, sinB = -0.8763066800438636;  // of 2pi 0.67
+    const Color p{0.5 + 0.5 * c, 0.5 + 0.5 * (c * cosG - s * sinG),
+                  0.5 + 0.5 * (c * cosB - s * sinB)};
     return multiply(p * 0.6 + Color{0.4, 0.4, 0.4}, tint);
 }
 

@@ -66,11 +66,12 @@ bool hasSurfaces(const Context& c) { return c.embree && c.embree->hasSurfaces();
 
 // ---- Stage 1: tracing ------------------------------------------------------------------------
 
-// Where each primary ray's pixel is, for its block's cone (beams.h): ray i is pixel
-// (x0 + pixel[i] % width, y0 + pixel[i] / width).
+// Where each primary ray's pixel is, for its block's cone (beams.h): ray i is pixel (x[i], y[i])
+// of the image. Kept as coordinates: a division per ray to recover them from a tile index was a
+// visible part of the per-ray set-up.
 struct PrimaryPixels {
-    const std::vector<int>& pixel;
-    int x0, y0, width;
+    const std::vector<int>& x;
+    const std::vector<int>& y;
 };
 
 // The fractals by the wavefront marcher, each in its object space, for rays that have not hit
@@ -96,9 +97,7 @@ void marchFractals(const Context& c, RaySet& r, KernelStats& stats,
             int32_t coneSteps = 0;
             if (coned) {
                 request.fallback.push_back(o.t0);
-                const int p = pixels.pixel[i];
-                const Beam& beam =
-                    coned->at(pixels.x0 + p % pixels.width, pixels.y0 + p / pixels.width);
+                const Beam& beam = coned->at(pixels.x[i], pixels.y[i]);
                 if (beam.useful && o.t0 >= beam.earliestEntry) {
                     o.t0 = std::max(o.t0, beam.t);
                     coneSteps = beam.steps;
@@ -564,7 +563,8 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
     thread_local RaySet rays;
     thread_local Shaded shaded;
     thread_local std::vector<SampleKey> keys;
-    thread_local std::vector<int> rayPixel;  // index into the tile's pixels
+    thread_local std::vector<int> rayPixel;    // index into the tile's pixels
+    thread_local std::vector<int> rayX, rayY;  // the image pixel
     thread_local std::vector<Color> sum;
     sum.assign(tilePixels, Color{0, 0, 0});
 
@@ -581,6 +581,8 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
         rays.clear();
         keys.clear();
         rayPixel.clear();
+        rayX.clear();
+        rayY.clear();
         for (int y = ty0; y < ty1; ++y)
             for (int x = tx0; x < tx1; ++x) {
                 const SampleKey key(scene.image.seed, x, y, s);
@@ -602,12 +604,14 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
                          perspective ? pixelSize : 0.0, uint32_t(keys.size()));
                 keys.push_back(key);
                 rayPixel.push_back((y - ty0) * tileWidth + (x - tx0));
+                rayX.push_back(x);
+                rayY.push_back(y);
             }
 
         if (c.fractalThroughEmbree && c.embree) {
             traceEmbree(c, rays, embree::kEverythingMask, stats);
         } else {
-            marchFractals(c, rays, stats, beams, PrimaryPixels{rayPixel, tx0, ty0, tileWidth});
+            marchFractals(c, rays, stats, beams, PrimaryPixels{rayX, rayY});
             if (hasSurfaces(c)) traceEmbree(c, rays, embree::kSurfaceMask, stats);
         }
         completeHits(c, rays, stats);
@@ -618,8 +622,8 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
         for (std::size_t i = 0; i < rays.size(); ++i) {
             sum[rayPixel[i]] += shaded.color[i];
             if (s != 0) continue;
-            const int px = tx0 + rayPixel[i] % tileWidth - c.crop.x0;
-            const int py = ty0 + rayPixel[i] / tileWidth - c.crop.y0;
+            const int px = rayX[i] - c.crop.x0;
+            const int py = rayY[i] - c.crop.y0;
             const std::size_t o = std::size_t(py) * fb.width + px;
             // Every buffer, misses included: they are not zeroed beforehand (pixel_buffer.h).
             const bool hit = rays.id[i] != 0;
@@ -638,13 +642,12 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
             if (!fb.ao.empty()) fb.ao[o] = hit ? shaded.ao[i] : 0;
         }
     }
-    for (int p = 0; p < tilePixels; ++p) {
-        const int px = tx0 + p % tileWidth - c.crop.x0;
-        const int py = ty0 + p / tileWidth - c.crop.y0;
-        const std::size_t o = std::size_t(py) * fb.width + px;
-        for (int a = 0; a < 3; ++a) fb.rgba[4 * o + a] = float(sum[p][a] / samples);
-        fb.rgba[4 * o + 3] = 1;
-    }
+    for (int y = ty0, p = 0; y < ty1; ++y)
+        for (int x = tx0; x < tx1; ++x, ++p) {
+            const std::size_t o = std::size_t(y - c.crop.y0) * fb.width + (x - c.crop.x0);
+            for (int a = 0; a < 3; ++a) fb.rgba[4 * o + a] = float(sum[p][a] / samples);
+            fb.rgba[4 * o + 3] = 1;
+        }
 }
 
 }  // namespace qjulia::render
