@@ -157,6 +157,9 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
     thread_local std::vector<uint32_t> entered;
     thread_local std::vector<float> enteredLo, enteredHi;
     thread_local std::vector<RayExit> exits;
+    entered.clear();
+    enteredLo.clear();
+    enteredHi.clear();
 
     while (live.count > 0) {
         const std::size_t m = live.count;
@@ -170,9 +173,6 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
         exits.clear();
         live.count = advanceLiveRays(live.arrays(), b.distance.data(), m, maxSteps_, penumbra,
                                      exits, kernel_.target);
-        entered.clear();
-        enteredLo.clear();
-        enteredHi.clear();
         for (const RayExit& x : exits) {
             result.steps[x.ray] = x.steps;
             if (penumbra) result.visibility[x.ray] = x.visibility;
@@ -190,31 +190,33 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
                 enteredHi.push_back(x.t);
             }
         }
+    }
 
-        if (!entered.empty()) {
-            // ---- Bisection between the last outside point and the first inside one.
-            const std::size_t h = entered.size();
-            b.resize(h);
-            for (int step = 0; step < kBisectionSteps; ++step) {
-                for (std::size_t k = 0; k < h; ++k) {
-                    const double mid = 0.5 * (double(enteredLo[k]) + enteredHi[k]);
-                    b.set(k, rays.origin[entered[k]] + rays.direction[entered[k]] * mid);
-                }
-                evaluate(fractal_, kernel_, b, h, stats);
-                for (std::size_t k = 0; k < h; ++k) {
-                    const float mid = 0.5f * (enteredLo[k] + enteredHi[k]);
-                    (b.distance[k] == 0 ? enteredHi[k] : enteredLo[k]) = mid;
-                }
-            }
+    // ---- Bisection between the last outside point and the first inside one, for every ray that
+    // entered, all at once: bisecting each round's few entries on their own made two thirds of
+    // the kernel calls, most of them for less than a vector of points.
+    if (!entered.empty()) {
+        const std::size_t h = entered.size();
+        b.resize(h);
+        for (int step = 0; step < kBisectionSteps; ++step) {
             for (std::size_t k = 0; k < h; ++k) {
-                const uint32_t i = entered[k];
-                result.steps[i] += kBisectionSteps;
-                result.hit[i] = 1;
-                // The outside end: the estimate's gradient there is the surface normal (inside,
-                // where the estimate is 0, it vanishes). It is within 1/64 of a step of the
-                // surface.
-                result.t[i] = enteredLo[k];
+                const double mid = 0.5 * (double(enteredLo[k]) + enteredHi[k]);
+                b.set(k, rays.origin[entered[k]] + rays.direction[entered[k]] * mid);
             }
+            evaluate(fractal_, kernel_, b, h, stats);
+            for (std::size_t k = 0; k < h; ++k) {
+                const float mid = 0.5f * (enteredLo[k] + enteredHi[k]);
+                (b.distance[k] == 0 ? enteredHi[k] : enteredLo[k]) = mid;
+            }
+        }
+        for (std::size_t k = 0; k < h; ++k) {
+            const uint32_t i = entered[k];
+            result.steps[i] += kBisectionSteps;
+            result.hit[i] = 1;
+            // The outside end: the estimate's gradient there is the surface normal (inside,
+            // where the estimate is 0, it vanishes). It is within 1/64 of a step of the
+            // surface.
+            result.t[i] = enteredLo[k];
         }
     }
     if (penumbra)
