@@ -109,6 +109,21 @@ std::size_t AdvanceLiveRays(const LiveRayArrays& a, const float* distance, std::
     return kept;
 }
 
+void HalveBrackets(const float* distance, std::size_t count, float* lo, float* hi) {
+    const hn::ScalableTag<float> d;
+    const std::size_t lanes = hn::Lanes(d);
+    const auto half = hn::Set(d, 0.5f);
+    std::size_t k = 0;
+    for (; k + lanes <= count; k += lanes) {
+        const auto l = hn::LoadU(d, lo + k), h = hn::LoadU(d, hi + k);
+        const auto mid = hn::Mul(half, hn::Add(l, h));
+        const auto inside = hn::Eq(hn::LoadU(d, distance + k), hn::Zero(d));
+        hn::StoreU(hn::IfThenElse(inside, l, mid), d, lo + k);
+        hn::StoreU(hn::IfThenElse(inside, mid, h), d, hi + k);
+    }
+    for (; k < count; ++k) (distance[k] == 0 ? hi[k] : lo[k]) = 0.5f * (lo[k] + hi[k]);
+}
+
 }  // namespace qjulia::render::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -120,12 +135,17 @@ HWY_AFTER_NAMESPACE();
 namespace qjulia::render {
 
 HWY_EXPORT(AdvanceLiveRays);
+HWY_EXPORT(HalveBrackets);
 
 std::size_t advanceLiveRays(const LiveRayArrays& rays, const float* distance, std::size_t count,
                             int maxSteps, bool penumbra, std::vector<RayExit>& exits,
                             int64_t target) {
     return QJULIA_DISPATCH(AdvanceLiveRays, target)(rays, distance, count, maxSteps, penumbra,
                                                     &exits);
+}
+
+void halveBrackets(const float* distance, std::size_t count, float* lo, float* hi, int64_t target) {
+    QJULIA_DISPATCH(HalveBrackets, target)(distance, count, lo, hi);
 }
 
 }  // namespace qjulia::render

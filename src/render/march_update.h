@@ -47,4 +47,9 @@ std::size_t advanceLiveRays(const LiveRayArrays& rays, const float* distance, st
                             int maxSteps, bool penumbra, std::vector<RayExit>& exits,
                             int64_t target);
 
+// One bisection step for brackets [lo, hi] whose midpoints' estimates are distance[0, count): each
+// keeps its inside half (estimate 0) or its outside half. In SIMD because it is as random as which
+// half it is: a branch per bracket mispredicted half the time.
+void halveBrackets(const float* distance, std::size_t count, float* lo, float* hi, int64_t target);
+
 }  // namespace qjulia::render

@@ -204,10 +204,7 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
                 b.set(k, rays.origin[entered[k]] + rays.direction[entered[k]] * mid);
             }
             evaluate(fractal_, kernel_, b, h, stats);
-            for (std::size_t k = 0; k < h; ++k) {
-                const float mid = 0.5f * (enteredLo[k] + enteredHi[k]);
-                (b.distance[k] == 0 ? enteredHi[k] : enteredLo[k]) = mid;
-            }
+            halveBrackets(b.distance.data(), h, enteredLo.data(), enteredHi.data(), kernel_.target);
         }
         for (std::size_t k = 0; k < h; ++k) {
             const uint32_t i = entered[k];
