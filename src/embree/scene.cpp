@@ -12,32 +12,6 @@ namespace qjulia::embree {
 
 // ---- Object-to-world maps --------------------------------------------------------------------
 
-// The identity is the common case (every [fractal]): skipping its rotation and division, which
-// leave a point exactly as it is, saved a few percent of a frame's per-ray set-up.
-Vec3<double> toWorld(const Transform& t, const Vec3<double>& p) {
-    if (t.isIdentity()) return p;
-    return rotate(t.rotation, p * t.scale) + t.translate;
-}
-
-Vec3<double> toObject(const Transform& t, const Vec3<double>& p) {
-    if (t.isIdentity()) return p;
-    return rotateFrame(t.rotation, p - t.translate) / t.scale;
-}
-
-bool clipToFractal(const FractalObject& fractal, const Vec3<double>& o, const Vec3<double>& d,
-                   double tMax, ObjectRay& out) {
-    const BoundingSphere<float>& b = fractal.bounds;
-    if (b.empty) return false;
-    const Transform& transform = fractal.transform;
-    out.origin = toObject(transform, o);
-    out.direction = transform.isIdentity() ? d : rotateFrame(transform.rotation, d);
-    if (!render::clipToSphere(out.origin, out.direction, {b.center.x, b.center.y, b.center.z},
-                              b.radius * 1.001, out.t0, out.t1))
-        return false;
-    out.t1 = std::min(out.t1, tMax / transform.scale);
-    return out.t1 > out.t0;
-}
-
 // ---- Analytic planes -------------------------------------------------------------------------
 
 // World space. halfSize 0 = unbounded.

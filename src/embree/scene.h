@@ -14,8 +14,10 @@
 
 #include <embree3/rtcore.h>
 #include <qjulia/kernels.h>
+#include <qjulia/rotation.h>
 #include <qjulia/scene.h>
 
+#include <algorithm>
 #include <array>
 #include <memory>
 #include <vector>
@@ -52,8 +54,17 @@ struct QueryContext {
 
 // ---- Object-to-world maps --------------------------------------------------------------------
 
-Vec3<double> toWorld(const Transform& t, const Vec3<double>& p);
-Vec3<double> toObject(const Transform& t, const Vec3<double>& p);
+// The identity is the common case (every [fractal]): skipping its rotation and division, which
+// leave a point exactly as it is, saved a few percent of a frame's per-ray set-up. Inline, as the
+// renderer calls them per ray: calls across files were another few percent.
+inline Vec3<double> toWorld(const Transform& t, const Vec3<double>& p) {
+    if (t.isIdentity()) return p;
+    return rotate(t.rotation, p * t.scale) + t.translate;
+}
+inline Vec3<double> toObject(const Transform& t, const Vec3<double>& p) {
+    if (t.isIdentity()) return p;
+    return rotateFrame(t.rotation, p - t.translate) / t.scale;
+}
 
 // ---- The fractal as user geometry ------------------------------------------------------------
 
@@ -73,8 +84,19 @@ struct ObjectRay {
     Vec3<double> origin, direction;
     double t0 = 0, t1 = 0;
 };
-bool clipToFractal(const FractalObject& fractal, const Vec3<double>& o, const Vec3<double>& d,
-                   double tMax, ObjectRay& out);
+inline bool clipToFractal(const FractalObject& fractal, const Vec3<double>& o,
+                          const Vec3<double>& d, double tMax, ObjectRay& out) {
+    const BoundingSphere<float>& b = fractal.bounds;
+    if (b.empty) return false;
+    const Transform& transform = fractal.transform;
+    out.origin = toObject(transform, o);
+    out.direction = transform.isIdentity() ? d : rotateFrame(transform.rotation, d);
+    if (!render::clipToSphere(out.origin, out.direction, {b.center.x, b.center.y, b.center.z},
+                              b.radius * 1.001, out.t0, out.t1))
+        return false;
+    out.t1 = std::min(out.t1, tMax / transform.scale);
+    return out.t1 > out.t0;
+}
 
 // ---- Scene -----------------------------------------------------------------------------------
 

@@ -8,19 +8,6 @@
 
 namespace qjulia::render {
 
-bool clipToSphere(const Vec3<double>& o, const Vec3<double>& d, const Vec3<double>& center,
-                  double radius, double& t0, double& t1) {
-    const Vec3<double> oc = o - center;
-    const double b = dot(oc, d);
-    const double c = lengthSquared(oc) - radius * radius;
-    const double discriminant = b * b - c;
-    if (discriminant <= 0) return false;
-    const double root = std::sqrt(discriminant);
-    t0 = std::max(0.0, -b - root);
-    t1 = -b + root;
-    return t1 > t0;
-}
-
 namespace {
 
 // Positions gathered for one kernel call.

@@ -17,6 +17,8 @@
 #include <qjulia/kernels.h>
 #include <qjulia/vec.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -84,7 +86,19 @@ class Marcher {
 };
 
 // [t0, t1] where the ray o + t d (d unit) is inside the sphere; false if it misses.
-bool clipToSphere(const Vec3<double>& o, const Vec3<double>& d, const Vec3<double>& center,
-                  double radius, double& t0, double& t1);
+// Inline: the renderer clips every primary and shadow ray, and a call per ray was a twentieth of
+// a frame.
+inline bool clipToSphere(const Vec3<double>& o, const Vec3<double>& d, const Vec3<double>& center,
+                         double radius, double& t0, double& t1) {
+    const Vec3<double> oc = o - center;
+    const double b = dot(oc, d);
+    const double c = lengthSquared(oc) - radius * radius;
+    const double discriminant = b * b - c;
+    if (discriminant <= 0) return false;
+    const double root = std::sqrt(discriminant);
+    t0 = std::max(0.0, -b - root);
+    t1 = -b + root;
+    return t1 > t0;
+}
 
 }  // namespace qjulia::render
