@@ -51,6 +51,21 @@ struct RaySet {
         t.push_back(kInfinity), id.push_back(0), steps.push_back(0), openness.push_back(1);
         normal.push_back({0, 0, 0});
     }
+    // n rays to be set(), none traced yet. Filled by index: ten push_backs a primary ray were a
+    // visible part of a tile's set-up.
+    void reset(std::size_t n) {
+        origin.resize(n), direction.resize(n);
+        epsBase.resize(n), epsSlope.resize(n), owner.resize(n);
+        t.assign(n, kInfinity), id.assign(n, 0), steps.assign(n, 0), openness.assign(n, 1);
+        normal.assign(n, {0, 0, 0});
+        point.clear(), albedo.clear(), smooth.clear();
+    }
+    void set(std::size_t i, const Vec3<double>& o, const Vec3<double>& d, double base, double slope,
+             uint32_t ownerRay) {
+        origin[i] = o, direction[i] = d;
+        epsBase[i] = base, epsSlope[i] = slope;
+        owner[i] = ownerRay;
+    }
     double footprint(std::size_t i) const { return epsBase[i] + epsSlope[i] * t[i]; }
 };
 
@@ -563,7 +578,7 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
     thread_local RaySet rays;
     thread_local Shaded shaded;
     thread_local std::vector<SampleKey> keys;
-    thread_local std::vector<int> rayPixel;    // index into the tile's pixels
+    // Ray i is the tile's pixel i, in raster order, for every sample.
     thread_local std::vector<int> rayX, rayY;  // the image pixel
     thread_local std::vector<Color> sum;
     sum.assign(tilePixels, Color{0, 0, 0});
@@ -578,13 +593,12 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
 
     for (int s = 0; s < samples; ++s) {
         if (c.cancel && c.cancel->load(std::memory_order_relaxed)) return;
-        rays.clear();
+        rays.reset(std::size_t(tilePixels));
         keys.clear();
-        rayPixel.clear();
-        rayX.clear();
-        rayY.clear();
-        for (int y = ty0; y < ty1; ++y)
-            for (int x = tx0; x < tx1; ++x) {
+        rayX.resize(std::size_t(tilePixels));
+        rayY.resize(std::size_t(tilePixels));
+        for (int y = ty0, i = 0; y < ty1; ++y)
+            for (int x = tx0; x < tx1; ++x, ++i) {
                 const SampleKey key(scene.image.seed, x, y, s);
                 // Stratified jitter: sample s of n falls in cell s of a ceil(sqrt(n))^2 grid.
                 double dx = 0.5, dy = 0.5;
@@ -600,12 +614,11 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
                     diskPoint(u, v, lensX, lensY);
                 }
                 const Ray ray = c.camera.ray(x + dx, y + dy, lensX, lensY);
-                rays.add(ray.origin, ray.direction, perspective ? 0.0 : pixelSize,
-                         perspective ? pixelSize : 0.0, uint32_t(keys.size()));
+                rays.set(std::size_t(i), ray.origin, ray.direction, perspective ? 0.0 : pixelSize,
+                         perspective ? pixelSize : 0.0, uint32_t(i));
                 keys.push_back(key);
-                rayPixel.push_back((y - ty0) * tileWidth + (x - tx0));
-                rayX.push_back(x);
-                rayY.push_back(y);
+                rayX[std::size_t(i)] = x;
+                rayY[std::size_t(i)] = y;
             }
 
         if (c.fractalThroughEmbree && c.embree) {
@@ -620,7 +633,7 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
 
         // ---- Sums and the AOVs (AOVs from the first sample).
         for (std::size_t i = 0; i < rays.size(); ++i) {
-            sum[rayPixel[i]] += shaded.color[i];
+            sum[i] += shaded.color[i];
             if (s != 0) continue;
             const int px = rayX[i] - c.crop.x0;
             const int py = rayY[i] - c.crop.y0;
