@@ -82,6 +82,16 @@ std::size_t AdvanceLiveRays(const LiveRayArrays& a, const float* distance, std::
             }
         }
 
+        // Until the round's first exit every ray stays where it is: only its step changes.
+        // (More than half the vectors of a frame come before their round's first exit.)
+        if (kept == k && hn::AllFalse(d, leaves)) {
+            hn::StoreU(t, d, a.previous + k);
+            hn::StoreU(next, d, a.t + k);
+            hn::StoreU(steps, di, a.steps + k);
+            if (penumbra) hn::StoreU(visibility, d, a.visibility + k);
+            kept += hn::CountTrue(d, goesOn);
+            continue;
+        }
         const auto goesOnI = hn::RebindMask(di, goesOn);
         const auto goesOnU = hn::RebindMask(du, goesOn);
         auto compact = [&](float* p) {
