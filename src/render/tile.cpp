@@ -561,6 +561,60 @@ void reflect(const Context& c, const RaySet& primary, const std::vector<SampleKe
     }
 }
 
+// ---- Primary rays ----------------------------------------------------------------------------
+
+// Sample s of every pixel of the tile, ray i for pixel i in raster order, with its key and image
+// coordinates.
+void primaryRays(const Context& c, int tx0, int ty0, int tx1, int ty1, int s, RaySet& rays,
+                 std::vector<SampleKey>& keys, std::vector<int>& rayX, std::vector<int>& rayY) {
+    const Scene& scene = c.scene;
+    const int samples = scene.image.samples;
+    const bool perspective = scene.camera.projection == Projection::Perspective;
+    const double pixelSize = c.camera.footprint(1.0);
+    const double epsBase = perspective ? 0.0 : pixelSize, epsSlope = perspective ? pixelSize : 0.0;
+    const std::size_t n = std::size_t(tx1 - tx0) * std::size_t(ty1 - ty0);
+    rays.reset(n);
+    keys.clear();
+    rayX.resize(n);
+    rayY.resize(n);
+    // One sample through a pinhole, the common case, in a loop of its own: the lens's and the
+    // jitter's calls in the same loop made GCC keep each ray on the stack, and reloading it
+    // stalled on store forwarding, a tenth of the tile's own time.
+    if (samples == 1 && !c.camera.hasLens()) {
+        for (int y = ty0, i = 0; y < ty1; ++y)
+            for (int x = tx0; x < tx1; ++x, ++i) {
+                const Ray ray = c.camera.ray(x + 0.5, y + 0.5);
+                rays.set(std::size_t(i), ray.origin, ray.direction, epsBase, epsSlope, uint32_t(i));
+                keys.push_back(SampleKey(scene.image.seed, x, y, s));
+                rayX[std::size_t(i)] = x;
+                rayY[std::size_t(i)] = y;
+            }
+        return;
+    }
+    for (int y = ty0, i = 0; y < ty1; ++y)
+        for (int x = tx0; x < tx1; ++x, ++i) {
+            const SampleKey key(scene.image.seed, x, y, s);
+            // Stratified jitter: sample s of n falls in cell s of a ceil(sqrt(n))^2 grid.
+            double dx = 0.5, dy = 0.5;
+            if (samples > 1) {
+                const int side = int(std::ceil(std::sqrt(double(samples))));
+                dx = ((s % side) + unitFromHash(key.key)) / side;
+                dy = ((s / side) + unitFromHash(mix(key.key))) / side;
+            }
+            double lensX = 0, lensY = 0;
+            if (c.camera.hasLens()) {
+                double u, v;
+                key.uniform2(kLens, 0, u, v);
+                diskPoint(u, v, lensX, lensY);
+            }
+            const Ray ray = c.camera.ray(x + dx, y + dy, lensX, lensY);
+            rays.set(std::size_t(i), ray.origin, ray.direction, epsBase, epsSlope, uint32_t(i));
+            keys.push_back(key);
+            rayX[std::size_t(i)] = x;
+            rayY[std::size_t(i)] = y;
+        }
+}
+
 }  // namespace
 
 // ---- One tile --------------------------------------------------------------------------------
@@ -569,10 +623,7 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
                 KernelStats& stats) {
     const Scene& scene = c.scene;
     const int samples = scene.image.samples;
-    const bool perspective = scene.camera.projection == Projection::Perspective;
-    const double pixelSize = c.camera.footprint(1.0);
-    const int tileWidth = tx1 - tx0;
-    const int tilePixels = tileWidth * (ty1 - ty0);
+    const int tilePixels = (tx1 - tx0) * (ty1 - ty0);
 
     // Per-thread scratch, reused across tiles (see MarchRequest::clear).
     thread_local RaySet rays;
@@ -593,33 +644,7 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
 
     for (int s = 0; s < samples; ++s) {
         if (c.cancel && c.cancel->load(std::memory_order_relaxed)) return;
-        rays.reset(std::size_t(tilePixels));
-        keys.clear();
-        rayX.resize(std::size_t(tilePixels));
-        rayY.resize(std::size_t(tilePixels));
-        for (int y = ty0, i = 0; y < ty1; ++y)
-            for (int x = tx0; x < tx1; ++x, ++i) {
-                const SampleKey key(scene.image.seed, x, y, s);
-                // Stratified jitter: sample s of n falls in cell s of a ceil(sqrt(n))^2 grid.
-                double dx = 0.5, dy = 0.5;
-                if (samples > 1) {
-                    const int side = int(std::ceil(std::sqrt(double(samples))));
-                    dx = ((s % side) + unitFromHash(key.key)) / side;
-                    dy = ((s / side) + unitFromHash(mix(key.key))) / side;
-                }
-                double lensX = 0, lensY = 0;
-                if (c.camera.hasLens()) {
-                    double u, v;
-                    key.uniform2(kLens, 0, u, v);
-                    diskPoint(u, v, lensX, lensY);
-                }
-                const Ray ray = c.camera.ray(x + dx, y + dy, lensX, lensY);
-                rays.set(std::size_t(i), ray.origin, ray.direction, perspective ? 0.0 : pixelSize,
-                         perspective ? pixelSize : 0.0, uint32_t(i));
-                keys.push_back(key);
-                rayX[std::size_t(i)] = x;
-                rayY[std::size_t(i)] = y;
-            }
+        primaryRays(c, tx0, ty0, tx1, ty1, s, rays, keys, rayX, rayY);
 
         if (c.fractalThroughEmbree && c.embree) {
             traceEmbree(c, rays, embree::kEverythingMask, stats);
