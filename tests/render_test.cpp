@@ -184,18 +184,30 @@ struct Rays {
 
 }  // namespace update
 
+// o + t d as one multiply and one add, each rounded: the volatile keeps the compiler from
+// contracting them into a fused multiply-add, which the SIMD pass (compiled without contraction)
+// does not do either.
+float positionAlong(float o, float t, float d) {
+    volatile float moved = t * d;
+    return o + moved;
+}
+
 // The rules of marcher.h, written out for one ray at a time: what the SIMD pass must reproduce
-// bit for bit (kept rays in order, exits in order), for any count and any mix of outcomes.
+// bit for bit (kept rays in order with their next positions, exits in order), for any count and
+// any mix of outcomes.
 TEST(MarchUpdate, MatchesTheRulesRayByRay) {
     std::vector<Kernel> kernels{Kernel::automatic(), Kernel::scalar()};
     for (Kernel k : availableSimdKernels()) kernels.push_back(k);
     std::mt19937 random(20261212);
     std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-    int exitsSeen = 0, insideSeen = 0, keptSeen = 0;
+    int exitsSeen = 0, insideSeen = 0, keptSeen = 0, calmVectors = 0;
     for (int trial = 0; trial < 300; ++trial) {
         const std::size_t n = std::size_t(random() % 70);
         const bool penumbra = trial % 2 == 1;
-        const int maxSteps = 3 + int(random() % 5);
+        // A calm trial has few exits, so that whole vectors of rays go on before the first one
+        // (the pass stores those in place).
+        const bool calm = trial % 3 == 2;
+        const int maxSteps = calm ? 1000 : 3 + int(random() % 5);
         update::Rays rays(n), expected(n);
         std::vector<float> distance(n + kLiveRayPadding, 0.0f);
         for (std::size_t k = 0; k < n; ++k) {
@@ -203,7 +215,7 @@ TEST(MarchUpdate, MatchesTheRulesRayByRay) {
                 (*v)[k] = unit(random) * 2 - 1;
             rays.t[k] = unit(random) * 3;
             rays.previous[k] = rays.t[k] * 0.9f;
-            rays.tFar[k] = rays.t[k] + unit(random) * 0.5f;
+            rays.tFar[k] = rays.t[k] + unit(random) * (calm ? 100.0f : 0.5f);
             rays.epsBase[k] = 1e-3f * unit(random);
             rays.epsSlope[k] = 1e-2f * unit(random);
             rays.softness[k] = 1 + 20 * unit(random);
@@ -212,7 +224,9 @@ TEST(MarchUpdate, MatchesTheRulesRayByRay) {
             rays.index[k] = uint32_t(1000 + k);
             const float pick = unit(random);
             // Inside, below the threshold (probing), or a plain sphere-tracing step.
-            distance[k] = pick < 0.15f ? 0.0f : (pick < 0.5f ? 1e-4f * unit(random) : unit(random));
+            const float insideFraction = calm ? 0.01f : 0.15f;
+            distance[k] =
+                pick < insideFraction ? 0.0f : (pick < 0.5f ? 1e-4f * unit(random) : unit(random));
         }
         // The model.
         std::vector<RayExit> modelExits;
@@ -253,8 +267,11 @@ TEST(MarchUpdate, MatchesTheRulesRayByRay) {
             SCOPED_TRACE(kernelName(kernel));
             update::Rays work = rays;
             std::vector<RayExit> exits;
+            std::vector<float> x(n + kLiveRayPadding), y(n + kLiveRayPadding),
+                z(n + kLiveRayPadding);
+            const Positions positions{x.data(), y.data(), z.data()};
             const std::size_t got = advanceLiveRays(work.arrays(), distance.data(), n, maxSteps,
-                                                    penumbra, exits, kernel.target);
+                                                    penumbra, exits, positions, kernel.target);
             ASSERT_EQ(got, kept) << "trial " << trial;
             ASSERT_EQ(exits.size(), modelExits.size()) << "trial " << trial;
             for (std::size_t x = 0; x < exits.size(); ++x) {
@@ -280,14 +297,28 @@ TEST(MarchUpdate, MatchesTheRulesRayByRay) {
                     ASSERT_EQ((work.*member)[k], (expected.*member)[k]) << "trial " << trial;
                 ASSERT_EQ(work.steps[k], expected.steps[k]);
                 ASSERT_EQ(work.index[k], expected.index[k]);
+                ASSERT_EQ(x[k], positionAlong(expected.ox[k], expected.t[k], expected.dx[k]));
+                ASSERT_EQ(y[k], positionAlong(expected.oy[k], expected.t[k], expected.dy[k]));
+                ASSERT_EQ(z[k], positionAlong(expected.oz[k], expected.t[k], expected.dz[k]));
                 if (penumbra) {
                     ASSERT_EQ(work.softness[k], expected.softness[k]);
                     ASSERT_EQ(work.visibility[k], expected.visibility[k]);
                 }
             }
+            // Rays joining later get their positions by the same arithmetic, wherever they sit.
+            const std::size_t begin = n ? std::size_t(random() % n) : 0;
+            std::fill(x.begin(), x.end(), -1.0f);
+            livePositions(rays.arrays(), begin, n, positions, kernel.target);
+            for (std::size_t k = begin; k < n; ++k) {
+                ASSERT_EQ(x[k], positionAlong(rays.ox[k], rays.t[k], rays.dx[k]));
+                ASSERT_EQ(y[k], positionAlong(rays.oy[k], rays.t[k], rays.dy[k]));
+                ASSERT_EQ(z[k], positionAlong(rays.oz[k], rays.t[k], rays.dz[k]));
+            }
+            for (std::size_t k = 0; k < begin; ++k) ASSERT_EQ(x[k], -1.0f);
             if (kernel == kernels.front()) {
                 exitsSeen += int(exits.size());
                 keptSeen += int(kept);
+                calmVectors += calm ? int(kept / 16) : 0;
             }
         }
     }
@@ -295,6 +326,7 @@ TEST(MarchUpdate, MatchesTheRulesRayByRay) {
     EXPECT_GT(keptSeen, 1000);
     EXPECT_GT(exitsSeen, 1000);
     EXPECT_GT(insideSeen, 300);
+    EXPECT_GT(calmVectors, 100);
 }
 
 }  // namespace

@@ -23,8 +23,27 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 // ---- Per target ------------------------------------------------------------------------------
 
+// p = o + t d, as a multiply and an add (the file is compiled without FP contraction).
+template <class D, class V>
+HWY_INLINE void StorePosition(D d, V ox, V oy, V oz, V dx, V dy, V dz, V t, const Positions& p,
+                              std::size_t at) {
+    hn::StoreU(hn::Add(ox, hn::Mul(t, dx)), d, p.x + at);
+    hn::StoreU(hn::Add(oy, hn::Mul(t, dy)), d, p.y + at);
+    hn::StoreU(hn::Add(oz, hn::Mul(t, dz)), d, p.z + at);
+}
+
+void LivePositions(const LiveRayArrays& a, std::size_t begin, std::size_t end, const Positions& p) {
+    const hn::ScalableTag<float> d;
+    for (std::size_t k = begin; k < end; k += hn::Lanes(d)) {
+        StorePosition(d, hn::LoadU(d, a.ox + k), hn::LoadU(d, a.oy + k), hn::LoadU(d, a.oz + k),
+                      hn::LoadU(d, a.dx + k), hn::LoadU(d, a.dy + k), hn::LoadU(d, a.dz + k),
+                      hn::LoadU(d, a.t + k), p, k);
+    }
+}
+
 std::size_t AdvanceLiveRays(const LiveRayArrays& a, const float* distance, std::size_t count,
-                            int maxSteps, bool penumbra, std::vector<RayExit>* exits) {
+                            int maxSteps, bool penumbra, std::vector<RayExit>* exits,
+                            const Positions& positions) {
     const hn::ScalableTag<float> d;
     const hn::RebindToSigned<decltype(d)> di;
     const hn::RebindToUnsigned<decltype(d)> du;
@@ -85,6 +104,9 @@ std::size_t AdvanceLiveRays(const LiveRayArrays& a, const float* distance, std::
         // Until the round's first exit every ray stays where it is: only its step changes.
         // (More than half the vectors of a frame come before their round's first exit.)
         if (kept == k && hn::AllFalse(d, leaves)) {
+            StorePosition(d, hn::LoadU(d, a.ox + k), hn::LoadU(d, a.oy + k), hn::LoadU(d, a.oz + k),
+                          hn::LoadU(d, a.dx + k), hn::LoadU(d, a.dy + k), hn::LoadU(d, a.dz + k),
+                          next, positions, k);
             hn::StoreU(t, d, a.previous + k);
             hn::StoreU(next, d, a.t + k);
             hn::StoreU(steps, di, a.steps + k);
@@ -95,19 +117,19 @@ std::size_t AdvanceLiveRays(const LiveRayArrays& a, const float* distance, std::
         const auto goesOnI = hn::RebindMask(di, goesOn);
         const auto goesOnU = hn::RebindMask(du, goesOn);
         auto compact = [&](float* p) {
-            hn::StoreU(hn::Compress(hn::LoadU(d, p + k), goesOn), d, p + kept);
+            const auto v = hn::Compress(hn::LoadU(d, p + k), goesOn);
+            hn::StoreU(v, d, p + kept);
+            return v;
         };
-        compact(a.ox);
-        compact(a.oy);
-        compact(a.oz);
-        compact(a.dx);
-        compact(a.dy);
-        compact(a.dz);
+        const auto ox = compact(a.ox), oy = compact(a.oy), oz = compact(a.oz);
+        const auto dx = compact(a.dx), dy = compact(a.dy), dz = compact(a.dz);
+        const auto nextKept = hn::Compress(next, goesOn);
+        StorePosition(d, ox, oy, oz, dx, dy, dz, nextKept, positions, kept);
         compact(a.epsBase);
         compact(a.epsSlope);
         hn::StoreU(hn::Compress(tFar, goesOn), d, a.tFar + kept);
         hn::StoreU(hn::Compress(t, goesOn), d, a.previous + kept);
-        hn::StoreU(hn::Compress(next, goesOn), d, a.t + kept);
+        hn::StoreU(nextKept, d, a.t + kept);
         hn::StoreU(hn::Compress(steps, goesOnI), di, a.steps + kept);
         hn::StoreU(hn::Compress(hn::LoadU(du, a.index + k), goesOnU), du, a.index + kept);
         if (penumbra) {
@@ -145,13 +167,19 @@ HWY_AFTER_NAMESPACE();
 namespace qjulia::render {
 
 HWY_EXPORT(AdvanceLiveRays);
+HWY_EXPORT(LivePositions);
 HWY_EXPORT(HalveBrackets);
 
 std::size_t advanceLiveRays(const LiveRayArrays& rays, const float* distance, std::size_t count,
                             int maxSteps, bool penumbra, std::vector<RayExit>& exits,
-                            int64_t target) {
+                            const Positions& positions, int64_t target) {
     return QJULIA_DISPATCH(AdvanceLiveRays, target)(rays, distance, count, maxSteps, penumbra,
-                                                    &exits);
+                                                    &exits, positions);
+}
+
+void livePositions(const LiveRayArrays& rays, std::size_t begin, std::size_t end,
+                   const Positions& positions, int64_t target) {
+    QJULIA_DISPATCH(LivePositions, target)(rays, begin, end, positions);
 }
 
 void halveBrackets(const float* distance, std::size_t count, float* lo, float* hi, int64_t target) {

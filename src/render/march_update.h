@@ -39,13 +39,24 @@ struct RayExit {
     bool inside;  // the estimate was 0: the ray entered the set
 };
 
+// Where the next round evaluates each live ray, o + t d: the kernel's structure-of-arrays input,
+// padded like the rays' arrays.
+struct Positions {
+    float *x, *y, *z;
+};
+
 // Advances rays [0, count) by distance[0, count) (padded like the arrays); returns how many go
-// on, now at [0, returned), and appends the rest to `exits`. `target` is the render's
-// Kernel::target: a pinned --kernel runs this pass on the same Highway target (Kernel::kScalar
-// on Highway's fallback).
+// on, now at [0, returned), with their next positions, and appends the rest to `exits`.
+// `target` is the render's Kernel::target: a pinned --kernel runs this pass on the same Highway
+// target (Kernel::kScalar on Highway's fallback).
 std::size_t advanceLiveRays(const LiveRayArrays& rays, const float* distance, std::size_t count,
                             int maxSteps, bool penumbra, std::vector<RayExit>& exits,
-                            int64_t target);
+                            const Positions& positions, int64_t target);
+
+// The positions of rays [begin, end): the first round's, and those of rays that join later. The
+// same arithmetic as advanceLiveRays', so a ray's position does not depend on which computed it.
+void livePositions(const LiveRayArrays& rays, std::size_t begin, std::size_t end,
+                   const Positions& positions, int64_t target);
 
 // One bisection step for brackets [lo, hi] whose midpoints' estimates are distance[0, count): each
 // keeps its inside half (estimate 0) or its outside half. In SIMD because it is as random as which

@@ -41,22 +41,6 @@ void evaluate(const PreparedFractal<float>& f, Kernel kernel, Batch& b, std::siz
 
 constexpr int kBisectionSteps = 6;
 
-// p = o + t d for every live ray. A function of its own, because GCC honours __restrict on
-// parameters: with it the loop vectorises, without it (or on locals) it stayed scalar. (Cloned
-// for AVX2, GCC contracted it into FMAs in the vector body but not the remainder, so a ray's
-// position depended on its place in the batch: the crop and band tests caught it.)
-void positionsAlong(const float* __restrict ox, const float* __restrict oy,
-                    const float* __restrict oz, const float* __restrict dx,
-                    const float* __restrict dy, const float* __restrict dz,
-                    const float* __restrict t, std::size_t m, float* __restrict x,
-                    float* __restrict y, float* __restrict z) {
-    for (std::size_t k = 0; k < m; ++k) {
-        x[k] = ox[k] + t[k] * dx[k];
-        y[k] = oy[k] + t[k] * dy[k];
-        z[k] = oz[k] + t[k] * dz[k];
-    }
-}
-
 }  // namespace
 
 // The rays still marching, structure-of-arrays with the padding advanceLiveRays needs.
@@ -148,18 +132,20 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
     enteredLo.clear();
     enteredHi.clear();
 
+    // advanceLiveRays reads the estimates and writes the next positions in whole vectors.
+    b.resize(n + kLiveRayPadding);
+    const Positions positions{b.x.data(), b.y.data(), b.z.data()};
+    livePositions(live.arrays(), 0, live.count, positions, kernel_.target);
     while (live.count > 0) {
         const std::size_t m = live.count;
-        b.resize(m + kLiveRayPadding);  // advanceLiveRays reads the estimates in whole vectors
-        positionsAlong(live.ox.data(), live.oy.data(), live.oz.data(), live.dx.data(),
-                       live.dy.data(), live.dz.data(), live.t.data(), m, b.x.data(), b.y.data(),
-                       b.z.data());
         evaluate(fractal_, kernel_, b, m, stats);
 
-        // Step the rays that go on and compact them; finish the others here, in their order.
+        // Step the rays that go on, compact them and place them for the next round; finish the
+        // others here, in their order.
         exits.clear();
         live.count = advanceLiveRays(live.arrays(), b.distance.data(), m, maxSteps_, penumbra,
-                                     exits, kernel_.target);
+                                     exits, positions, kernel_.target);
+        const std::size_t kept = live.count;
         for (const RayExit& x : exits) {
             result.steps[x.ray] = x.steps;
             if (penumbra) result.visibility[x.ray] = x.visibility;
@@ -177,6 +163,7 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
                 enteredHi.push_back(x.t);
             }
         }
+        livePositions(live.arrays(), kept, live.count, positions, kernel_.target);
     }
 
     // ---- Bisection between the last outside point and the first inside one, for every ray that
