@@ -126,8 +126,11 @@ struct LightDisc {
 inline Color cosinePalette(double t, const Color& tint) {
     // cos 2pi(t + phase) for the three phases 0, 0.33 and 0.67, from one sine and cosine of 2pi t
     // by the angle-addition formula: three library cosines per shaded point were 3.5% of a frame.
+    // In single precision, of t's fraction: 1e-7 of a colour is far below any output's step, and
+    // the double sine and cosine were still 2% of a frame.
     const double twoPi = 6.283185307179586;
-    const double angle = twoPi * t, c = std::cos(angle), s = std::sin(angle);
+    const float angle = float(twoPi * (t - std::floor(t)));
+    const double c = std::cos(angle), s = std::sin(angle);
     const double cosG = -0.48175367410171543, sinG = 0.8763066800438635;   // of 2pi 0.33
     const double cosB = -0.48175367410171527, sinB = -0.8763066800438636;  // of 2pi 0.67
     const Color p{0.5 + 0.5 * c, 0.5 + 0.5 * (c * cosG - s * sinG),

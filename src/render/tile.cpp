@@ -517,8 +517,9 @@ void shade(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys
             const double lambert = std::max(0.0, dot(normal, toLight.direction));
             if (lambert <= 0) continue;
             const Vec3<double> half = normalize(toLight.direction + toEye);
+            // powf: the double pow was 2% of a frame, for a highlight that 1e-7 cannot change.
             const double specular =
-                m.specular * std::pow(std::max(0.0, dot(normal, half)), m.shininess);
+                m.specular * std::pow(float(std::max(0.0, dot(normal, half))), float(m.shininess));
             const Color radiance = light.color * (light.intensity * toLight.falloff * v);
             shaded += multiply(base * lambert + Color{specular, specular, specular}, radiance) *
                       (1.0 / 3.14159265358979);
