@@ -153,6 +153,50 @@ TEST(Marcher, HitsASolidSetAndSkipsAGraze) {
     EXPECT_FALSE(inside[1]);
 }
 
+// An occlusion query (placeHits false) finds the same hits, but stops at the first point found
+// inside instead of bisecting back to the surface.
+TEST(Marcher, OcclusionQueriesFindTheSameHitsUnplaced) {
+    FractalParams<float> params;
+    params.c = {-0.2f, 0.8f, 0, 0};  // the default scene's thin sheets
+    params.maxIterations = 12;
+    params.slice.basis[0] = Quaternion<float>::one();
+    params.slice.basis[1] = Quaternion<float>::i();
+    params.slice.basis[2] = Quaternion<float>::j();
+    const PreparedFractal<float> f = prepareFractal(params);
+    const Marcher marcher(f, 1.0, 512, Kernel::automatic());
+    MarchRequest placed;
+    std::mt19937 random(20261217);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    for (int i = 0; i < 400; ++i) {
+        const Vec3<double> origin{unit(random) * 1.2, unit(random) * 1.2, 3};
+        const Vec3<double> target{unit(random) * 0.3, unit(random) * 0.3, 0};
+        placed.add(origin, normalize(target - origin), 1, 5, 0, 1e-3);
+    }
+    MarchRequest unplaced = placed;
+    unplaced.placeHits = false;
+    MarchResult a, b;
+    marcher.march(placed, a, nullptr);
+    marcher.march(unplaced, b, nullptr);
+    int hits = 0;
+    std::vector<Vec3<double>> reached;
+    for (std::size_t i = 0; i < placed.size(); ++i) {
+        ASSERT_EQ(a.hit[i], b.hit[i]) << "ray " << i;
+        if (!a.hit[i]) {
+            EXPECT_EQ(a.t[i], b.t[i]);
+            EXPECT_EQ(a.steps[i], b.steps[i]);
+            continue;
+        }
+        ++hits;
+        EXPECT_GE(b.t[i], a.t[i]) << "ray " << i;
+        EXPECT_LT(b.steps[i], a.steps[i]) << "ray " << i << ": no bisection";
+        reached.push_back(placed.origin[i] + placed.direction[i] * b.t[i]);
+    }
+    EXPECT_GT(hits, 100);
+    std::vector<uint8_t> inside;
+    marcher.membership(reached, inside, nullptr);
+    for (std::size_t k = 0; k < reached.size(); ++k) EXPECT_TRUE(inside[k]) << "hit " << k;
+}
+
 }  // namespace
 }  // namespace qjulia::render
 

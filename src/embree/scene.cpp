@@ -146,6 +146,7 @@ void marchPacket(const FractalObject& fractal, const int* valid, RTCRayN* ray, R
     thread_local std::vector<unsigned> lane;
     thread_local std::vector<double> worldPerObject;  // Embree t units per object distance
     request.clear();
+    request.placeHits = !anyHit;
     lane.clear();
     worldPerObject.clear();
     for (unsigned i = 0; i < n; ++i) {

@@ -154,7 +154,7 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
             } else if (x.steps == 1 && !rays.fallback.empty() &&
                        rays.fallback[x.ray] < rays.tNear[x.ray]) {
                 live.push(rays, x.ray, float(detail_), rays.fallback[x.ray], x.steps);
-            } else if (x.steps == 1) {  // it starts inside
+            } else if (x.steps == 1 || !rays.placeHits) {  // it starts inside, or t is moot
                 result.hit[x.ray] = 1;
                 result.t[x.ray] = x.t;
             } else {

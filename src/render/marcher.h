@@ -35,6 +35,10 @@ struct MarchRequest {
     // at a low iteration limit the estimate can overshoot into the set, and only a ray's own march
     // has an outside point to bisect back to.
     std::vector<double> fallback;
+    // False for occlusion queries, which need only whether each ray reaches the set: a hit's t is
+    // then the first point found inside, and the bisection that would place it on the surface
+    // (six more estimates) is skipped.
+    bool placeHits = true;
 
     std::size_t size() const { return origin.size(); }
     void add(const Vec3<double>& o, const Vec3<double>& d, double t0, double t1, double base,
@@ -57,6 +61,7 @@ struct MarchRequest {
         epsSlope.clear();
         softness.clear();
         fallback.clear();
+        placeHits = true;
     }
 };
 

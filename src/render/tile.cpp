@@ -345,6 +345,7 @@ void fractalShadow(const FractalInstance& f, const RaySet& r, const LightDesc& l
     thread_local MarchResult result;
     thread_local std::vector<uint32_t> marched;
     request.clear();
+    request.placeHits = false;  // a shadow needs only whether the ray reaches the set
     marched.clear();
     for (std::size_t i = 0; i < r.size(); ++i) {
         if (r.id[i] == 0 || visibility[i] == 0) continue;
