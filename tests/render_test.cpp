@@ -129,13 +129,21 @@ TEST(Renderer, CancelStopsTheWorkers) {
     EXPECT_EQ(bands, 0) << "no band reaches the writer after a cancel";
 }
 
-TEST(Marcher, HitsASolidSetAndSkipsAGraze) {
+// A Julia set for c, on the classic slice q = x + y i + z j.
+PreparedFractal<float> classicSlice(const Quaternion<float>& c, int maxIterations) {
     FractalParams<float> params;
-    params.c = {0.1f, 0, 0, 0};  // a real c: a solid, nearly round set
+    params.c = c;
+    params.maxIterations = maxIterations;
     params.slice.basis[0] = Quaternion<float>::one();
     params.slice.basis[1] = Quaternion<float>::i();
     params.slice.basis[2] = Quaternion<float>::j();
-    const PreparedFractal<float> f = prepareFractal(params);
+    return prepareFractal(params);
+}
+
+TEST(Marcher, HitsASolidSetAndSkipsAGraze) {
+    // A real c: a solid, nearly round set.
+    const PreparedFractal<float> f =
+        classicSlice({0.1f, 0, 0, 0}, FractalParams<float>{}.maxIterations);
     const Marcher marcher(f, 1.0, 512, Kernel::automatic());
     MarchRequest rays;
     // Straight at the centre, and one far off to the side that cannot enter.
@@ -156,13 +164,7 @@ TEST(Marcher, HitsASolidSetAndSkipsAGraze) {
 // An occlusion query (placeHits false) finds the same hits, but stops at the first point found
 // inside instead of bisecting back to the surface.
 TEST(Marcher, OcclusionQueriesFindTheSameHitsUnplaced) {
-    FractalParams<float> params;
-    params.c = {-0.2f, 0.8f, 0, 0};  // the default scene's thin sheets
-    params.maxIterations = 12;
-    params.slice.basis[0] = Quaternion<float>::one();
-    params.slice.basis[1] = Quaternion<float>::i();
-    params.slice.basis[2] = Quaternion<float>::j();
-    const PreparedFractal<float> f = prepareFractal(params);
+    const PreparedFractal<float> f = classicSlice({-0.2f, 0.8f, 0, 0}, 12);  // thin sheets
     const Marcher marcher(f, 1.0, 512, Kernel::automatic());
     MarchRequest placed;
     std::mt19937 random(20261217);
