@@ -98,6 +98,49 @@ TEST(EmbreeScene, ManyScenesOnOneDeviceComeAndGo) {
     EXPECT_NO_THROW(device.check("after the scenes"));
 }
 
+// The renderer skips Embree for rays that cannot reach a surface's box: such a ray must miss
+// every surface, and the test must pass rays that do hit, from every side, grazing included.
+TEST(EmbreeScene, RaysThatCannotReachASurfaceMissEveryOne) {
+    embree::Device device;
+    ObjectDesc sphere = object(ObjectType::Sphere);
+    sphere.point = {1, 0.5, 0};
+    sphere.radius = 0.4;
+    ObjectDesc box = object(ObjectType::Box);
+    box.point = {-1, 0, 0.5};
+    box.extent = {0.5, 0.3, 0.8};
+    box.transform.rotation = fromAxisAngle(Vec3<double>{0, 1, 0}, 0.6);
+    embree::Scene scene(device, {sphere, box}, {});
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> u(-1, 1);
+    int culled = 0, hits = 0;
+    for (int k = 0; k < 4000; ++k) {
+        const Vec3<double> o{u(rng) * 4, u(rng) * 4, u(rng) * 4};
+        // Aimed near the objects, so that many rays hit and many pass close by.
+        const Vec3<double> target{u(rng) * 1.6, u(rng) * 0.9, u(rng) * 1.2};
+        const Vec3<double> d = normalize(target - o);
+        const double tFar = k % 3 == 0 ? length(target - o) : 1e30;  // some stop short
+        const Hit h = intersect1(scene, o, d, embree::kSurfaceMask);
+        const bool reached = h.hit && h.t <= tFar;
+        if (!scene.mayReachSurface(o, d, tFar)) {
+            ++culled;
+            ASSERT_FALSE(reached) << "ray " << k << " hits at " << h.t;
+        }
+        hits += reached;
+    }
+    EXPECT_GT(culled, 400);
+    EXPECT_GT(hits, 400);
+    // Axis-parallel rays beside the box, and through it.
+    EXPECT_FALSE(scene.mayReachSurface({3, 3, 3}, {0, 0, -1}, 1e30));
+    EXPECT_TRUE(scene.mayReachSurface({1, 0.5, 3}, {0, 0, -1}, 1e30));
+    EXPECT_FALSE(scene.mayReachSurface({1, 0.5, 4}, {0, 0, -1}, 2)) << "stops short of them";
+
+    // An infinite plane has no box: every ray may reach it. With no surface, none may.
+    embree::Scene floor(device, {object(ObjectType::Plane)}, {});
+    EXPECT_TRUE(floor.mayReachSurface({0, 5, 0}, {0, 1, 0}, 1e30));
+    embree::Scene empty(device, {}, {});
+    EXPECT_FALSE(empty.mayReachSurface({0, 0, 5}, {0, 0, -1}, 1e30));
+}
+
 // ---- Primitives against analytic answers -----------------------------------------------------
 
 TEST(EmbreePrimitives, InfinitePlaneHitsWhereTheRayMeetsIt) {

@@ -3,6 +3,7 @@
 
 #include <qjulia/rotation.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -275,6 +276,15 @@ Scene::Scene(Device& device, const std::vector<ObjectDesc>& objects,
             }
             ++surfaces_;
         }
+        // The surfaces' box, enlarged by far more than float rounding of their vertices.
+        const double margin =
+            1e-5 * (1 + std::max({std::abs(surfaceLow_.x), std::abs(surfaceLow_.y),
+                                  std::abs(surfaceLow_.z), std::abs(surfaceHigh_.x),
+                                  std::abs(surfaceHigh_.y), std::abs(surfaceHigh_.z)}));
+        if (surfaces_ > 0 && !unboundedSurface_) {
+            surfaceLow_ = surfaceLow_ - Vec3<double>{margin, margin, margin};
+            surfaceHigh_ = surfaceHigh_ + Vec3<double>{margin, margin, margin};
+        }
         beforeCommit();
         rtcCommitScene(scene_);
         device.check("rtcCommitScene");
@@ -301,7 +311,34 @@ void attach(Device& device, RTCScene scene, RTCGeometry geometry, unsigned mask,
 
 }  // namespace
 
+void Scene::enclose(const Vec3<double>& p, double radius) {
+    for (int a = 0; a < 3; ++a) {
+        surfaceLow_[a] = std::min(surfaceLow_[a], p[a] - radius);
+        surfaceHigh_[a] = std::max(surfaceHigh_[a], p[a] + radius);
+    }
+}
+
+bool Scene::mayReachSurface(const Vec3<double>& o, const Vec3<double>& d, double tFar) const {
+    if (surfaces_ == 0) return false;
+    if (unboundedSurface_) return true;
+    // The slab test: the stretch of each axis's slab the ray spends inside, intersected.
+    double t0 = 0, t1 = tFar;
+    for (int a = 0; a < 3; ++a) {
+        if (d[a] == 0) {
+            if (o[a] < surfaceLow_[a] || o[a] > surfaceHigh_[a]) return false;
+            continue;
+        }
+        const double enter = (surfaceLow_[a] - o[a]) / d[a],
+                     leave = (surfaceHigh_[a] - o[a]) / d[a];
+        t0 = std::max(t0, std::min(enter, leave));
+        t1 = std::min(t1, std::max(enter, leave));
+        if (!(t0 <= t1)) return false;
+    }
+    return true;
+}
+
 void Scene::addPlane(const ObjectDesc& o, unsigned id) {
+    unboundedSurface_ = true;
     auto data = std::make_unique<PlaneData>();
     data->point = toWorld(o.transform, o.point);
     data->normal = normalize(rotate(o.transform.rotation, normalize(o.normal)));
@@ -340,6 +377,7 @@ void Scene::addTriangles(const std::vector<Vec3<float>>& positions,
     }
     for (std::size_t i = 0; i < triangles.size(); ++i)
         for (int k = 0; k < 3; ++k) indices[3 * i + k] = triangles[i][k];
+    for (const Vec3<float>& p : positions) enclose({p.x, p.y, p.z}, 0);
     attach(device_, scene_, g, kSurfaceMask, id);
 }
 
@@ -351,6 +389,7 @@ void Scene::addSphere(const ObjectDesc& o, unsigned id) {
     const Vec3<double> c = toWorld(o.transform, o.point);
     v[0] = float(c.x), v[1] = float(c.y), v[2] = float(c.z);
     v[3] = float(o.radius * o.transform.scale);
+    enclose({v[0], v[1], v[2]}, v[3]);
     attach(device_, scene_, g, kSurfaceMask, id);
 }
 

@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -113,6 +114,13 @@ class Scene {
     RTCScene get() const { return scene_; }
     bool hasSurfaces() const { return surfaces_ > 0; }
 
+    // Whether the stretch [0, tFar] of the ray o + t d can reach a surface at all: false when it
+    // misses the box around every surface (a little enlarged for float rounding; an infinite
+    // plane has no box, and then every ray may). The renderer skips Embree for packets of rays
+    // that cannot: a call per packet cost as much as a fifth of a frame for a scene with one
+    // small object off to the side, where nearly every ray misses it.
+    bool mayReachSurface(const Vec3<double>& o, const Vec3<double>& d, double tFar) const;
+
   private:
     void addPlane(const ObjectDesc& object, unsigned id);
     void addTriangles(const std::vector<Vec3<float>>& positions,
@@ -120,9 +128,17 @@ class Scene {
     void addSphere(const ObjectDesc& object, unsigned id);
     void addFractal(const FractalObject& fractal);
 
+    void enclose(const Vec3<double>& p, double radius);
+
     Device& device_;
     RTCScene scene_ = nullptr;
     int surfaces_ = 0;
+    // The box around every surface, world space; unbounded with an infinite plane.
+    Vec3<double> surfaceLow_{std::numeric_limits<double>::infinity(),
+                             std::numeric_limits<double>::infinity(),
+                             std::numeric_limits<double>::infinity()};
+    Vec3<double> surfaceHigh_ = -surfaceLow_;
+    bool unboundedSurface_ = false;
     // The analytic planes' parameters, which their callbacks read through user pointers.
     std::vector<std::unique_ptr<struct PlaneData>> planes_;
 };

@@ -137,10 +137,22 @@ void marchFractals(const Context& c, RaySet& r, KernelStats& stats,
     }
 }
 
+// Whether any of rays [start, start + count) may reach a surface before its tFar (scene.h).
+bool anyMayReachSurface(const Context& c, const std::vector<Vec3<double>>& origin,
+                        const std::vector<Vec3<double>>& direction, const std::vector<double>& tFar,
+                        std::size_t start, std::size_t count) {
+    for (std::size_t i = start; i < start + count; ++i)
+        if (c.embree->mayReachSurface(origin[i], direction[i], tFar[i])) return true;
+    return false;
+}
+
 // Nearest hits through Embree for everything in `mask`, closer than what each ray hit already.
 void traceEmbree(const Context& c, RaySet& r, unsigned mask, KernelStats& stats) {
     for (std::size_t start = 0; start < r.size(); start += kPacket) {
         const std::size_t count = std::min<std::size_t>(kPacket, r.size() - start);
+        if (mask == embree::kSurfaceMask &&
+            !anyMayReachSurface(c, r.origin, r.direction, r.t, start, count))
+            continue;
         alignas(64) int valid[kPacket];
         alignas(64) RTCRayHit16 packet;
         embree::QueryContext context;
@@ -192,11 +204,15 @@ struct OcclusionRays {
     }
 };
 
-void occludedEmbree(const Context& c, OcclusionRays& rays, KernelStats& stats) {
+// surfacesOnly: every ray's mask is kSurfaceMask, so a packet that cannot reach a surface is open.
+void occludedEmbree(const Context& c, OcclusionRays& rays, bool surfacesOnly, KernelStats& stats) {
     const std::size_t n = rays.origin.size();
     rays.blocked.assign(n, 0);
     for (std::size_t start = 0; start < n; start += kPacket) {
         const std::size_t count = std::min<std::size_t>(kPacket, n - start);
+        if (surfacesOnly &&
+            !anyMayReachSurface(c, rays.origin, rays.direction, rays.tFar, start, count))
+            continue;
         alignas(64) int valid[kPacket];
         alignas(64) RTCRay16 packet;
         embree::QueryContext context;
@@ -384,18 +400,23 @@ void lightVisibility(const Context& c, const RaySet& r, const std::vector<Sample
     source.clear();
     for (std::size_t i = 0; i < n; ++i) {
         if (r.id[i] == 0 || visibility[i] == 0) continue;
-        const LightDisc disc(light, from.traced[i]);
-        for (int s = 0; s < samples; ++s) {
-            double u = 0.5, v = 0.5;
-            if (soft) keys[r.owner[i]].uniform2(kLight + uint32_t(l), uint32_t(s), u, v);
-            const LightSample toLight =
-                soft ? disc.sample(light, from.traced[i], u, v) : disc.centre;
+        auto addRay = [&](const LightSample& toLight) {
             const double far = std::isfinite(toLight.distance) ? toLight.distance : 1e30;
             rays.add(from.traced[i], toLight.direction, far, r.footprint(i), embree::kSurfaceMask);
             source.push_back(uint32_t(i));
+        };
+        if (!soft) {  // one ray to the centre; no disc to sample (its frame and tan cost a tenth)
+            addRay(lightCentre(light, from.traced[i]));
+            continue;
+        }
+        const LightDisc disc(light, from.traced[i]);
+        for (int s = 0; s < samples; ++s) {
+            double u, v;
+            keys[r.owner[i]].uniform2(kLight + uint32_t(l), uint32_t(s), u, v);
+            addRay(disc.sample(light, from.traced[i], u, v));
         }
     }
-    occludedEmbree(c, rays, stats);
+    occludedEmbree(c, rays, /*surfacesOnly=*/true, stats);
     const std::vector<int>& open = openRaysPerHit(rays, source, n);
     for (std::size_t i = 0; i < n; ++i)
         if (r.id[i] != 0 && visibility[i] > 0) visibility[i] *= float(open[i]) / samples;
@@ -469,7 +490,7 @@ void ambientOcclusion(const Context& c, const RaySet& r, const std::vector<Sampl
             source.push_back(uint32_t(i));
         }
     }
-    occludedEmbree(c, rays, stats);
+    occludedEmbree(c, rays, /*surfacesOnly=*/false, stats);
     const std::vector<int>& open = openRaysPerHit(rays, source, n);
     for (std::size_t i = 0; i < n; ++i)
         if (r.id[i] != 0) ao[i] *= float(open[i]) / settings.aoSamples;
