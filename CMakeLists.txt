@@ -20,6 +20,11 @@ if(QJULIA_SANITIZE)
     add_link_options(-fsanitize=${QJULIA_SANITIZE})
 endif()
 
+# Tests and benchmarks (BUILD_TESTING, on by default) are the only users of GoogleTest and
+# Google Benchmark: a plain build (-DBUILD_TESTING=OFF, as `make render` does) needs neither.
+include(CTest)
+option(QJULIA_BENCH "Build qjulia-bench (needs Google Benchmark)" ${BUILD_TESTING})
+
 # ---- Dependencies (Debian 12 packages, through their find_package targets) -------------------
 find_package(embree 3 REQUIRED)
 find_package(OpenImageIO REQUIRED)
@@ -30,8 +35,12 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
+if(BUILD_TESTING)
+    find_package(GTest REQUIRED)
+endif()
+if(QJULIA_BENCH)
+    find_package(benchmark REQUIRED)
+endif()
 
 # Debian's OpenImageIO::OpenImageIO lists /usr/include/opencv4, which the package does not ship.
 # Keep only the include directories that exist.
@@ -42,12 +51,23 @@ if(_oiio_includes)
                           INTERFACE_INCLUDE_DIRECTORIES "${_oiio_includes}")
 endif()
 
-# ---- Libraries -------------------------------------------------------------------------------
-# Header-only maths: quaternion algebra, rotations, interpolation, small vectors.
-add_library(qjulia_math INTERFACE)
-target_include_directories(qjulia_math INTERFACE ${PROJECT_SOURCE_DIR}/include)
-target_compile_features(qjulia_math INTERFACE cxx_std_20)
+# The Highway target list of every SIMD file: every x86 target Highway 1.0.3 offers, AVX3_DL
+# (AVX-512 VNNI/VBMI2, Ice Lake and Zen 4 on) included. The lane groups hold vectors in structs,
+# which SVE's sizeless types forbid, so the SVE family stays off; NEON is the Arm target.
+set(QJULIA_HWY_DEFINITIONS HWY_WANT_AVX3_DL
+    "HWY_DISABLED_TARGETS=(HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128)")
 
+# ---- Libraries -------------------------------------------------------------------------------
+# Header-only maths: quaternion algebra, rotations, interpolation, small vectors. Installed and
+# exported as qjulia::math.
+add_library(qjulia_math INTERFACE)
+target_include_directories(qjulia_math INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                 $<INSTALL_INTERFACE:include>)
+target_compile_features(qjulia_math INTERFACE cxx_std_20)
+set_target_properties(qjulia_math PROPERTIES EXPORT_NAME math)
+add_library(qjulia::math ALIAS qjulia_math)
+
+include(cmake/QjuliaRooms.cmake)
 add_subdirectory(src)
 
 # ---- Fuzzing (clang's libFuzzer; the `fuzz` preset) -------------------------------------------
@@ -57,8 +77,12 @@ if(QJULIA_FUZZ)
 endif()
 
 # ---- Tests and benchmarks --------------------------------------------------------------------
-include(CTest)
 if(BUILD_TESTING)
     add_subdirectory(tests)
 endif()
-add_subdirectory(bench)
+if(QJULIA_BENCH)
+    add_subdirectory(bench)
+endif()
+
+# ---- Install and package ---------------------------------------------------------------------
+include(cmake/QjuliaInstall.cmake)

@@ -1,27 +1,39 @@
 # Thin wrapper over CMakePresets.json. Everything real lives in CMake.
-#   make render   install deps, build Release, render scenes/default.toml to out/
-#   make test     install deps, build, run every test through ctest
-#   make bench    build Release and run qjulia-bench
-#   make fuzz     build the libFuzzer targets with clang and run each FUZZ_SECONDS (default 60)
+#   make render    install what a render needs, build Release, render scenes/default.toml to out/
+#   make test      install the test extras too, build, run every test through ctest
+#   make bench     build Release and run qjulia-bench (BENCH_ARGS=... for its flags)
+#   make package   build the .deb (CPack) into build/<preset>/
+#   make fuzz      build the libFuzzer targets with clang and run each FUZZ_SECONDS (default 60)
 PRESET ?= release
 JOBS   ?= $(shell nproc 2>/dev/null || echo 2)
 BUILD  := build/$(PRESET)
 
-.PHONY: all deps configure build render test bench info golden contact-sheet clean format fuzz
+.PHONY: all deps deps-test configure configure-render build build-render render test bench \
+        package info golden contact-sheet clean format fuzz
 
 all: build
 
 deps:
 	bash scripts/install-deps.sh
 
-configure: deps
-	cmake --preset $(PRESET)
+deps-test:
+	bash scripts/install-deps.sh --test
+
+# A render needs neither GoogleTest nor Google Benchmark: tests and benchmarks stay off.
+configure-render: deps
+	cmake --preset $(PRESET) -DBUILD_TESTING=OFF -DQJULIA_BENCH=OFF
+
+configure: deps-test
+	cmake --preset $(PRESET) -DBUILD_TESTING=ON -DQJULIA_BENCH=ON
+
+build-render: configure-render
+	cmake --build --preset $(PRESET) -j $(JOBS)
 
 build: configure
 	cmake --build --preset $(PRESET) -j $(JOBS)
 
 # The default scene, as an EXR with every AOV and a PNG preview.
-render: build
+render: build-render
 	mkdir -p out
 	$(BUILD)/qjulia info
 	$(BUILD)/qjulia render scenes/default.toml -o out/default.exr --preview out/default.png
@@ -32,9 +44,12 @@ test: build
 bench: build
 	$(BUILD)/qjulia-bench $(BENCH_ARGS)
 
+package: build
+	cd $(BUILD) && cpack
+
 # The libFuzzer targets (clang), FUZZ_SECONDS each (default 60).
 FUZZ_SECONDS ?= 60
-fuzz: deps
+fuzz: deps-test
 	bash scripts/fuzz.sh $(FUZZ_SECONDS)
 
 # Regenerate the golden-image references (only when a change to the images is intended).
@@ -45,7 +60,7 @@ golden: build
 contact-sheet: build
 	bash scripts/contact-sheet.sh $(BUILD)
 
-info: build
+info: build-render
 	$(BUILD)/qjulia info
 
 format:

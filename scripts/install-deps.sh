@@ -1,5 +1,9 @@
 #!/usr/bin/env bash
-# install-deps.sh: install every Debian 12 package that qjulia's build, tests and benchmarks need.
+# install-deps.sh: install the Debian 12 packages qjulia needs.
+#
+#   scripts/install-deps.sh          what the build and a render need (make render)
+#   scripts/install-deps.sh --test   that, and the extras of the tests, the benchmarks, the farm
+#                                    test and fuzzing (make test, make package, CI)
 #
 # Idempotent: when every package is already installed it runs no apt-get at all and returns in
 # well under a second. Runs as root, or through sudo when not root.
@@ -10,23 +14,40 @@ packages=(
     build-essential cmake pkg-config
     # Libraries (find_package targets)
     libembree-dev
-    libopenimageio-dev openimageio-tools libopenexr-dev
+    libopenimageio-dev libopenexr-dev
     libtbb-dev
     libhwy-dev
     libtomlplusplus-dev
     libcli11-dev
     libfmt-dev
     nlohmann-json3-dev
-    libgtest-dev libgmock-dev
-    libbenchmark-dev
-    # qjulia animate: the Slurm integration test runs a private cluster; contact-sheet labels;
-    # scripts/encode-video.sh
-    slurm-wlm munge
+    # Contact-sheet labels (qjulia animate --contact-sheet)
     fonts-dejavu-core
-    ffmpeg
-    # Fuzzing (scripts/fuzz.sh): clang with libFuzzer's runtime
-    clang libclang-rt-14-dev
 )
+
+case "${1:-}" in
+    "") ;;
+    --test)
+        packages+=(
+            # Tests and benchmarks (BUILD_TESTING)
+            libgtest-dev libgmock-dev
+            libbenchmark-dev
+            # oiiotool and idiff: the CLI tests compare images, scripts/contact-sheet.sh tiles them
+            openimageio-tools
+            # The Slurm integration test runs a private cluster; scripts/encode-video.sh
+            slurm-wlm munge
+            ffmpeg
+            # Fuzzing (scripts/fuzz.sh): clang with libFuzzer's runtime
+            clang libclang-rt-14-dev
+            # make package: dpkg-shlibdeps works out the .deb's dependencies
+            dpkg-dev
+        )
+        ;;
+    *)
+        echo "usage: scripts/install-deps.sh [--test]" >&2
+        exit 2
+        ;;
+esac
 
 # ---- Which packages are missing -------------------------------------------------------------
 missing=()

@@ -15,15 +15,15 @@ add_executable(qjulia_tests
     golden_test.cpp
     exactness_test.cpp
     anim_test.cpp
+    sequence_test.cpp
     robustness_test.cpp
     mesh_test.cpp
     embree_test.cpp
     lighting_test.cpp)
 target_include_directories(qjulia_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(qjulia_tests PRIVATE qjulia_render qjulia_kernels qjulia_math GTest::gtest_main
+target_link_libraries(qjulia_tests PRIVATE qjulia_cmd qjulia_math GTest::gtest_main
                                            hwy::hwy TBB::tbb fmt::fmt)
-target_compile_definitions(qjulia_tests PRIVATE QJULIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HWY_WANT_AVX3_DL
-    "HWY_DISABLED_TARGETS=(HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128)")
+target_compile_definitions(qjulia_tests PRIVATE QJULIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ${QJULIA_HWY_DEFINITIONS})
 gtest_discover_tests(qjulia_tests DISCOVERY_TIMEOUT 60)
 
 # ---- CLI tests: the real binary --------------------------------------------------------------
@@ -32,8 +32,13 @@ set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "^${PROJECT_
 add_test(NAME cli.info COMMAND qjulia info)
 set_tests_properties(cli.info PROPERTIES
     PASS_REGULAR_EXPRESSION "qjulia ${PROJECT_VERSION}.*SIMD targets.*Kernels: scalar auto.*Embree 3\\.[0-9]+\\.[0-9]+.*OpenImageIO 2\\.[0-9]+.*oneTBB")
-add_test(NAME cli.no_subcommand COMMAND qjulia)
-set_tests_properties(cli.no_subcommand PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli.no_subcommand
+         COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:qjulia> -DEXPECTED=2
+                 "-DSTDERR_REGEX=A subcommand is required.*--help"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+add_test(NAME cli.help_ends_with_an_example COMMAND qjulia render --help)
+set_tests_properties(cli.help_ends_with_an_example PROPERTIES
+    PASS_REGULAR_EXPRESSION "Example:.*qjulia render scenes/default.toml.*man qjulia")
 add_test(NAME cli.unknown_flag_exit_code
          COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:qjulia> -DARGS=info|--no-such-flag
                  -DEXPECTED=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
@@ -206,3 +211,18 @@ foreach(case ${bad_cases})
                      -DMUST_NOT_EXIST=${must_not_exist}
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
 endforeach()
+
+# ---- The house: rooms, install, package ------------------------------------------------------
+# The room check rejects an include of a room above (here io including render).
+set(house_dir ${CMAKE_CURRENT_BINARY_DIR}/house)
+file(MAKE_DIRECTORY ${house_dir})
+file(WRITE ${house_dir}/upward.cpp "#include \"src/util/atomic_file.h\"\n#include \"src/render/renderer.h\"\n")
+add_test(NAME house.rooms_reject_an_upward_include
+         COMMAND ${CMAKE_COMMAND} -DROOM=io -DALLOWED=io|util -DFILES=${house_dir}/upward.cpp
+                 -DSTAMP=${house_dir}/upward.stamp -P ${PROJECT_SOURCE_DIR}/cmake/check_room_includes.cmake)
+set_tests_properties(house.rooms_reject_an_upward_include PROPERTIES
+    PASS_REGULAR_EXPRESSION "src/io may include only the rooms it links.*upward.cpp: #include \"src/render/renderer.h\"  \\(room render\\)")
+# cmake --install into a temporary prefix; an out-of-tree project finds and links the package.
+add_test(NAME house.install_and_find_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(house.install_and_find_package PROPERTIES LABELS install TIMEOUT 600)

@@ -1,9 +1,12 @@
 // tests/embree_test.cpp: the Embree room: device and scene lifetimes, the error callback, every
 // primitive against its analytic answer, and the fractal's user-geometry callbacks on packets of
-// 1, 4, 8 and 16 rays against the wavefront marcher.
+// 1, 4, 8 and 16 rays against the wavefront marcher. The fractal's geometry is the renderer's
+// (src/render/fractal_geometry.h), through the Embree room's generic user-geometry hook, which a
+// plain analytic sphere also tests on its own.
 #include <gtest/gtest.h>
 #include <qjulia/rotation.h>
 
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -11,6 +14,8 @@
 
 #include "src/embree/device.h"
 #include "src/embree/scene.h"
+#include "src/render/fractal_geometry.h"
+#include "src/render/marcher.h"
 #include "src/render/renderer.h"
 
 namespace qjulia {
@@ -27,7 +32,7 @@ struct Hit {
 
 Hit intersect1(const embree::Scene& scene, const Vec3<double>& o, const Vec3<double>& d,
                unsigned mask = embree::kEverythingMask) {
-    embree::QueryContext context;
+    render::QueryContext context;
     RTCRayHit rh{};
     rh.ray.org_x = float(o.x), rh.ray.org_y = float(o.y), rh.ray.org_z = float(o.z);
     rh.ray.dir_x = float(d.x), rh.ray.dir_y = float(d.y), rh.ray.dir_z = float(d.z);
@@ -66,7 +71,7 @@ TEST(EmbreeDevice, ErrorCallbackBecomesAnEmbreeErrorWithEmbreesMessage) {
     try {
         device.check("the test's call");
         FAIL() << "no error was raised";
-    } catch (const embree::EmbreeError& e) {
+    } catch (const qjulia::EmbreeError& e) {
         const std::string what = e.what();
         EXPECT_NE(what.find("the test's call failed"), std::string::npos) << what;
         EXPECT_NE(what.find("invalid operation"), std::string::npos) << what;
@@ -80,7 +85,7 @@ TEST(EmbreeDevice, UnknownConfigurationFailsCleanly) {
     try {
         embree::Device device("threads=abc");
         FAIL() << "the device was created";
-    } catch (const embree::EmbreeError& e) {
+    } catch (const qjulia::EmbreeError& e) {
         EXPECT_NE(std::string(e.what()).find("cannot create the Embree device: unknown"),
                   std::string::npos)
             << e.what();
@@ -238,16 +243,83 @@ TEST(EmbreePrimitives, MeshTrianglesAreTransformed) {
     EXPECT_FALSE(intersect1(scene, {2, 2, 0}, {0, 0, -1}).hit);  // beyond its hypotenuse
 }
 
+// ---- The generic user-geometry hook ---------------------------------------------------------
+
+// A unit sphere at `centre` as another room would add a shape: bounds and a packet tracer.
+class AnalyticSphere : public embree::UserGeometry {
+  public:
+    explicit AnalyticSphere(Vec3<double> centre) : centre_(centre) {}
+    embree::Bounds bounds() const override {
+        return {centre_ - Vec3<double>{1, 1, 1}, centre_ + Vec3<double>{1, 1, 1}, false};
+    }
+    void trace(const embree::RayPacket& rays, unsigned mask) const override {
+        ++packets;
+        for (unsigned i = 0; i < rays.size(); ++i) {
+            if (!rays.active(i, mask)) continue;
+            const Vec3<double> o = rays.origin(i), d = rays.direction(i);
+            const Vec3<double> oc = o - centre_;
+            const double a = dot(d, d), b = dot(oc, d), c = dot(oc, oc) - 1;
+            const double disc = b * b - a * c;
+            if (disc < 0) continue;
+            const double t = (-b - std::sqrt(disc)) / a;
+            if (t < rays.tnear(i) || t > rays.tfar(i)) continue;
+            rays.recordHit(i, float(t), normalize(o + d * t - centre_));
+        }
+    }
+    mutable std::atomic<int> packets{0};
+
+  private:
+    Vec3<double> centre_;
+};
+
+TEST(EmbreeUserGeometry, AnotherRoomsShapeIsIntersectedAndOccludesThroughTheHook) {
+    embree::Device device;
+    const AnalyticSphere sphere({0, 0, -3});
+    struct Nothing : embree::UserGeometry {
+        embree::Bounds bounds() const override { return {{0, 0, 0}, {0, 0, 0}, true}; }
+        void trace(const embree::RayPacket&, unsigned) const override { ADD_FAILURE(); }
+    } nothing;
+    ObjectDesc aside = object(ObjectType::Sphere);  // a surface well away from the rays
+    aside.point = {10, 10, 10};
+    embree::Scene scene(device, {aside},
+                        {{&sphere, 7, embree::userGeometryMask(0)},
+                         {&nothing, 8, embree::userGeometryMask(1)}});
+    // Straight at it: the near side, at t = 2.5, with the outward normal and its geometry ID.
+    const Hit h = intersect1(scene, {0, 0, 0.5}, {0, 0, -1});
+    ASSERT_TRUE(h.hit);
+    EXPECT_NEAR(h.t, 2.5, 1e-5);
+    EXPECT_EQ(h.geomID, 7u);
+    EXPECT_NEAR(h.normal.z, 1, 1e-5);
+    // A direction of length 2: t is in the ray's own units.
+    EXPECT_NEAR(intersect1(scene, {0, 0, 0.5}, {0, 0, -2}).t, 1.25, 1e-5);
+    // Beside it, and with the surfaces' mask alone: the hook is not asked.
+    EXPECT_FALSE(intersect1(scene, {3, 0, 0.5}, {0, 0, -1}).hit);
+    const int before = sphere.packets.load();
+    const Hit surfacesOnly = intersect1(scene, {0, 0, 0.5}, {0, 0, -1}, embree::kSurfaceMask);
+    EXPECT_FALSE(surfacesOnly.hit);
+    EXPECT_EQ(sphere.packets.load(), before);
+    // Occlusion: blocked before tfar, open when tfar stops short of it.
+    for (float tfar : {10.0f, 1.0f}) {
+        RTCRay ray{};
+        ray.org_x = 0, ray.org_y = 0, ray.org_z = 0.5f;
+        ray.dir_x = 0, ray.dir_y = 0, ray.dir_z = -1;
+        ray.tnear = 0, ray.tfar = tfar, ray.mask = embree::userGeometryMask(0);
+        render::QueryContext context;
+        rtcOccluded1(scene.get(), &context.embree, &ray);
+        EXPECT_EQ(ray.tfar < 0, tfar > 2.5f) << tfar;
+    }
+}
+
 TEST(EmbreePrimitives, MasksSeparateSurfacesFromTheFractal) {
     embree::Device device;
     const Scene defaults;
     const PreparedFractal<float> fractal = render::prepareFloatFractal(defaults.fractal.params);
     const render::Marcher marcher(fractal, 1, 256, Kernel::scalar());
-    const embree::FractalObject fractalObject{&marcher, fractal.bounds, {}};
+    const render::FractalGeometry fractalObject(marcher, fractal.bounds, {});
     ObjectDesc wall = object(ObjectType::Plane);
     wall.point = {0, 0, -3};
     wall.normal = {0, 0, 1};
-    embree::Scene scene(device, {wall}, {&fractalObject});
+    embree::Scene scene(device, {wall}, {{&fractalObject, kFractalId, embree::userGeometryMask(0)}});
     const Hit everything = intersect1(scene, {0, 0, 5}, {0, 0, -1});
     const Hit surfaces = intersect1(scene, {0, 0, 5}, {0, 0, -1}, embree::kSurfaceMask);
     ASSERT_TRUE(everything.hit && surfaces.hit);
@@ -330,11 +402,11 @@ TEST_F(FractalPackets, EveryPacketSizeAgreesWithTheMarcher) {
     ASSERT_GT(std::count(hit.begin(), hit.end(), 1), 20) << "the rays should mostly find the set";
 
     embree::Device device;
-    const embree::FractalObject object{&marcher, fractal.bounds, {}};
-    embree::Scene scene(device, {}, {&object});
+    const render::FractalGeometry object(marcher, fractal.bounds, {});
+    embree::Scene scene(device, {}, {{&object, kFractalId, embree::userGeometryMask(0)}});
     for (int n : {1, 4, 8, 16}) {
         std::array<uint64_t, 17> sizes{};
-        embree::QueryContext context;
+        render::QueryContext context;
         context.epsBase = 0;
         context.epsSlope = slope;
         context.packetSizes = &sizes;
@@ -392,9 +464,9 @@ TEST_F(FractalPackets, OcclusionAgreesWithTheMarcherAndHonoursTfar) {
     std::vector<double> t;
     reference(0.004f, hit, t);
     embree::Device device;
-    const embree::FractalObject object{&marcher, fractal.bounds, {}};
-    embree::Scene scene(device, {}, {&object});
-    embree::QueryContext context;
+    const render::FractalGeometry object(marcher, fractal.bounds, {});
+    embree::Scene scene(device, {}, {{&object, kFractalId, embree::userGeometryMask(0)}});
+    render::QueryContext context;
     context.epsBase = 0;
     context.epsSlope = 0.004f;
     for (std::size_t start = 0; start < origins.size(); start += 16) {
@@ -420,8 +492,8 @@ TEST(FractalUserGeometry, BoundsFollowTheTransform) {
     moved.translate = {10, 0, 0};
     moved.scale = 0.5;
     embree::Device device;
-    const embree::FractalObject object{&marcher, fractal.bounds, moved};
-    embree::Scene scene(device, {}, {&object});
+    const render::FractalGeometry object(marcher, fractal.bounds, moved);
+    embree::Scene scene(device, {}, {{&object, kFractalId, embree::userGeometryMask(0)}});
     RTCBounds bounds;
     rtcGetSceneBounds(scene.get(), &bounds);
     const double r = fractal.bounds.radius * 1.001 * 0.5;
@@ -429,8 +501,8 @@ TEST(FractalUserGeometry, BoundsFollowTheTransform) {
     EXPECT_NEAR(bounds.upper_x, 10 + 0.5 * fractal.bounds.center.x + r, 1e-4);
     // A ray through the moved set hits it at half the distance it had from twice as far away in
     // the unmoved scene; the original place is empty.
-    const embree::FractalObject inPlace{&marcher, fractal.bounds, {}};
-    embree::Scene unmoved(device, {}, {&inPlace});
+    const render::FractalGeometry inPlace(marcher, fractal.bounds, {});
+    embree::Scene unmoved(device, {}, {{&inPlace, kFractalId, embree::userGeometryMask(0)}});
     const Hit original = intersect1(unmoved, {0, 0, 10}, {0, 0, -1});
     const Hit scaled = intersect1(scene, {10, 0, 5}, {0, 0, -1});
     ASSERT_TRUE(original.hit && scaled.hit);

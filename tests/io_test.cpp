@@ -18,8 +18,8 @@
 namespace qjulia::io {
 namespace {
 
-render::Framebuffer smallFramebuffer(int w, int h) {
-    render::Framebuffer fb;
+util::Framebuffer smallFramebuffer(int w, int h) {
+    util::Framebuffer fb;
     fb.width = w;
     fb.height = h;
     const std::size_t n = std::size_t(w) * h;
@@ -49,7 +49,7 @@ std::filesystem::path emptyFolder(const std::string& name) {
 }
 
 TEST(ImageWriter, ExrChannelsMetadataAndDataWindow) {
-    const render::Framebuffer fb = smallFramebuffer(8, 4);
+    const util::Framebuffer fb = smallFramebuffer(8, 4);
     WriteRequest r;
     r.framebuffer = &fb;
     r.fullWidth = 32;
@@ -98,7 +98,7 @@ TEST(ImageWriter, PreviewsAndFormatsByExtension) {
     EXPECT_EQ(formatForPath("a.jpeg"), ImageFormat::Jpeg);
     EXPECT_EQ(formatForPath("a.tif"), ImageFormat::Tiff);
     EXPECT_THROW(formatForPath("a.gif2"), std::invalid_argument);
-    const render::Framebuffer fb = smallFramebuffer(4, 4);
+    const util::Framebuffer fb = smallFramebuffer(4, 4);
     WriteRequest r;
     r.framebuffer = &fb;
     r.fullWidth = r.fullHeight = 4;
@@ -116,7 +116,7 @@ TEST(ImageWriter, PreviewsAndFormatsByExtension) {
 }
 
 TEST(ImageWriter, FailuresLeaveNothingBehind) {
-    const render::Framebuffer fb = smallFramebuffer(4, 4);
+    const util::Framebuffer fb = smallFramebuffer(4, 4);
     WriteRequest r;
     r.framebuffer = &fb;
     r.fullWidth = r.fullHeight = 4;
@@ -141,7 +141,7 @@ TEST(ImageWriter, FailuresLeaveNothingBehind) {
 }
 
 TEST(ImageStream, BandsMakeTheSameFileAsAWholeWrite) {
-    render::Framebuffer fb = smallFramebuffer(8, 10);
+    util::Framebuffer fb = smallFramebuffer(8, 10);
     for (std::size_t i = 0; i < fb.rgba.size(); ++i) fb.rgba[i] = float(i % 97) / 97;
     for (std::size_t i = 0; i < fb.depth.size(); ++i) fb.depth[i] = float(i);
     WriteRequest r;
@@ -154,11 +154,11 @@ TEST(ImageStream, BandsMakeTheSameFileAsAWholeWrite) {
     {
         ImageStream stream(banded.string(), r, 8, 10);
         for (int y0 = 0; y0 < 10; y0 += 3) {
-            render::Framebuffer band;
+            util::Framebuffer band;
             band.width = 8;
             band.height = std::min(3, 10 - y0);
-            auto rows = [&](const render::PixelBuffer& v, int channels) {
-                return render::PixelBuffer(
+            auto rows = [&](const util::PixelBuffer& v, int channels) {
+                return util::PixelBuffer(
                     v.begin() + std::size_t(y0) * 8 * channels,
                     v.begin() + std::size_t(y0 + band.height) * 8 * channels);
             };
@@ -179,7 +179,7 @@ TEST(ImageStream, BandsMakeTheSameFileAsAWholeWrite) {
 }
 
 TEST(ImageStream, AnAbandonedStreamLeavesNothingAndKeepsTheOldFile) {
-    const render::Framebuffer fb = smallFramebuffer(4, 4);
+    const util::Framebuffer fb = smallFramebuffer(4, 4);
     WriteRequest r;
     r.framebuffer = &fb;
     r.fullWidth = r.fullHeight = 4;
@@ -244,7 +244,7 @@ TEST(HalfPack, EveryTargetRoundsAsImath) {
 
 // RGBA is stored as half floats, rounded as Imath rounds, with AOVs beside it or without.
 TEST(ImageWriter, RgbaIsStoredAsImathHalves) {
-    render::Framebuffer fb = smallFramebuffer(13, 7);
+    util::Framebuffer fb = smallFramebuffer(13, 7);
     std::mt19937 random(7);
     for (float& value : fb.rgba)
         value = std::ldexp(std::uniform_real_distribution<float>(0, 1)(random),
@@ -267,7 +267,7 @@ TEST(ImageWriter, RgbaIsStoredAsImathHalves) {
             ASSERT_EQ(stored[i], Imath::half(fb.rgba[i]).bits())
                 << fb.rgba[i] << " at " << i << ", " << aovs.size() << " AOVs";
         if (!aovs.empty()) {
-            render::PixelBuffer depth(fb.depth.size());
+            util::PixelBuffer depth(fb.depth.size());
             ASSERT_TRUE(in->read_image(0, 0, 4, 5, OIIO::TypeDesc::FLOAT, depth.data()));
             EXPECT_EQ(depth, fb.depth);
         }

@@ -7,6 +7,7 @@
 
 #include <qjulia/fractal.h>
 #include <qjulia/quaternion.h>
+#include <qjulia/rotation.h>
 #include <qjulia/vec.h>
 
 #include <array>
@@ -53,6 +54,18 @@ struct Transform {
                scale == 1;
     }
 };
+
+// The object-to-world map of a transform and its inverse. The identity is the common case
+// (every [fractal]), and skipping its rotation and division leaves a point exactly as it is.
+// Inline: the renderer maps every primary and shadow ray.
+inline Vec3<double> toWorld(const Transform& t, const Vec3<double>& p) {
+    if (t.isIdentity()) return p;
+    return rotate(t.rotation, p * t.scale) + t.translate;
+}
+inline Vec3<double> toObject(const Transform& t, const Vec3<double>& p) {
+    if (t.isIdentity()) return p;
+    return rotateFrame(t.rotation, p - t.translate) / t.scale;
+}
 
 enum class Coloring { Flat, Trap, Iterations };
 

@@ -1,9 +1,11 @@
 // src/anim/contact_sheet.cpp
 #include "src/anim/contact_sheet.h"
+#include "src/util/atomic_file.h"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <fmt/format.h>
+#include <qjulia/error.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -20,7 +22,7 @@ constexpr int kGap = 4;  // pixels between cells
 OIIO::ImageBuf loadCell(const std::string& path, double exposure) {
     OIIO::ImageBuf image(path);
     if (!image.read(0, 0, true, OIIO::TypeDesc::FLOAT))
-        throw std::runtime_error(
+        throw IoError(
             fmt::format("contact sheet: cannot read {}: {}", path, image.geterror()));
     const int rgb[] = {0, 1, 2};
     OIIO::ImageBuf colour = OIIO::ImageBufAlgo::channels(image, 3, rgb);
@@ -38,7 +40,7 @@ OIIO::ImageBuf loadCell(const std::string& path, double exposure) {
 
 void writeContactSheet(const std::string& path, const std::vector<SheetCell>& cells, int columns,
                        double exposure) {
-    if (cells.empty()) throw std::runtime_error("contact sheet: no images");
+    if (cells.empty()) throw IoError("contact sheet: no images");
     std::vector<OIIO::ImageBuf> images;
     int cellWidth = 0, cellHeight = 0;
     for (const SheetCell& cell : cells) {
@@ -61,28 +63,17 @@ void writeContactSheet(const std::string& path, const std::vector<SheetCell>& ce
         const int x = kGap + int(i % columns) * (cellWidth + kGap);
         const int y = kGap + int(i / columns) * (cellHeight + labelHeight + kGap);
         if (!OIIO::ImageBufAlgo::paste(sheet, x, y, 0, 0, images[i]))
-            throw std::runtime_error("contact sheet: " + sheet.geterror());
+            throw IoError("contact sheet: " + sheet.geterror());
         // A missing font must not lose the sheet: the images are what matters.
         (void)OIIO::ImageBufAlgo::render_text(sheet, x + 2, y + cellHeight + fontSize + 1,
                                               cells[i].label, fontSize, "DejaVuSans", ink);
     }
 
-    const std::filesystem::path target(path);
-    const std::filesystem::path temporary =
-        target.parent_path() / fmt::format(".{}.tmp-{}{}", target.stem().string(), ::getpid(),
-                                           target.extension().string());
+    util::AtomicFile file(path);
     sheet.set_write_format(OIIO::TypeDesc::UINT8);
-    if (!sheet.write(temporary.string())) {
-        std::error_code ignored;
-        std::filesystem::remove(temporary, ignored);
-        throw std::runtime_error(fmt::format("cannot write {}: {}", path, sheet.geterror()));
-    }
-    std::error_code error;
-    std::filesystem::rename(temporary, target, error);
-    if (error) {
-        std::filesystem::remove(temporary, error);
-        throw std::runtime_error(fmt::format("cannot write {}: {}", path, error.message()));
-    }
+    if (!sheet.write(file.temporaryPath()))
+        throw IoError(fmt::format("cannot write {}: {}", path, sheet.geterror()));
+    file.commit();
 }
 
 }  // namespace qjulia::anim

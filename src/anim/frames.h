@@ -5,6 +5,8 @@
 // of a job array are disjoint and together cover the range, whatever order they run in.
 #pragma once
 
+#include <qjulia/error.h>
+
 #include <cstdlib>
 #include <optional>
 #include <stdexcept>
@@ -12,12 +14,6 @@
 #include <vector>
 
 namespace qjulia::anim {
-
-// A bad --frames, --shard or output pattern (exit code 2).
-class UsageError : public std::invalid_argument {
-  public:
-    using std::invalid_argument::invalid_argument;
-};
 
 struct FrameRange {
     int first = 0, last = 0, step = 1;  // inclusive

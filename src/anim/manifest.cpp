@@ -1,8 +1,10 @@
 // src/anim/manifest.cpp
 #include "src/anim/manifest.h"
+#include "src/util/atomic_file.h"
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <qjulia/error.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -23,9 +25,9 @@ using nlohmann::json;
 class FileLock {
   public:
     explicit FileLock(const std::string& path) : fd_(::open(path.c_str(), O_RDWR | O_CREAT, 0644)) {
-        if (fd_ < 0) throw std::runtime_error(fmt::format("cannot open lock file {}", path));
+        if (fd_ < 0) throw IoError(fmt::format("cannot open lock file {}", path));
         while (::flock(fd_, LOCK_EX) != 0)
-            if (errno != EINTR) throw std::runtime_error(fmt::format("cannot lock {}", path));
+            if (errno != EINTR) throw IoError(fmt::format("cannot lock {}", path));
     }
     ~FileLock() { ::close(fd_); }  // closing releases the lock
     FileLock(const FileLock&) = delete;
@@ -97,23 +99,7 @@ void updateManifest(const std::string& path, const ManifestInfo& info,
                         {"count", info.count},
                         {"frames", frames}};
 
-    const std::string temporary = fmt::format("{}.tmp-{}", path, ::getpid());
-    {
-        std::ofstream out(temporary, std::ios::trunc);
-        out << manifest.dump(1) << '\n';
-        out.flush();
-        if (!out) {
-            std::filesystem::remove(temporary);
-            throw std::runtime_error(fmt::format("cannot write manifest {}", path));
-        }
-    }
-    std::error_code error;
-    std::filesystem::rename(temporary, path, error);
-    if (error) {
-        std::filesystem::remove(temporary);
-        throw std::runtime_error(
-            fmt::format("cannot write manifest {}: {}", path, error.message()));
-    }
+    util::writeFileAtomically(path, manifest.dump(1) + "\n");
 }
 
 }  // namespace qjulia::anim

@@ -31,7 +31,7 @@ struct ManifestInfo {
     int count = 0;        // frames or variants in the sequence
 };
 
-// Merges `records` (replacing any earlier record of the same item). Throws io::IoError-like
+// Merges `records` (replacing any earlier record of the same item). Throws qjulia::IoError-like
 // std::runtime_error when the directory cannot be written.
 void updateManifest(const std::string& path, const ManifestInfo& info,
                     const std::vector<FrameRecord>& records);

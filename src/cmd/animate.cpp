@@ -105,7 +105,7 @@ Plan makePlan(const AnimateArgs& args) {
                                    render::bytesPerPixel(scene, render::RenderOptions{}) +
                                64.0 * (1 << 20);
         if (planned > double(limit))
-            throw anim::UsageError(fmt::format(
+            throw qjulia::UsageError(fmt::format(
                 "frame {} ({}x{}) needs about {} of buffers, over the memory limit of {}; raise "
                 "--memory-limit or render it as a still, which streams",
                 item, scene.image.width, scene.image.height, formatBytes(planned),
@@ -307,7 +307,7 @@ int renderItems(const Plan& plan, const AnimateArgs& args) {
                 try {
                     if (!args.discard) io::writeImage(path, request);
                     record.status = "done";
-                } catch (const io::IoError& e) {
+                } catch (const qjulia::IoError& e) {
                     record.status = "failed";
                     record.error = e.what();
                     fmt::print(stderr, "qjulia: error: {}\n", e.what());
@@ -404,7 +404,7 @@ int runAnimate(const AnimateArgs& args) {
         int code = renderItems(plan, args);
         if (code == kOk && !args.contactSheet.empty()) code = assembleSheet(plan, args);
         return code;
-    } catch (const render::Interrupted&) {
+    } catch (const qjulia::Interrupted&) {
         // The frame being rendered is dropped; frames already handed to the writer were finished.
         fmt::print(stderr, "\nqjulia: interrupted; --resume carries on from here\n");
         return exitCodeForSignal();

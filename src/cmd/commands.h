@@ -2,12 +2,14 @@
 // (0 ok, 1 render or I/O failure, 2 bad input).
 #pragma once
 
+#include <qjulia/error.h>
+
 #include <string>
 #include <vector>
 
 namespace qjulia::cmd {
 
-enum ExitCode : int { kOk = 0, kFailure = 1, kBadInput = 2 };
+// Exit codes: kOk, kFailure, kBadInput and exitCodeFor, in qjulia/error.h.
 
 int runInfo();
 

@@ -36,7 +36,7 @@ int runInfo() {
     try {
         embree::Device device;
         fmt::print("Embree {}\n", device.version());
-    } catch (const embree::EmbreeError& e) {
+    } catch (const qjulia::EmbreeError& e) {
         fmt::print("Embree: unavailable ({})\n", e.what());
     }
     const int oiio = OIIO::openimageio_version();

@@ -20,7 +20,7 @@ inline int readInput(const std::string& scenePath, const std::function<void()>& 
     try {
         read();
         return kOk;
-    } catch (const scene::SceneError& e) {
+    } catch (const qjulia::SceneError& e) {
         fmt::print(stderr, "qjulia: error: {}\n", e.what());
     } catch (const std::invalid_argument& e) {
         fmt::print(stderr, "qjulia: error: {}\n", e.what());

@@ -9,12 +9,18 @@
 #include "src/cmd/commands.h"
 
 int main(int argc, char** argv) {
+    using namespace qjulia;
     using namespace qjulia::cmd;
     CLI::App app{"qjulia: a renderer for quaternion Julia and Mandelbrot fractals"};
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string(QJULIA_VERSION));
+    app.footer(
+        "Example:\n"
+        "  qjulia render scenes/default.toml -o out/default.exr --preview out/default.png\n\n"
+        "Each subcommand has --help. Manual: man qjulia; scene keys: docs/scene-format.md.");
     CLI::App* info =
         app.add_subcommand("info", "Show the version, SIMD targets, kernels and libraries");
+    info->footer("Example:\n  qjulia info\n\nManual: man qjulia.");
 
     RenderArgs render;
     CLI::App* renderCommand = app.add_subcommand("render", "Render a scene file to an image");
@@ -39,6 +45,12 @@ int main(int argc, char** argv) {
     renderCommand->add_option("--memory-limit", render.memoryLimit,
                               "Refuse renders whose buffers exceed this (default: 75% of RAM)");
     renderCommand->add_flag("-q,--quiet", render.quiet, "No progress output");
+    renderCommand->footer(
+        "Example:\n"
+        "  qjulia render scenes/default.toml -o out/c.exr --width 1920 --height 1080 \\\n"
+        "      --set 'fractal.c=[-0.4,0.6,0,0]' --preview out/c.png\n\n"
+        "Exit codes: 0 ok, 1 render or I/O failure, 2 bad input, 130/143 interrupted.\n"
+        "Manual: man qjulia; scene keys: docs/scene-format.md.");
 
     AnimateArgs animate;
     CLI::App* animateCommand = app.add_subcommand(
@@ -73,6 +85,12 @@ int main(int argc, char** argv) {
     animateCommand->add_flag("--discard", animate.discard,
                              "Render but write nothing (measures pure render time)");
     animateCommand->add_flag("-q,--quiet", animate.quiet, "No progress output");
+    animateCommand->footer(
+        "Examples:\n"
+        "  qjulia animate scenes/animation/rotation-4d.toml\n"
+        "  qjulia animate scenes/animation/sweep-c.toml --contact-sheet out/sweep-c/sheet.png\n"
+        "  sbatch --array=0-7 scripts/slurm/render-array.sbatch SCENE.toml 'out/f_####.exr'\n\n"
+        "Manual: man qjulia; farms: docs/farm.md; sequence keys: docs/scene-format.md.");
 
     try {
         app.parse(argc, argv);
@@ -87,7 +105,7 @@ int main(int argc, char** argv) {
         if (animateCommand->parsed()) return runAnimate(animate);
     } catch (const std::exception& e) {
         fmt::print(stderr, "qjulia: error: {}\n", e.what());
-        return kFailure;
+        return exitCodeFor(e);
     }
     return kBadInput;
 }

@@ -160,15 +160,15 @@ int runRender(const RenderArgs& args) {
             for (auto& file : files) file->write(band, y);
             writeSeconds += secondsBetween(sinkStart, std::chrono::steady_clock::now());
         });
-        if (options.cancel->load()) throw render::Interrupted();
+        if (options.cancel->load()) throw qjulia::Interrupted();
         const auto commitStart = std::chrono::steady_clock::now();
         for (auto& file : files) file->commit();
         writeSeconds += secondsBetween(commitStart, std::chrono::steady_clock::now());
-    } catch (const render::Interrupted&) {
+    } catch (const qjulia::Interrupted&) {
         files.clear();  // removes the temporary files
         fmt::print(stderr, "\nqjulia: interrupted; {} was not written\n", scene.output.path);
         return exitCodeForSignal();
-    } catch (const io::IoError& e) {
+    } catch (const qjulia::IoError& e) {
         files.clear();
         fmt::print(stderr, "qjulia: error: {}\n", e.what());
         return kFailure;

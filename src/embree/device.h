@@ -2,18 +2,14 @@
 // qjulia's.
 #pragma once
 
+#include <qjulia/error.h>
+
 #include <embree3/rtcore.h>
 
 #include <stdexcept>
 #include <string>
 
 namespace qjulia::embree {
-
-// An Embree call failed; the message carries Embree's error code and text.
-class EmbreeError : public std::runtime_error {
-  public:
-    explicit EmbreeError(const std::string& what) : std::runtime_error(what) {}
-};
 
 class Device {
   public:

@@ -7,11 +7,9 @@
 #include <cmath>
 #include <limits>
 
-#include "src/render/thread_edges.h"
+#include "src/util/thread_edges.h"
 
 namespace qjulia::embree {
-
-// ---- Object-to-world maps --------------------------------------------------------------------
 
 // ---- Analytic planes -------------------------------------------------------------------------
 
@@ -40,26 +38,6 @@ void inBuild() {}
 // range where its BVH builder keeps float precision.
 constexpr float kUnboundedExtent = 1e5f;
 
-Vec3<double> rayOrigin(RTCRayN* ray, unsigned n, unsigned i) {
-    return {RTCRayN_org_x(ray, n, i), RTCRayN_org_y(ray, n, i), RTCRayN_org_z(ray, n, i)};
-}
-Vec3<double> rayDirection(RTCRayN* ray, unsigned n, unsigned i) {
-    return {RTCRayN_dir_x(ray, n, i), RTCRayN_dir_y(ray, n, i), RTCRayN_dir_z(ray, n, i)};
-}
-
-void recordHit(RTCRayN* ray, RTCHitN* hit, unsigned n, unsigned i, float t,
-               const Vec3<double>& normal, unsigned geomID, const RTCIntersectContext* context) {
-    RTCRayN_tfar(ray, n, i) = t;
-    RTCHitN_Ng_x(hit, n, i) = float(normal.x);
-    RTCHitN_Ng_y(hit, n, i) = float(normal.y);
-    RTCHitN_Ng_z(hit, n, i) = float(normal.z);
-    RTCHitN_u(hit, n, i) = 0;
-    RTCHitN_v(hit, n, i) = 0;
-    RTCHitN_primID(hit, n, i) = 0;
-    RTCHitN_geomID(hit, n, i) = geomID;
-    RTCHitN_instID(hit, n, i, 0) = context->instID[0];
-}
-
 void planeBounds(const RTCBoundsFunctionArguments* args) {
     inBuild();
     const auto* plane = static_cast<const PlaneData*>(args->geometryUserPtr);
@@ -83,12 +61,12 @@ void planeBounds(const RTCBoundsFunctionArguments* args) {
 }
 
 // t of the ray's crossing with the plane, or NaN where it misses (or lies outside [tnear, tfar]).
-double planeCrossing(const PlaneData& plane, RTCRayN* ray, unsigned n, unsigned i) {
-    const Vec3<double> o = rayOrigin(ray, n, i), d = rayDirection(ray, n, i);
+double planeCrossing(const PlaneData& plane, const RayPacket& rays, unsigned i) {
+    const Vec3<double> o = rays.origin(i), d = rays.direction(i);
     const double facing = dot(plane.normal, d);
     if (std::abs(facing) < 1e-300) return NAN;
     const double t = dot(plane.normal, plane.point - o) / facing;
-    if (!(t >= RTCRayN_tnear(ray, n, i) && t <= RTCRayN_tfar(ray, n, i))) return NAN;
+    if (!(t >= rays.tnear(i) && t <= rays.tfar(i))) return NAN;
     if (plane.halfSize > 0) {
         const Vec3<double> q = o + d * t - plane.point;
         if (std::abs(dot(q, plane.axisU)) > plane.halfSize ||
@@ -98,102 +76,49 @@ double planeCrossing(const PlaneData& plane, RTCRayN* ray, unsigned n, unsigned 
     return t;
 }
 
-void planeIntersect(const RTCIntersectFunctionNArguments* args) {
-    const auto& plane = *static_cast<const PlaneData*>(args->geometryUserPtr);
-    RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
-    RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
-    for (unsigned i = 0; i < args->N; ++i) {
-        if (args->valid[i] != -1) continue;
-        const double t = planeCrossing(plane, ray, args->N, i);
-        if (!std::isnan(t))
-            recordHit(ray, hit, args->N, i, float(t), plane.normal, args->geomID, args->context);
+// Intersection and occlusion alike: RayPacket::recordHit marks an occluded ray as blocked.
+void planeTrace(const PlaneData& plane, const RayPacket& rays) {
+    for (unsigned i = 0; i < rays.size(); ++i) {
+        if (!rays.active(i, kEverythingMask)) continue;
+        const double t = planeCrossing(plane, rays, i);
+        if (!std::isnan(t)) rays.recordHit(i, float(t), plane.normal);
     }
+}
+
+void planeIntersect(const RTCIntersectFunctionNArguments* args) {
+    planeTrace(*static_cast<const PlaneData*>(args->geometryUserPtr),
+               RayPacket(args->valid, RTCRayHitN_RayN(args->rayhit, args->N),
+                         RTCRayHitN_HitN(args->rayhit, args->N), args->N, args->geomID,
+                         args->context));
 }
 
 void planeOccluded(const RTCOccludedFunctionNArguments* args) {
-    const auto& plane = *static_cast<const PlaneData*>(args->geometryUserPtr);
-    for (unsigned i = 0; i < args->N; ++i) {
-        if (args->valid[i] != -1) continue;
-        if (!std::isnan(planeCrossing(plane, args->ray, args->N, i)))
-            RTCRayN_tfar(args->ray, args->N, i) = -std::numeric_limits<float>::infinity();
-    }
+    planeTrace(*static_cast<const PlaneData*>(args->geometryUserPtr),
+               RayPacket(args->valid, args->ray, nullptr, args->N, args->geomID, args->context));
 }
 
-// ---- The fractal's callbacks -----------------------------------------------------------------
+// ---- Other rooms' user geometry ----------------------------------------------------------------
 
-void fractalBounds(const RTCBoundsFunctionArguments* args) {
+void userBounds(const RTCBoundsFunctionArguments* args) {
     inBuild();
-    const auto& fractal = *static_cast<const FractalObject*>(args->geometryUserPtr);
-    const BoundingSphere<float>& s = fractal.bounds;
-    const Vec3<double> c =
-        toWorld(fractal.transform, Vec3<double>{s.center.x, s.center.y, s.center.z});
-    // Like the renderer's own clip: a little beyond the sphere, so grazing surfaces are kept.
-    const double r = s.radius * 1.001 * fractal.transform.scale;
-    *args->bounds_o = {float(c.x - r), float(c.y - r), float(c.z - r), 0,
-                       float(c.x + r), float(c.y + r), float(c.z + r), 0};
+    const Bounds b = static_cast<const UserGeometryEntry*>(args->geometryUserPtr)->geometry->bounds();
+    *args->bounds_o = {float(b.low.x), float(b.low.y), float(b.low.z), 0,
+                       float(b.high.x), float(b.high.y), float(b.high.z), 0};
 }
 
-// Marches the packet's active rays in the fractal's object space. With `anyHit`, rays that
-// reach the set are marked occluded; otherwise hits closer than tfar are recorded.
-void marchPacket(const FractalObject& fractal, const int* valid, RTCRayN* ray, RTCHitN* hit,
-                 unsigned n, unsigned geomID, const RTCIntersectContext* embreeContext,
-                 bool anyHit) {
-    const auto* context = reinterpret_cast<const QueryContext*>(embreeContext);
-    if (context->packetSizes && n <= 16) ++(*context->packetSizes)[n];
-    const Transform& transform = fractal.transform;
-
-    thread_local render::MarchRequest request;
-    thread_local render::MarchResult result;
-    thread_local std::vector<unsigned> lane;
-    thread_local std::vector<double> worldPerObject;  // Embree t units per object distance
-    request.clear();
-    request.placeHits = !anyHit;
-    lane.clear();
-    worldPerObject.clear();
-    for (unsigned i = 0; i < n; ++i) {
-        if (valid[i] != -1 || !(RTCRayN_mask(ray, n, i) & fractal.mask)) continue;
-        const Vec3<double> d = rayDirection(ray, n, i);
-        const double speed = length(d);  // Embree rays need not have unit directions
-        if (!(speed > 0)) continue;
-        const double scale = transform.scale / speed;
-        ObjectRay r;
-        if (!clipToFractal(fractal, rayOrigin(ray, n, i), d / speed,
-                           double(RTCRayN_tfar(ray, n, i)) * speed, r))
-            continue;
-        const double t0 = std::max(r.t0, RTCRayN_tnear(ray, n, i) / scale), t1 = r.t1;
-        if (!(t1 > t0)) continue;
-        // eps(t) = base + slope t in world distance is base / s + slope t' in object distance.
-        request.add(r.origin, r.direction, t0, t1, context->epsBase / transform.scale,
-                    context->epsSlope);
-        lane.push_back(i);
-        worldPerObject.push_back(scale);
-    }
-    if (lane.empty()) return;
-    fractal.marcher->march(request, result, context->stats);
-    for (std::size_t k = 0; k < lane.size(); ++k) {
-        if (!result.hit[k]) continue;
-        const unsigned i = lane[k];
-        const float t = float(result.t[k] * worldPerObject[k]);
-        if (!(t <= RTCRayN_tfar(ray, n, i))) continue;
-        if (anyHit) {
-            RTCRayN_tfar(ray, n, i) = -std::numeric_limits<float>::infinity();
-        } else {
-            // The normal is the estimate's gradient; the renderer evaluates it (with the colour
-            // inputs) for the hits that stay nearest, not for every candidate.
-            recordHit(ray, hit, n, i, t, {0, 0, 0}, geomID, embreeContext);
-        }
-    }
+void userIntersect(const RTCIntersectFunctionNArguments* args) {
+    const auto& entry = *static_cast<const UserGeometryEntry*>(args->geometryUserPtr);
+    entry.geometry->trace(RayPacket(args->valid, RTCRayHitN_RayN(args->rayhit, args->N),
+                                    RTCRayHitN_HitN(args->rayhit, args->N), args->N, args->geomID,
+                                    args->context),
+                          entry.mask);
 }
 
-void fractalIntersect(const RTCIntersectFunctionNArguments* args) {
-    marchPacket(*static_cast<const FractalObject*>(args->geometryUserPtr), args->valid,
-                RTCRayHitN_RayN(args->rayhit, args->N), RTCRayHitN_HitN(args->rayhit, args->N),
-                args->N, args->geomID, args->context, false);
-}
-
-void fractalOccluded(const RTCOccludedFunctionNArguments* args) {
-    marchPacket(*static_cast<const FractalObject*>(args->geometryUserPtr), args->valid, args->ray,
-                nullptr, args->N, args->geomID, args->context, true);
+void userOccluded(const RTCOccludedFunctionNArguments* args) {
+    const auto& entry = *static_cast<const UserGeometryEntry*>(args->geometryUserPtr);
+    entry.geometry->trace(
+        RayPacket(args->valid, args->ray, nullptr, args->N, args->geomID, args->context),
+        entry.mask);
 }
 
 // ---- Triangulated primitives -----------------------------------------------------------------
@@ -221,18 +146,19 @@ void boxTriangles(const ObjectDesc& box, std::vector<Vec3<float>>& positions,
 // ---- Scene -----------------------------------------------------------------------------------
 
 Scene::Scene(Device& device, const std::vector<ObjectDesc>& objects,
-             const std::vector<const FractalObject*>& fractals)
+             const std::vector<UserGeometryEntry>& userGeometries)
     : device_(device) {
     scene_ = rtcNewScene(device.get());
     device.check("rtcNewScene");
     try {
-        for (const FractalObject* fractal : fractals) addFractal(*fractal);
+        userGeometries_.reserve(userGeometries.size());  // Embree keeps pointers to them
+        for (const UserGeometryEntry& entry : userGeometries) addUserGeometry(entry);
         for (std::size_t i = 0; i < objects.size(); ++i) {
             const ObjectDesc& o = objects[i];
             const unsigned id = unsigned(kFirstObjectId + i);
             switch (o.type) {
                 case ObjectType::Fractal:
-                    continue;  // among `fractals`
+                    continue;  // among `userGeometries`
                 case ObjectType::Plane:
                     if (o.size > 0) {
                         // A finite plane is a square: two triangles, exact in float.
@@ -393,16 +319,17 @@ void Scene::addSphere(const ObjectDesc& o, unsigned id) {
     attach(device_, scene_, g, kSurfaceMask, id);
 }
 
-void Scene::addFractal(const FractalObject& fractal) {
-    if (fractal.bounds.empty) return;  // the slice misses the set: nothing to hit
+void Scene::addUserGeometry(const UserGeometryEntry& entry) {
+    if (entry.geometry->bounds().empty) return;  // nothing to hit
+    userGeometries_.push_back(entry);
     RTCGeometry g = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_USER);
     device_.check("rtcNewGeometry(user)");
     rtcSetGeometryUserPrimitiveCount(g, 1);
-    rtcSetGeometryUserData(g, const_cast<FractalObject*>(&fractal));
-    rtcSetGeometryBoundsFunction(g, fractalBounds, nullptr);
-    rtcSetGeometryIntersectFunction(g, fractalIntersect);
-    rtcSetGeometryOccludedFunction(g, fractalOccluded);
-    attach(device_, scene_, g, fractal.mask, fractal.id);
+    rtcSetGeometryUserData(g, &userGeometries_.back());
+    rtcSetGeometryBoundsFunction(g, userBounds, nullptr);
+    rtcSetGeometryIntersectFunction(g, userIntersect);
+    rtcSetGeometryOccludedFunction(g, userOccluded);
+    attach(device_, scene_, g, entry.mask, entry.id);
 }
 
 }  // namespace qjulia::embree

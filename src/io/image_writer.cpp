@@ -15,6 +15,7 @@
 #include <filesystem>
 
 #include "src/io/half_pack.h"
+#include "src/util/atomic_file.h"
 
 namespace qjulia::io {
 
@@ -48,11 +49,11 @@ void stampSequence(OIIO::ImageSpec& spec, const ImageMetadata& metadata) {
 // buffer each comes from.
 struct Channels {
     std::vector<std::string> names{"R", "G", "B", "A"};
-    std::vector<std::pair<render::PixelBuffer render::Framebuffer::*, int>> aovs;
+    std::vector<std::pair<util::PixelBuffer util::Framebuffer::*, int>> aovs;
 };
 
 Channels exrChannels(const std::vector<std::string>& aovs) {
-    using FB = render::Framebuffer;
+    using FB = util::Framebuffer;
     Channels c;
     for (const std::string& aov : aovs) {
         if (aov == "Z") c.names.push_back("Z"), c.aovs.push_back({&FB::depth, 1});
@@ -100,18 +101,6 @@ std::string hashText(const std::string& text) {
 }
 
 void encodeOnWritingThread() { OIIO::attribute("exr_threads", -1); }
-
-std::string temporaryPathFor(const std::string& path) {
-    // Unique across the hosts of a farm writing to one shared folder, and across threads: host,
-    // process and a counter. The extension stays, since OpenImageIO picks the format by it.
-    static std::atomic<unsigned> counter{0};
-    char host[64] = {};
-    if (::gethostname(host, sizeof host - 1) != 0) std::strcpy(host, "host");
-    const std::filesystem::path target(path);
-    const std::string name = fmt::format(".{}.tmp-{}-{}-{}{}", target.stem().string(), host,
-                                         ::getpid(), counter++, target.extension().string());
-    return (target.parent_path() / name).string();
-}
 
 // ---- Streaming -------------------------------------------------------------------------------
 
@@ -168,12 +157,13 @@ ImageStream::ImageStream(const std::string& path, const WriteRequest& request, i
     if (std::filesystem::is_directory(target, error))
         throw IoError(fmt::format("cannot write {}: it is a directory", path));
 
-    temporary_ = temporaryPathFor(path);
-    state_->out = OIIO::ImageOutput::create(temporary_);
+    file_ = std::make_unique<util::AtomicFile>(path);
+    const std::string& temporary = file_->temporaryPath();
+    state_->out = OIIO::ImageOutput::create(temporary);
     if (!state_->out) throw IoError(fmt::format("cannot write {}: {}", path, OIIO::geterror()));
     // EXR only: libtiff reads back what it wrote, which a write-only stream cannot give.
     if (format_ == ImageFormat::Exr && state_->out->supports("ioproxy")) {
-        state_->file = std::fopen(temporary_.c_str(), "wb");
+        state_->file = std::fopen(temporary.c_str(), "wb");
         if (!state_->file)
             throw IoError(fmt::format("cannot write {}: {}", path, std::strerror(errno)));
         state_->fileBuffer.reset(new char[State::kFileBufferBytes]);
@@ -220,7 +210,7 @@ ImageStream::ImageStream(const std::string& path, const WriteRequest& request, i
         stampSequence(spec, request.metadata);
         if (format_ == ImageFormat::Jpeg) spec.attribute("CompressionQuality", 92);
     }
-    if (!state_->out->open(temporary_, spec)) {
+    if (!state_->out->open(temporary, spec)) {
         const std::string why = state_->out->geterror();
         abandon();
         throw IoError(fmt::format("cannot write {}: {}", path, why));
@@ -233,11 +223,10 @@ ImageStream::~ImageStream() {
 
 void ImageStream::abandon() {
     state_->close();
-    std::error_code ignored;
-    if (!temporary_.empty()) std::filesystem::remove(temporary_, ignored);
+    if (file_) file_->abandon();
 }
 
-void ImageStream::write(const render::Framebuffer& band, int y) {
+void ImageStream::write(const util::Framebuffer& band, int y) {
     const std::size_t pixels = std::size_t(band.width) * band.height;
     const int y0 = state_->out->spec().y + y;
     bool ok;
@@ -289,14 +278,12 @@ void ImageStream::commit() {
         throw IoError(fmt::format("cannot write {}: {}", path_, state_->out->geterror()));
     if (!state_->close())
         throw IoError(fmt::format("cannot write {}: {}", path_, std::strerror(errno)));
-    std::error_code error;
-    std::filesystem::rename(temporary_, path_, error);
-    if (error) throw IoError(fmt::format("cannot write {}: {}", path_, error.message()));
+    file_->commit();
     committed_ = true;
 }
 
 void writeImage(const std::string& path, const WriteRequest& request) {
-    const render::Framebuffer& fb = *request.framebuffer;
+    const util::Framebuffer& fb = *request.framebuffer;
     ImageStream stream(path, request, fb.width, fb.height);
     stream.write(fb, 0);
     stream.commit();

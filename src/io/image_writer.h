@@ -6,20 +6,17 @@
 // renamed into place when complete, so the final name never holds a partial image.
 #pragma once
 
+#include <qjulia/error.h>
+
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "src/render/renderer.h"
+#include "src/util/atomic_file.h"
+#include "src/util/framebuffer.h"
 
 namespace qjulia::io {
-
-// The file could not be written (exit code 1).
-class IoError : public std::runtime_error {
-  public:
-    explicit IoError(const std::string& what) : std::runtime_error(what) {}
-};
 
 enum class ImageFormat { Exr, Png, Jpeg, Tiff };
 
@@ -34,7 +31,7 @@ struct ImageMetadata {
 };
 
 struct WriteRequest {
-    const render::Framebuffer* framebuffer = nullptr;
+    const util::Framebuffer* framebuffer = nullptr;
     int fullWidth = 0, fullHeight = 0;  // the whole image; the framebuffer may be a crop of it
     int originX = 0, originY = 0;       // the crop's corner: the EXR data window's origin
     std::vector<std::string> aovs;      // for EXR
@@ -60,13 +57,14 @@ class ImageStream {
     ImageStream& operator=(const ImageStream&) = delete;
 
     // Rows [y, y + band.height) of the crop, in order from the top.
-    void write(const render::Framebuffer& band, int y);
+    void write(const util::Framebuffer& band, int y);
     void commit();
 
   private:
     void abandon();
     struct State;
-    std::string path_, temporary_;
+    std::string path_;
+    std::unique_ptr<util::AtomicFile> file_;
     ImageFormat format_;
     int width_, height_;
     double exposure_;
@@ -79,10 +77,6 @@ class ImageStream {
 // writer that runs beside a render already using every core (qjulia animate): the pool hands
 // each line block over with a semaphore and a wake-up, which cost more CPU than the encoding.
 void encodeOnWritingThread();
-
-// `.name.tmp-HOST-PID-N.ext` beside `path`: unique across the hosts of a farm and the threads of a
-// process.
-std::string temporaryPathFor(const std::string& path);
 
 // FNV-1a, as 16 hex digits: the scene hash in image metadata.
 std::string hashText(const std::string& text);

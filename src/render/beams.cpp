@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "src/embree/scene.h"
+#include "src/render/fractal_geometry.h"
 #include "src/render/marcher.h"
 
 namespace qjulia::render {
@@ -41,11 +41,11 @@ void PrimaryBeams::march(const Camera& camera, int imageWidth, int imageHeight,
     const BoundingSphere<float>& bounds = fractal.bounds;
     if (camera.hasLens() || bounds.empty) return;
     const Vec3<double> centre{bounds.center.x, bounds.center.y, bounds.center.z};
-    const double sphereRadius = bounds.radius * 1.001;  // as embree::clipToFractal clips rays
+    const double sphereRadius = bounds.radius * kSphereMargin;  // as clipToFractal clips rays
 
     auto objectRay = [&](double px, double py) {
         const Ray world = camera.ray(px, py);
-        return Ray{embree::toObject(transform, world.origin),
+        return Ray{toObject(transform, world.origin),
                    transform.isIdentity() ? world.direction
                                           : rotateFrame(transform.rotation, world.direction)};
     };

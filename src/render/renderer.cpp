@@ -17,7 +17,7 @@
 #include "src/embree/device.h"
 #include "src/embree/scene.h"
 #include "src/render/marcher.h"
-#include "src/render/thread_edges.h"
+#include "src/util/thread_edges.h"
 #include "src/render/tile.h"
 
 namespace qjulia::render {
@@ -130,8 +130,8 @@ void renderBands(const Scene& scene, const RenderOptions& options, RenderStats& 
     std::optional<embree::Device> device;
     std::optional<embree::Scene> embreeScene;
     if (surfaces || options.fractalThroughEmbree) {
-        std::vector<const embree::FractalObject*> objects;
-        for (const auto& f : fractals) objects.push_back(&f->embree);
+        std::vector<embree::UserGeometryEntry> objects;
+        for (const auto& f : fractals) objects.push_back({&f->geometry, unsigned(f->id), f->mask});
         device.emplace();
         embreeScene.emplace(*device, scene.objects, objects);
     }
@@ -155,10 +155,10 @@ void renderBands(const Scene& scene, const RenderOptions& options, RenderStats& 
         fb.height = bandY1 - bandY0;
         const std::size_t pixels = std::size_t(fb.width) * fb.height;
         // Uninitialised (pixel_buffer.h): the tiles write every pixel of each.
-        resizeUninitialised(fb.rgba, 4 * pixels);
-        resizeUninitialised(fb.id, pixels);
+        util::resizeUninitialised(fb.rgba, 4 * pixels);
+        util::resizeUninitialised(fb.id, pixels);
         auto aov = [&](const char* name, PixelBuffer& buffer, std::size_t perPixel) {
-            if (wanted(name)) resizeUninitialised(buffer, perPixel * pixels);
+            if (wanted(name)) util::resizeUninitialised(buffer, perPixel * pixels);
         };
         aov("Z", fb.depth, 1);
         aov("N", fb.normal, 3);
@@ -195,14 +195,14 @@ void renderBands(const Scene& scene, const RenderOptions& options, RenderStats& 
                        std::min(ty0 + kTileSize, band.y1),
                        KernelStats{}};
         }
-        ParallelForEdges::beforeLoop();
+        util::ParallelForEdges::beforeLoop();
         tbb::parallel_for(tbb::blocked_range<TileJob*>(jobs.data(), jobs.data() + jobs.size(), 1),
                           [](const tbb::blocked_range<TileJob*>& r) {
-                              ParallelForEdges::bodyStarts();
+                              util::ParallelForEdges::bodyStarts();
                               for (TileJob* job = r.begin(); job != r.end(); ++job) runTile(*job);
-                              ParallelForEdges::bodyEnds();
+                              util::ParallelForEdges::bodyEnds();
                           });
-        ParallelForEdges::afterLoop();
+        util::ParallelForEdges::afterLoop();
         for (const TileJob& job : jobs) stats.kernel += job.stats;
         if (options.cancel && options.cancel->load()) throw Interrupted();
         sink(fb, bandY0 - crop.y0);

@@ -5,6 +5,8 @@
 // the pixel), so images are bit-identical for any thread count.
 #pragma once
 
+#include <qjulia/error.h>
+
 #include <qjulia/kernels.h>
 #include <qjulia/scene.h>
 
@@ -14,9 +16,12 @@
 #include <string>
 #include <vector>
 
-#include "src/render/pixel_buffer.h"
+#include "src/util/framebuffer.h"
 
 namespace qjulia::render {
+
+using util::Framebuffer;
+using util::PixelBuffer;
 
 // A sub-rectangle of the image, [x0, x1) x [y0, y1).
 struct Crop {
@@ -45,32 +50,9 @@ struct RenderOptions {
     bool primaryCones = true;
 };
 
-// The render was cancelled through RenderOptions::cancel.
-class Interrupted : public std::runtime_error {
-  public:
-    Interrupted() : std::runtime_error("interrupted") {}
-};
-
 // Buffer budget of one band: a 16384-pixel-wide poster renders in bands of 64 rows, so memory
 // stays O(band x width) for any image size.
 constexpr std::size_t kBandBytes = std::size_t(64) << 20;
-
-// Channel-interleaved float buffers over the crop. AOV buffers that were not asked for are
-// empty.
-// Every buffer holds one value (or 3, or 4) per pixel of the band, all written by the tiles.
-struct Framebuffer {
-    int width = 0, height = 0;
-    PixelBuffer rgba;        // 4 per pixel, linear
-    PixelBuffer depth;       // Z: distance along the ray; +inf for misses
-    PixelBuffer normal;      // 3 per pixel, world space
-    PixelBuffer position;    // 3 per pixel, world space
-    PixelBuffer id;          // 0 background, 1 fractal, 2 + i [[object]] i
-    PixelBuffer iterations;  // smooth iteration count at the hit
-    PixelBuffer steps;       // march steps of the pixel's first sample
-    PixelBuffer albedo;      // 3 per pixel: the surface colour before lighting
-    PixelBuffer shadow;      // intensity-weighted visibility of the lights, 1 = lit
-    PixelBuffer ao;          // ambient occlusion, 1 = open
-};
 
 struct RenderStats {
     double seconds = 0;       // the whole call, setup included

@@ -107,8 +107,8 @@ void marchFractals(const Context& c, RaySet& r, KernelStats& stats,
         marched.clear();
         sharedSteps.clear();
         for (std::size_t i = 0; i < r.size(); ++i) {
-            embree::ObjectRay o;
-            if (!embree::clipToFractal(f->embree, r.origin[i], r.direction[i], r.t[i], o)) continue;
+            ObjectRay o;
+            if (!f->geometry.clip(r.origin[i], r.direction[i], r.t[i], o)) continue;
             int32_t coneSteps = 0;
             if (coned) {
                 request.fallback.push_back(o.t0);
@@ -155,7 +155,7 @@ void traceEmbree(const Context& c, RaySet& r, unsigned mask, KernelStats& stats)
             continue;
         alignas(64) int valid[kPacket];
         alignas(64) RTCRayHit16 packet;
-        embree::QueryContext context;
+        QueryContext context;
         context.stats = &stats;
         context.epsBase = float(kInfinity), context.epsSlope = float(kInfinity);
         for (std::size_t j = 0; j < kPacket; ++j) {
@@ -215,7 +215,7 @@ void occludedEmbree(const Context& c, OcclusionRays& rays, bool surfacesOnly, Ke
             continue;
         alignas(64) int valid[kPacket];
         alignas(64) RTCRay16 packet;
-        embree::QueryContext context;
+        QueryContext context;
         context.stats = &stats;
         context.epsBase = float(kInfinity), context.epsSlope = 0;
         for (std::size_t j = 0; j < kPacket; ++j) {
@@ -264,7 +264,7 @@ void completeFractalHits(const Context& c, const FractalInstance& f, RaySet& r,
     iterations.resize(h);
     const Transform& transform = f.desc.transform;
     for (std::size_t k = 0; k < h; ++k) {
-        const Vec3<double> p = embree::toObject(transform, r.point[hits[k]]);
+        const Vec3<double> p = toObject(transform, r.point[hits[k]]);
         hx[k] = float(p.x), hy[k] = float(p.y), hz[k] = float(p.z);
     }
     DistanceOutputs<float> out;
@@ -309,7 +309,7 @@ void completeHits(const Context& c, RaySet& r, KernelStats& stats) {
         if (dot(normal, r.direction[i]) > 0) normal = -normal;
         r.normal[i] = normal;
         r.albedo[i] =
-            surfaceAlbedo(object.material, embree::toObject(object.transform, r.point[i]));
+            surfaceAlbedo(object.material, toObject(object.transform, r.point[i]));
     }
     thread_local std::vector<uint32_t> hits;
     for (const auto& f : c.fractals) {
@@ -366,8 +366,8 @@ void fractalShadow(const FractalInstance& f, const RaySet& r, const LightDesc& l
     for (std::size_t i = 0; i < r.size(); ++i) {
         if (r.id[i] == 0 || visibility[i] == 0) continue;
         const LightSample centre = lightCentre(light, from.marched[i]);
-        embree::ObjectRay o;
-        if (!embree::clipToFractal(f.embree, from.marched[i], centre.direction, centre.distance, o))
+        ObjectRay o;
+        if (!f.geometry.clip(from.marched[i], centre.direction, centre.distance, o))
             continue;
         // A penumbra of the light's own angular size: the same width a surface's sampled
         // shadow has, so the two agree where they meet.
@@ -438,7 +438,7 @@ void fractalOcclusion(const Context& c, const FractalInstance& f, const RaySet& 
         probed.push_back(uint32_t(i));
         for (int k = 1; k <= kProbes; ++k) {
             const Vec3<double> p =
-                embree::toObject(transform, r.point[i] + r.normal[i] * (radius * k / kProbes));
+                toObject(transform, r.point[i] + r.normal[i] * (radius * k / kProbes));
             px.push_back(float(p.x)), py.push_back(float(p.y)), pz.push_back(float(p.z));
         }
     }
@@ -479,7 +479,7 @@ void ambientOcclusion(const Context& c, const RaySet& r, const std::vector<Sampl
         if (r.id[i] == 0) continue;
         const FractalInstance* f = fractalOf(c, r.id[i]);
         const unsigned mask =
-            f ? embree::kEverythingMask & ~f->embree.mask : embree::kEverythingMask;
+            f ? embree::kEverythingMask & ~f->mask : embree::kEverythingMask;
         Vec3<double> a, b;
         orthonormalFrame(r.normal[i], a, b);
         for (int s = 0; s < settings.aoSamples; ++s) {

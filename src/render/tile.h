@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "src/embree/scene.h"
+#include "src/render/fractal_geometry.h"
 #include "src/render/marcher.h"
 #include "src/render/renderer.h"
 
@@ -34,8 +35,8 @@ struct FractalInstance {
           desc(desc),
           prepared(prepareFloatFractal(desc.params)),
           marcher(prepared, desc.detail, maxSteps, kernel),
-          embree{&marcher, prepared.bounds, desc.transform, unsigned(id),
-                 embree::fractalMask(index)} {}
+          geometry(marcher, prepared.bounds, desc.transform),
+          mask(embree::userGeometryMask(unsigned(index))) {}
     FractalInstance(const FractalInstance&) = delete;
     FractalInstance& operator=(const FractalInstance&) = delete;
 
@@ -43,7 +44,8 @@ struct FractalInstance {
     const FractalDesc& desc;
     PreparedFractal<float> prepared;  // object space
     Marcher marcher;
-    embree::FractalObject embree;
+    FractalGeometry geometry;  // in the Embree scene, with the fractal's ray mask
+    unsigned mask;
 };
 
 struct Context {

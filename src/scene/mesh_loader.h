@@ -6,6 +6,8 @@
 // against the file's size before anything is allocated.
 #pragma once
 
+#include <qjulia/error.h>
+
 #include <qjulia/scene.h>
 
 #include <array>
@@ -18,20 +20,6 @@
 namespace qjulia::scene {
 
 using qjulia::TriangleMesh;  // in scene.h: a scene's mesh objects carry theirs
-
-class MeshError : public std::runtime_error {
-  public:
-    MeshError(const std::string& file, int line, const std::string& message)
-        : std::runtime_error(file + ":" + std::to_string(line) + ": " + message),
-          file_(file),
-          line_(line) {}
-    const std::string& file() const { return file_; }
-    int line() const { return line_; }
-
-  private:
-    std::string file_;
-    int line_;
-};
 
 // By extension: .obj or .ply (case-insensitive). Throws MeshError.
 TriangleMesh loadMesh(const std::string& path);

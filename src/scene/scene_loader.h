@@ -4,6 +4,8 @@
 // suggestion for misspelt keys; the command line maps it to exit code 2.
 #pragma once
 
+#include <qjulia/error.h>
+
 #include <qjulia/scene.h>
 
 #include <stdexcept>
@@ -11,35 +13,6 @@
 #include <vector>
 
 namespace qjulia::scene {
-
-class SceneError : public std::runtime_error {
-  public:
-    SceneError(std::string file, int line, int column, std::string key, const std::string& message)
-        : std::runtime_error(format(file, line, column, key, message)),
-          file_(std::move(file)),
-          line_(line),
-          column_(column),
-          key_(std::move(key)),
-          message_(message) {}
-
-    const std::string& file() const { return file_; }
-    int line() const { return line_; }
-    int column() const { return column_; }
-    const std::string& key() const { return key_; }
-    // What is wrong, without the location.
-    const std::string& message() const { return message_; }
-
-  private:
-    static std::string format(const std::string& file, int line, int column, const std::string& key,
-                              const std::string& message) {
-        std::string where = file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ";
-        return where + (key.empty() ? "" : "'" + key + "': ") + message;
-    }
-    std::string file_;
-    int line_, column_;
-    std::string key_;
-    std::string message_;
-};
 
 // An override from the command line: `key.path=value`, the value in TOML syntax.
 struct Override {

@@ -149,7 +149,7 @@ std::vector<double> readValue(TableReader& t, const toml::node& node, const std:
 
 void readTrack(TableReader& t, const std::string& file, Sequence& sequence) {
     AnimatedTrack animated;
-    anim::Track& track = animated.track;
+    Track& track = animated.track;
     const toml::node* keyNode = t.get("key");
     if (!keyNode) t.failTable("a track needs key = \"scene.key.path\"");
     track.key = t.string("key", "");
@@ -162,15 +162,15 @@ void readTrack(TableReader& t, const std::string& file, Sequence& sequence) {
 
     const bool orientation = isOrientationKey(track.key);
     const int defaultMode =
-        int(orientation ? anim::Interpolation::Slerp : anim::Interpolation::Linear);
+        int(orientation ? Interpolation::Slerp : Interpolation::Linear);
     track.mode =
-        anim::Interpolation(t.choice("interpolation", defaultMode, anim::interpolationNames()));
+        Interpolation(t.choice("interpolation", defaultMode, interpolationNames()));
     if (const toml::node* n = t.node("interpolation")) {
-        if (orientation && track.mode != anim::Interpolation::Slerp &&
-            track.mode != anim::Interpolation::Step)
+        if (orientation && track.mode != Interpolation::Slerp &&
+            track.mode != Interpolation::Step)
             t.fail(*n, "interpolation",
                    "'" + track.key + "' is an orientation: use slerp (squad over 3+ keys) or step");
-        if (!orientation && track.mode == anim::Interpolation::Slerp)
+        if (!orientation && track.mode == Interpolation::Slerp)
             t.fail(*n, "interpolation",
                    "slerp is for the orientation keys (" + joinNames(orientationKeys()) + ")");
     }
@@ -186,7 +186,7 @@ void readTrack(TableReader& t, const std::string& file, Sequence& sequence) {
         const toml::node* frameNode = k.node("frame");
         const toml::node* valueNode = k.get("value");
         if (!frameNode || !valueNode) k.failTable("a key needs frame and value");
-        anim::Keyframe key;
+        Keyframe key;
         key.frame = k.number("frame", 0);
         key.value = readValue(k, *valueNode, "value");
         k.finish();
@@ -311,7 +311,7 @@ std::vector<ItemValue> itemValues(const Sequence& s, int item) {
             values.push_back({s.axes[a].key, s.axes[a].values[index[a]], &s.axes[a].where});
     } else {
         for (const AnimatedTrack& t : s.tracks)
-            values.push_back({t.track.key, anim::evaluate(t.track, item), &t.where});
+            values.push_back({t.track.key, evaluate(t.track, item), &t.where});
     }
     return values;
 }

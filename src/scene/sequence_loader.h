@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "src/anim/track.h"
+#include "src/scene/track.h"
 #include "src/scene/scene_loader.h"
 
 namespace qjulia::scene {
@@ -24,7 +24,7 @@ struct SourceLocation {
 };
 
 struct AnimatedTrack {
-    anim::Track track;
+    Track track;
     SourceLocation where;  // the track's `key`
 };
 

@@ -11,7 +11,7 @@ add_executable(qjulia_fuzz_scene scene_fuzz.cpp
     ${PROJECT_SOURCE_DIR}/src/scene/scene_loader.cpp
     ${PROJECT_SOURCE_DIR}/src/scene/sequence_loader.cpp
     ${PROJECT_SOURCE_DIR}/src/scene/mesh_loader.cpp
-    ${PROJECT_SOURCE_DIR}/src/anim/track.cpp)
+    ${PROJECT_SOURCE_DIR}/src/scene/track.cpp)
 target_include_directories(qjulia_fuzz_scene PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_fuzz_scene PRIVATE qjulia_math tomlplusplus::tomlplusplus fmt::fmt)
 target_compile_options(qjulia_fuzz_scene PRIVATE ${fuzz_flags})

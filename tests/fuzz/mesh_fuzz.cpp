@@ -25,11 +25,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::string_view bytes(reinterpret_cast<const char*>(data), size);
     try {
         check(qjulia::scene::parseObj(bytes, "fuzz.obj"));
-    } catch (const qjulia::scene::MeshError&) {
+    } catch (const qjulia::qjulia::MeshError&) {
     }
     try {
         check(qjulia::scene::parsePly(bytes, "fuzz.ply"));
-    } catch (const qjulia::scene::MeshError&) {
+    } catch (const qjulia::qjulia::MeshError&) {
     }
     return 0;
 }

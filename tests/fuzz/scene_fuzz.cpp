@@ -78,7 +78,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     try {
         const qjulia::Scene scene = qjulia::scene::parseScene(text, "fuzz.toml");
         checkScene(scene);
-    } catch (const qjulia::scene::SceneError&) {
+    } catch (const qjulia::qjulia::SceneError&) {
     }
     try {
         // A few items only: a million-frame sequence is valid input, not a hang.
@@ -87,7 +87,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         check(sequence.count() >= 1);
         checkScene(qjulia::scene::sceneFor(sequence, sequence.count() - 1));
         (void)sequence.label(sequence.count() / 2);
-    } catch (const qjulia::scene::SceneError&) {
+    } catch (const qjulia::qjulia::SceneError&) {
     }
     return 0;
 }

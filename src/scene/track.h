@@ -1,4 +1,4 @@
-// src/anim/track.h: one animated scene value, keyed at frames and interpolated between them.
+// src/scene/track.h: one animated scene value, keyed at frames and interpolated between them.
 //
 // Scalars and vectors interpolate component by component: `step` holds the last key, `linear`,
 // `smooth` (smoothstep ease, 3u^2 - 2u^3) and centripetal `catmull-rom` (Barry & Goldman's
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace qjulia::anim {
+namespace qjulia::scene {
 
 enum class Interpolation { Step, Linear, Smooth, CatmullRom, Slerp };
 
@@ -32,4 +32,4 @@ struct Track {
 // The track's value at `frame` (any real frame number).
 std::vector<double> evaluate(const Track& track, double frame);
 
-}  // namespace qjulia::anim
+}  // namespace qjulia::scene

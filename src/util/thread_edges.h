@@ -1,4 +1,4 @@
-// src/render/thread_edges.h: tell ThreadSanitizer what tbb::parallel_for guarantees.
+// src/util/thread_edges.h: tell ThreadSanitizer what tbb::parallel_for guarantees.
 //
 // parallel_for makes everything written before it visible to every body, and everything a body
 // writes visible after it returns. Debian's libtbb is not built with TSan, so those edges are
@@ -21,7 +21,7 @@ extern "C" void __tsan_acquire(void* address);
 extern "C" void __tsan_release(void* address);
 #endif
 
-namespace qjulia::render {
+namespace qjulia::util {
 
 // The sync addresses are process-wide, so that a loop body can reach them without reading its
 // own closure (TBB copies the body after any code of ours has run, so those reads would look racy
@@ -49,4 +49,4 @@ class ParallelForEdges {
     static inline char start_ = 0, end_ = 0;
 };
 
-}  // namespace qjulia::render
+}  // namespace qjulia::util

@@ -1,4 +1,4 @@
-// src/render/pixel_buffer.h: storage for frame buffers, allocated without being zeroed.
+// src/util/pixel_buffer.h: storage for frame buffers, allocated without being zeroed.
 //
 // A 1080p frame's buffers are tens of megabytes. Zero-filling them on one thread before the
 // tiles start, and then taking a page fault for every 4 KiB of them, cost several percent of a
@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-namespace qjulia::render {
+namespace qjulia::util {
 
 template <typename T>
 struct PixelAllocator {
@@ -66,4 +66,4 @@ inline void resizeUninitialised(PixelBuffer& buffer, std::size_t size) {
     buffer.resize(size);
 }
 
-}  // namespace qjulia::render
+}  // namespace qjulia::util

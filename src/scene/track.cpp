@@ -1,12 +1,12 @@
-// src/anim/track.cpp
-#include "src/anim/track.h"
+// src/scene/track.cpp: evaluating animation tracks at a frame.
+#include "src/scene/track.h"
 
 #include <qjulia/interpolation.h>
 
 #include <algorithm>
 #include <cmath>
 
-namespace qjulia::anim {
+namespace qjulia::scene {
 
 const std::vector<std::string>& interpolationNames() {
     static const std::vector<std::string> names{"step", "linear", "smooth", "catmull-rom", "slerp"};
@@ -107,4 +107,4 @@ std::vector<double> evaluate(const Track& track, double frame) {
     return from.value;
 }
 
-}  // namespace qjulia::anim
+}  // namespace qjulia::scene

@@ -1,0 +1,11 @@
+# render: the wavefront marcher, the primary cones, the fractals as Embree user geometry, the
+# stages of a tile and bands of tiles over threads.
+qjulia_add_room(render
+    SOURCES beams.cpp fractal_geometry.cpp marcher.cpp march_update.cpp renderer.cpp tile.cpp
+    ROOMS util kernels embree
+    PUBLIC TBB::tbb
+    PRIVATE hwy::hwy)
+# The marcher's SIMD update (Highway, every target like the kernels) must round exactly as the
+# scalar loop it replaced did: no FP contraction into FMAs.
+set_source_files_properties(march_update.cpp PROPERTIES
+    COMPILE_OPTIONS "-ffp-contract=off" COMPILE_DEFINITIONS "${QJULIA_HWY_DEFINITIONS}")

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# install_test.sh BUILD_DIR SOURCE_DIR: installs the build into a temporary prefix, checks what
+# the prefix holds, and builds and runs tests/consumer, an out-of-tree project that finds the
+# installed package with find_package(qjulia) and links qjulia::math and qjulia::kernels.
+set -euo pipefail
+build=$1
+source=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+cmake --install "$build" --prefix "$work/prefix" >"$work/install.log"
+for file in bin/qjulia include/qjulia/quaternion.h include/qjulia/kernels.h \
+            lib/cmake/qjulia/qjuliaConfig.cmake share/man/man1/qjulia.1 \
+            share/qjulia/scenes/default.toml share/doc/qjulia/LICENSE; do
+    if [ ! -e "$work/prefix/$file" ]; then
+        echo "install_test: $file is not installed" >&2
+        exit 1
+    fi
+done
+# The installed binary renders an installed scene.
+"$work/prefix/bin/qjulia" render "$work/prefix/share/qjulia/scenes/default.toml" \
+    -o "$work/default.png" --width 32 --height 18 -q >/dev/null
+[ -s "$work/default.png" ] || { echo "install_test: the installed qjulia rendered nothing" >&2; exit 1; }
+
+cmake -S "$source/tests/consumer" -B "$work/consumer" -DCMAKE_PREFIX_PATH="$work/prefix" \
+    -DCMAKE_BUILD_TYPE=Release >"$work/configure.log" || { cat "$work/configure.log" >&2; exit 1; }
+cmake --build "$work/consumer" >"$work/build.log" || { cat "$work/build.log" >&2; exit 1; }
+"$work/consumer/consumer"
