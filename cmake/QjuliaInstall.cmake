@@ -49,4 +49,6 @@ set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
 # Depends from the shared libraries the binaries link (dpkg-shlibdeps).
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_STRIP_FILES ON)
+# gzip, not xz: the static kernels library makes xz take minutes for little gain.
+set(CPACK_DEBIAN_COMPRESSION_TYPE gzip)
 include(CPack)

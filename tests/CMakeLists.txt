@@ -16,6 +16,7 @@ add_executable(qjulia_tests
     exactness_test.cpp
     anim_test.cpp
     sequence_test.cpp
+    cmd_test.cpp
     robustness_test.cpp
     mesh_test.cpp
     embree_test.cpp

@@ -1,12 +1,21 @@
-// tests/anim_test.cpp: frame selection, shards, output names and the shared manifest.
+// tests/anim_test.cpp: frame selection, shards, output names, the shared manifest, the
+// background writer and contact sheets.
 #include <fmt/format.h>
 
 #include <filesystem>
 #include <set>
 #include <thread>
 
+#include <OpenImageIO/imagebuf.h>
+
+#include <atomic>
+#include <chrono>
+
+#include "src/anim/contact_sheet.h"
 #include "src/anim/frames.h"
 #include "src/anim/manifest.h"
+#include "src/anim/serial_worker.h"
+#include "src/io/image_writer.h"
 #include "test_support.h"
 
 namespace qjulia::anim {
@@ -115,6 +124,99 @@ TEST(Manifest, ConcurrentWritersLoseNoRecord) {
     updateManifest(path, info, {{5, "failed", "x", "other", "1/4", "h", utcNow(), 0, "disk full"}});
     EXPECT_EQ(readManifest(path).at(5).error, "disk full");
     EXPECT_EQ(readManifest(path).size(), 200u);
+}
+
+
+// ---- The background writer -------------------------------------------------------------------
+
+TEST(SerialWorker, RunsTasksInOrderOneAtATimeAndFinishesThemAll) {
+    std::vector<int> order;
+    std::atomic<int> running{0}, overlap{0};
+    {
+        SerialWorker worker;
+        for (int i = 0; i < 50; ++i)
+            worker.submit([&, i] {
+                if (running.fetch_add(1) != 0) ++overlap;
+                order.push_back(i);  // only the worker's thread touches it
+                std::this_thread::sleep_for(std::chrono::microseconds(100));
+                running.fetch_sub(1);
+            });
+        worker.waitUntilAtMost(10);  // the render thread's back-pressure
+        EXPECT_GE(order.size(), 40u);
+        worker.drain();
+        EXPECT_EQ(order.size(), 50u);
+        for (int i = 0; i < 5; ++i) worker.submit([&, i] { order.push_back(50 + i); });
+    }  // the destructor runs what is still queued
+    ASSERT_EQ(order.size(), 55u);
+    for (int i = 0; i < 55; ++i) EXPECT_EQ(order[i], i);
+    EXPECT_EQ(overlap.load(), 0);
+}
+
+// ---- Contact sheets --------------------------------------------------------------------------
+
+// A width x height PNG of one colour, through the image writer.
+std::string solidImage(const std::string& path, int width, int height, float r, float g, float b) {
+    util::Framebuffer fb;
+    fb.width = width, fb.height = height;
+    fb.rgba.resize(std::size_t(4) * width * height);
+    for (std::size_t p = 0; p < fb.rgba.size() / 4; ++p) {
+        fb.rgba[4 * p] = r, fb.rgba[4 * p + 1] = g, fb.rgba[4 * p + 2] = b;
+        fb.rgba[4 * p + 3] = 1;
+    }
+    io::WriteRequest request;
+    request.framebuffer = &fb;
+    request.fullWidth = width, request.fullHeight = height;
+    io::writeImage(path, request);
+    return path;
+}
+
+TEST(ContactSheet, LaysTheCellsOutInRowsWithTheirColours) {
+    const std::string dir = ::testing::TempDir() + "/qjulia_sheet";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    // Linear 1.0 and 0.0 are sRGB 1.0 and 0.0 whatever the curve, so each cell's centre is exact.
+    const std::vector<SheetCell> cells{
+        {solidImage(dir + "/a.png", 40, 30, 1, 0, 0), "red"},
+        {solidImage(dir + "/b.png", 40, 30, 0, 1, 0), "green"},
+        {solidImage(dir + "/c.png", 40, 30, 0, 0, 1), "blue"}};
+    const std::string sheetPath = dir + "/sheet.png";
+    writeContactSheet(sheetPath, cells, 2);
+    OIIO::ImageBuf sheet(sheetPath);
+    ASSERT_TRUE(sheet.read(0, 0, true, OIIO::TypeDesc::FLOAT)) << sheet.geterror();
+    const int gap = 4;
+    // Two columns, two rows: the width is exact, the height holds two rows of cells and labels.
+    EXPECT_EQ(sheet.spec().width, 2 * (40 + gap) + gap);
+    EXPECT_GT(sheet.spec().height, 2 * (30 + gap) + gap);
+    const int rowHeight = (sheet.spec().height - gap) / 2;
+    auto centre = [&](int column, int row) {
+        float pixel[3];
+        sheet.getpixel(gap + column * (40 + gap) + 20, gap + row * rowHeight + 15, pixel, 3);
+        return std::array<float, 3>{pixel[0], pixel[1], pixel[2]};
+    };
+    EXPECT_EQ(centre(0, 0), (std::array<float, 3>{1, 0, 0}));
+    EXPECT_EQ(centre(1, 0), (std::array<float, 3>{0, 1, 0}));
+    EXPECT_EQ(centre(0, 1), (std::array<float, 3>{0, 0, 1}));
+    // The empty fourth cell is the background, neither black nor any cell's colour.
+    const std::array<float, 3> empty = centre(1, 1);
+    EXPECT_GT(empty[0], 0.f);
+    EXPECT_LT(empty[0], 0.5f);
+    EXPECT_EQ(empty[0], empty[1]);
+}
+
+TEST(ContactSheet, AMissingImageFailsAndLeavesThePreviousSheet) {
+    const std::string dir = ::testing::TempDir() + "/qjulia_sheet_missing";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const std::string sheetPath = dir + "/sheet.png";
+    writeContactSheet(sheetPath, {{solidImage(dir + "/a.png", 8, 8, 1, 1, 1), "a"}}, 1);
+    const auto before = std::filesystem::file_size(sheetPath);
+    EXPECT_THROW(writeContactSheet(sheetPath, {{dir + "/a.png", "a"}, {dir + "/gone.png", "b"}}, 2),
+                 IoError);
+    EXPECT_THROW(writeContactSheet(sheetPath, {}, 2), IoError);
+    EXPECT_EQ(std::filesystem::file_size(sheetPath), before);
+    int files = 0;
+    for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir)) ++files;
+    EXPECT_EQ(files, 2) << "a temporary file was left behind";
 }
 
 }  // namespace

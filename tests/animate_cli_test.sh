@@ -5,11 +5,9 @@ set -euo pipefail
 qjulia=$1
 work=$2
 scripts=$(cd "$(dirname "$0")/../scripts" && pwd)
-rm -rf "$work"
-mkdir -p "$work"
+. "$(dirname "$0")/cli_support.sh"
+fresh_workdir "$work"
 cd "$work"
-
-fail() { echo "FAIL: $*" >&2; exit 1; }
 
 cat >anim.toml <<'TOML'
 [image]

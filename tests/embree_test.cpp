@@ -281,9 +281,9 @@ TEST(EmbreeUserGeometry, AnotherRoomsShapeIsIntersectedAndOccludesThroughTheHook
     } nothing;
     ObjectDesc aside = object(ObjectType::Sphere);  // a surface well away from the rays
     aside.point = {10, 10, 10};
-    embree::Scene scene(device, {aside},
-                        {{&sphere, 7, embree::userGeometryMask(0)},
-                         {&nothing, 8, embree::userGeometryMask(1)}});
+    embree::Scene scene(
+        device, {aside},
+        {{&sphere, 7, embree::userGeometryMask(0)}, {&nothing, 8, embree::userGeometryMask(1)}});
     // Straight at it: the near side, at t = 2.5, with the outward normal and its geometry ID.
     const Hit h = intersect1(scene, {0, 0, 0.5}, {0, 0, -1});
     ASSERT_TRUE(h.hit);
@@ -306,7 +306,7 @@ TEST(EmbreeUserGeometry, AnotherRoomsShapeIsIntersectedAndOccludesThroughTheHook
         ray.tnear = 0, ray.tfar = tfar, ray.mask = embree::userGeometryMask(0);
         render::QueryContext context;
         rtcOccluded1(scene.get(), &context.embree, &ray);
-        EXPECT_EQ(ray.tfar < 0, tfar > 2.5f) << tfar;
+        EXPECT_EQ(ray.tfar<0, tfar> 2.5f) << tfar;
     }
 }
 
@@ -319,7 +319,8 @@ TEST(EmbreePrimitives, MasksSeparateSurfacesFromTheFractal) {
     ObjectDesc wall = object(ObjectType::Plane);
     wall.point = {0, 0, -3};
     wall.normal = {0, 0, 1};
-    embree::Scene scene(device, {wall}, {{&fractalObject, kFractalId, embree::userGeometryMask(0)}});
+    embree::Scene scene(device, {wall},
+                        {{&fractalObject, kFractalId, embree::userGeometryMask(0)}});
     const Hit everything = intersect1(scene, {0, 0, 5}, {0, 0, -1});
     const Hit surfaces = intersect1(scene, {0, 0, 5}, {0, 0, -1}, embree::kSurfaceMask);
     ASSERT_TRUE(everything.hit && surfaces.hit);

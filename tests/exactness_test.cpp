@@ -6,6 +6,7 @@
 
 #include "src/render/marcher.h"
 #include "src/render/renderer.h"
+#include "tests/render_support.h"
 #include "src/scene/scene_loader.h"
 
 namespace qjulia {
@@ -29,9 +30,8 @@ slice = { basis = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]] }
 shadows = false
 )",
                                           "exactness.toml");
-    render::RenderOptions options;
-    render::RenderStats stats;
-    const render::Framebuffer fb = render::renderScene(scene, options, stats);
+    const render::Framebuffer fb =
+        testing::renderForTest(scene, {.threads = 0, .allAovs = false});
 
     // The brute-force mask.
     FractalParams<float> params;

@@ -148,3 +148,98 @@ TYPED_TEST(InterpolationTest, SplinePassesThroughKeysSmoothly) {
 
 }  // namespace
 }  // namespace qjulia
+
+namespace qjulia {
+namespace {
+
+using testing::kPropertyCases;
+using testing::Random;
+using testing::Tolerance;
+
+// ---- Uneven key times, the antipode ----------------------------------------------------------
+
+// The angular velocity at time t, in rad per unit time and in the world frame, from one side of
+// t only (side -1: before, +1: after): the second-order one-sided difference of the rotation
+// logarithms relative to q(t), (4 L(h) - L(2h)) / 2h, so the curvature does not bias it.
+template <typename T>
+Vec3<T> angularVelocity(const QuaternionSpline<T>& spline, T t, T h, int side) {
+    const Quaternion<T> at = conjugate(spline.evaluate(t));
+    const Vec3<T> l1 = log(spline.evaluate(t + side * h) * at).vector();
+    const Vec3<T> l2 = log(spline.evaluate(t + side * 2 * h) * at).vector();
+    // Rotation angle is twice the logarithm's length.
+    return (l1 * T(4) - l2) * (T(2) / (T(2) * h) * T(side));
+}
+
+TYPED_TEST(InterpolationTest, SplineAngularVelocityIsContinuousForUnevenKeyTimes) {
+    using T = TypeParam;
+    // Four keys about z at 0, 0.3, 0.6 and 0.9 rad, at times 0, 10, 40, 45: the rates of the
+    // three segments are 0.03, 0.01 and 0.06 rad per unit time, and the spline must not jump
+    // between them at the keys.
+    const std::vector<T> times{0, 10, 40, 45};
+    std::vector<Quaternion<T>> keys;
+    for (T angle : {T(0), T(0.3), T(0.6), T(0.9)})
+        keys.push_back(fromAxisAngle(Vec3<T>{0, 0, 1}, angle));
+    const QuaternionSpline<T> spline(times, keys);
+    const T h = sizeof(T) == 4 ? T(0.05) : T(1e-2);
+    for (T key : {T(10), T(40)}) {
+        const Vec3<T> before = angularVelocity(spline, key, h, -1);
+        const Vec3<T> after = angularVelocity(spline, key, h, +1);
+        EXPECT_NEAR(before.z, after.z, T(0.01) * length(after))
+            << "at t = " << key << ": " << before.z << " before, " << after.z << " after";
+        EXPECT_NEAR(before.x, T(0), T(1e-4));
+        EXPECT_NEAR(before.y, T(0), T(1e-4));
+    }
+
+    // Random keys at random, uneven times: the speed and axis just before and just after each
+    // interior key agree to the finite differences' own error, and every key is passed through.
+    Random<T> rng(709);
+    for (int trial = 0; trial < kPropertyCases / 10; ++trial) {
+        std::vector<T> t{0};
+        std::vector<Quaternion<T>> q{rng.unitQuaternion()};
+        for (int k = 1; k < 5; ++k) {
+            t.push_back(t.back() + rng.uniform(0.5, 20));
+            q.push_back(q.back() * fromAxisAngle(rng.unitVec3(), rng.uniform(0.05, 0.8)));
+        }
+        const QuaternionSpline<T> random(t, q);
+        for (int k = 1; k + 1 < 5; ++k) {
+            ASSERT_TRUE(sameRotation(random.evaluate(t[k]), q[k], Tolerance<T>::kLoose * 10));
+            const T step = (sizeof(T) == 4 ? T(5e-3) : T(1e-4)) *
+                           std::min(t[k] - t[k - 1], t[k + 1] - t[k]);
+            const Vec3<T> before = angularVelocity(random, t[k], step, -1);
+            const Vec3<T> after = angularVelocity(random, t[k], step, +1);
+            // What the differences themselves err by: a per cent of the speed in float, where
+            // the step is large for its rounding, far less in double.
+            const T tol = (sizeof(T) == 4 ? T(0.01) : T(1e-4)) * (length(before) + length(after)) +
+                          (sizeof(T) == 4 ? T(1e-4) : T(1e-7));
+            ASSERT_LE(length(before - after), tol)
+                << "seed " << rng.seed() << " trial " << trial << " key " << k << " speeds "
+                << length(before) << " and " << length(after);
+        }
+    }
+}
+
+TYPED_TEST(InterpolationTest, SlerpNoFlipNearTheAntipodeEndsAtItsTarget) {
+    using T = TypeParam;
+    Random<T> rng(710);
+    for (int n = 0; n < kPropertyCases / 10; ++n) {
+        const Quaternion<T> a = rng.unitQuaternion();
+        // -a, moved off the antipode by less than the threshold below which slerpNoFlip cannot
+        // divide by sin θ.
+        const T offset = rng.uniform(T(1e-7), sizeof(T) == 4 ? T(5e-4) : T(5e-7));
+        const Quaternion<T> b = normalize(-a + rng.unitQuaternion() * offset);
+        ASSERT_LE(maxAbsDifference(slerpNoFlip(a, b, T(1)), b), Tolerance<T>::kTight * 4)
+            << "seed " << rng.seed() << " case " << n;
+        ASSERT_LE(maxAbsDifference(slerpNoFlip(a, b, T(0)), a), Tolerance<T>::kTight * 4);
+        // Unit and continuous along the way.
+        Quaternion<T> previous = a;
+        for (int i = 1; i <= 64; ++i) {
+            const Quaternion<T> s = slerpNoFlip(a, b, T(i) / 64);
+            ASSERT_NEAR(norm(s), T(1), Tolerance<T>::kTight * 4);
+            ASSERT_LT(angleBetween(previous, s), T(0.2)) << "case " << n << " step " << i;
+            previous = s;
+        }
+    }
+}
+
+}  // namespace
+}  // namespace qjulia

@@ -8,6 +8,7 @@
 
 #include "src/render/marcher.h"
 #include "src/render/renderer.h"
+#include "tests/render_support.h"
 #include "src/scene/scene_loader.h"
 
 namespace qjulia::render {
@@ -16,12 +17,7 @@ namespace {
 // ---- Helpers ---------------------------------------------------------------------------------
 
 Framebuffer render(const Scene& s, int threads = 2, bool throughEmbree = false) {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
-    RenderOptions options;
-    options.allAovs = true;
-    options.fractalThroughEmbree = throughEmbree;
-    RenderStats stats;
-    return renderScene(s, options, stats);
+    return testing::renderForTest(s, {.threads = threads, .fractalThroughEmbree = throughEmbree});
 }
 
 Vec3<double> aovVector(const render::PixelBuffer& v, std::size_t p) {

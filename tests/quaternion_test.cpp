@@ -232,3 +232,26 @@ TYPED_TEST(QuaternionTest, NoNanForFiniteInputs) {
 
 }  // namespace
 }  // namespace qjulia
+
+namespace qjulia {
+namespace {
+
+TYPED_TEST(QuaternionTest, NormalizeIsUnitFromSubnormalToHuge) {
+    using T = TypeParam;
+    const T tiny = std::numeric_limits<T>::denorm_min(), huge = std::numeric_limits<T>::max();
+    const T eps = std::numeric_limits<T>::epsilon();
+    for (const Quaternion<T>& q :
+         {Quaternion<T>{tiny, tiny, 0, 0}, Quaternion<T>{0, 0, 0, tiny},
+          Quaternion<T>{tiny * 3, -tiny, tiny * 2, tiny}, Quaternion<T>{huge, huge, huge, -huge},
+          Quaternion<T>{std::numeric_limits<T>::min(), 0, 0, std::numeric_limits<T>::min()}}) {
+        const Quaternion<T> u = normalize(q);
+        EXPECT_NEAR(norm(u), T(1), 4 * eps) << q.w << " " << q.x << " " << q.y << " " << q.z;
+    }
+    const Quaternion<T> u = normalize(Quaternion<T>{tiny, tiny, 0, 0});
+    EXPECT_NEAR(u.w, std::sqrt(T(0.5)), 2 * eps);
+    EXPECT_NEAR(u.x, std::sqrt(T(0.5)), 2 * eps);
+    EXPECT_THROW(normalize(Quaternion<T>{0, 0, 0, 0}), MathError);
+}
+
+}  // namespace
+}  // namespace qjulia

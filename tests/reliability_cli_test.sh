@@ -9,10 +9,9 @@ set -euo pipefail
 qjulia=$1
 work=$2
 scene=$(cd "$(dirname "$0")/../scenes" && pwd)/default.toml
-rm -rf "$work"
-mkdir -p "$work"
+. "$(dirname "$0")/cli_support.sh"
+fresh_workdir "$work"
 cd "$work"
-fail() { echo "FAIL: $*" >&2; exit 1; }
 
 # Milliseconds since the epoch.
 now() { date +%s%3N; }

@@ -10,6 +10,7 @@
 #include "src/render/march_update.h"
 #include "src/render/marcher.h"
 #include "src/render/renderer.h"
+#include "tests/render_support.h"
 #include "src/scene/scene_loader.h"
 
 namespace qjulia::render {
@@ -27,12 +28,7 @@ slice = { basis = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]] }
 }
 
 Framebuffer renderWith(const Scene& s, Kernel kernel, int threads) {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
-    RenderOptions options;
-    options.kernel = kernel;
-    options.allAovs = true;
-    RenderStats stats;
-    return renderScene(s, options, stats);
+    return testing::renderForTest(s, {.threads = threads, .kernel = kernel});
 }
 
 TEST(Renderer, BitIdenticalAtOneAndTwoThreads) {

@@ -1,6 +1,7 @@
 // tests/rotation_test.cpp: rotations of the seed's §3 and §5 (eqs. 13-19), and 4D rotations.
 #include <qjulia/rotation.h>
 
+#include <limits>
 #include <numbers>
 
 #include "test_support.h"
@@ -228,6 +229,77 @@ TYPED_TEST(RotationTest, PlaneRotationsOfR4) {
     }
     Plane4 plane;
     EXPECT_FALSE(parsePlane4("xx", plane));
+}
+
+}  // namespace
+}  // namespace qjulia
+
+namespace qjulia {
+namespace {
+
+// ---- Euler angles near the lock ----------------------------------------------------------------
+
+TYPED_TEST(RotationTest, EulerRebuildsTheRotationAsWellJustInsideTheLockBandAsOutside) {
+    using T = TypeParam;
+    const T eps = std::numeric_limits<T>::epsilon();
+    const T halfPi = std::numbers::pi_v<T> / 2;
+    Random<T> rng(509);
+    T worstInside = 0, worstOutside = 0;
+    for (int n = 0; n < kPropertyCases / 10; ++n) {
+        const T psi = rng.uniform(-3, 3), theta = rng.uniform(-3, 3);
+        // cos φ from well outside the band, across its edge (16 eps), down to the lock itself.
+        for (T cosPhi : {T(1e-2), T(1e-3), T(4) * std::sqrt(eps), T(64) * eps, T(20) * eps,
+                         T(12) * eps, T(4) * eps, eps, T(0)}) {
+            const T phi = (n % 2 ? 1 : -1) * (halfPi - std::asin(cosPhi));
+            const Quaternion<T> q = fromEuler(psi, phi, theta);
+            const EulerAngles<T> e = toEuler(q);
+            const T error = maxAbsDifference(toMatrix(fromEuler(e)), toMatrix(q));
+            (e.gimbalLock ? worstInside : worstOutside) = std::max(
+                e.gimbalLock ? worstInside : worstOutside, error);
+        }
+    }
+    // The rebuilt rotation errs at rounding level on both sides of the band's edge.
+    EXPECT_LE(worstOutside, T(64) * eps);
+    EXPECT_LE(worstInside, T(64) * eps);
+    EXPECT_GT(worstInside, T(0)) << "some cases fall inside the band";
+}
+
+// ---- Small-angle increments (seed eq. 20) -------------------------------------------------------
+
+TYPED_TEST(RotationTest, SmallAngleIncrementsDriftAndTheirRepairsRestoreARotation) {
+    using T = TypeParam;
+    Random<T> rng(510);
+    const T eps = std::numeric_limits<T>::epsilon();
+    Mat3<T> m = Mat3<T>::identity();
+    Quaternion<T> q{1, 0, 0, 0};
+    Quaternion<T> exact{1, 0, 0, 0};  // the same increments with their true sines and cosines
+    const int steps = 2000;
+    const T angle = T(2e-3);
+    for (int i = 0; i < steps; ++i) {
+        const T psi = rng.uniform(-angle, angle), phi = rng.uniform(-angle, angle),
+                theta = rng.uniform(-angle, angle);
+        // Eq. 20 is eq. 13 with cos = 1 and sin = the angle: to second order, the true matrix.
+        ASSERT_LE(maxAbsDifference(smallAngleMatrix(psi, phi, theta),
+                                   toMatrix(fromEuler(psi, phi, theta))),
+                  T(2) * angle * angle);
+        m = smallAngleMatrix(psi, phi, theta) * m;
+        q = smallAngleQuaternion(psi, phi, theta) * q;
+        exact = normalize(fromEuler(psi, phi, theta) * exact);
+    }
+    // The drift: the matrix is no longer orthogonal, the quaternion no longer unit.
+    const T orthogonalityError = maxAbsDifference(m.transposed() * m, Mat3<T>::identity());
+    const T normError = std::abs(norm(q) - T(1));
+    EXPECT_GT(orthogonalityError, T(steps) * angle * angle / 100);
+    EXPECT_GT(normError, T(steps) * angle * angle / 100);
+    // The repairs: M (M^T M)^(-1/2) is orthogonal again, q / ||q|| unit again, to rounding.
+    const Mat3<T> repaired = orthonormalizePolar(m);
+    EXPECT_LE(maxAbsDifference(repaired.transposed() * repaired, Mat3<T>::identity()), 64 * eps);
+    const Quaternion<T> unit = normalize(q);
+    EXPECT_NEAR(norm(unit), T(1), 4 * eps);
+    // Both repaired increments describe the same rotation, near the exact one: the approximation
+    // errs by the angles' squares each step, with no systematic drift left.
+    EXPECT_LE(maxAbsDifference(repaired, toMatrix(unit)), T(steps) * angle * angle);
+    EXPECT_LE(maxAbsDifference(toMatrix(unit), toMatrix(exact)), T(steps) * angle * angle);
 }
 
 }  // namespace

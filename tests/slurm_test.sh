@@ -12,18 +12,15 @@ set -euo pipefail
 qjulia=$1
 source_dir=$2
 work=$3
-rm -rf "$work"
-mkdir -p "$work"
-work=$(cd "$work" && pwd)
+. "$(dirname "$0")/cli_support.sh"
+fresh_workdir "$work"
 cluster="$work/cluster"
 sbatch_script="$source_dir/scripts/slurm/render-array.sbatch"
 
-fail() {
-    echo "FAIL: $*" >&2
+on_fail() {
     for log in "$cluster"/log/*.log "$work"/slurm-*.out; do
-        [ -f "$log" ] && { echo "== $log"; tail -n 15 "$log"; } >&2
+        [ -f "$log" ] && { echo "== $log"; tail -n 15 "$log"; }
     done
-    exit 1
 }
 trap 'bash "$source_dir/scripts/slurm/local-cluster.sh" stop "$cluster"' EXIT
 status=0

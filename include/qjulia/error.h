@@ -14,7 +14,8 @@
 
 namespace qjulia {
 
-// ---- Exit codes ----------------------------------------------------------------------------------
+// ---- Exit codes
+// ----------------------------------------------------------------------------------
 
 // The process exit codes of the qjulia command. An interrupted command exits with 128 + the
 // signal's number (130 for SIGINT, 143 for SIGTERM), which only the command line knows.
@@ -24,7 +25,8 @@ enum ExitCode : int {
     kBadInput = 2,  // the input is wrong: a flag, a scene, a mesh, a value outside its domain
 };
 
-// ---- User errors (exit code 2) -------------------------------------------------------------------
+// ---- User errors (exit code 2)
+// -------------------------------------------------------------------
 
 // A value outside an operation's domain: inverting zero, normalising a zero axis, and so on.
 // Thrown by the maths headers; whoever passed in the offending value maps it.
@@ -84,7 +86,8 @@ class UsageError : public std::invalid_argument {
     using std::invalid_argument::invalid_argument;
 };
 
-// ---- Failures (exit code 1) ----------------------------------------------------------------------
+// ---- Failures (exit code 1)
+// ----------------------------------------------------------------------
 
 // An Embree call failed; the message carries Embree's error code and text.
 class EmbreeError : public std::runtime_error {
@@ -98,7 +101,8 @@ class IoError : public std::runtime_error {
     explicit IoError(const std::string& what) : std::runtime_error(what) {}
 };
 
-// ---- Interruption --------------------------------------------------------------------------------
+// ---- Interruption
+// --------------------------------------------------------------------------------
 
 // The render was cancelled (RenderOptions::cancel, set by a signal handler).
 class Interrupted : public std::runtime_error {
@@ -106,14 +110,16 @@ class Interrupted : public std::runtime_error {
     Interrupted() : std::runtime_error("interrupted") {}
 };
 
-// ---- The table -----------------------------------------------------------------------------------
+// ---- The table
+// -----------------------------------------------------------------------------------
 
 // The exit code of an error that reached the command line. Interrupted is not here: its code
 // depends on the signal. std::invalid_argument is the standard library's and CLI11's word for a
 // bad value, so it counts as bad input too; anything else is a failure.
 inline int exitCodeFor(const std::exception& error) {
     if (dynamic_cast<const SceneError*>(&error) || dynamic_cast<const MeshError*>(&error) ||
-        dynamic_cast<const MathError*>(&error) || dynamic_cast<const std::invalid_argument*>(&error))
+        dynamic_cast<const MathError*>(&error) ||
+        dynamic_cast<const std::invalid_argument*>(&error))
         return kBadInput;
     return kFailure;
 }

@@ -3,7 +3,8 @@
 // - Slerp(q1, q2; u) = q1 (q1^-1 q2)^u (eq. 21), and the closed form
 //   q1 sin((1-u)θ)/sin θ + q2 sin(uθ)/sin θ with cos θ = q1.q2 (eq. 22). Both are computed here;
 //   they agree, and eq. 22 is the one to use.
-// - Squad (Shoemake 1985, the seed's ref. 4): a C1 spline of slerps through a sequence of keys.
+// - Squad (Shoemake 1985, the seed's ref. 4): a spline of slerps through timed keys, its angular
+//   velocity continuous in time for any spacing of the keys.
 #pragma once
 
 #include <qjulia/error.h>
@@ -14,6 +15,7 @@
 #include <cstddef>
 #include <limits>
 #include <numbers>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -38,11 +40,12 @@ Quaternion<T> slerpNoFlip(const Quaternion<T>& q1, const Quaternion<T>& q2, T u)
     constexpr T tiny = std::numeric_limits<T>::epsilon() > 1e-10 ? T(1e-3) : T(1e-6);
     if (sinTheta < tiny && cosTheta > 0) return nlerp(q1, q2, u);
     if (sinTheta < tiny) {
-        // q2 = -q1: every great circle through them is as short; take one through a fixed
-        // perpendicular direction so the result is deterministic.
+        // q2 = -q1, or nearly: every great circle through them is about as short; take the half
+        // circle through a fixed perpendicular direction, so the result is deterministic, from q1
+        // to -q1, and blend in the small offset q2 - (-q1) along the way, so that u = 1 ends at q2.
         const Quaternion<T> perpendicular{-q1.x, q1.w, -q1.z, q1.y};
         const T angle = u * std::numbers::pi_v<T>;
-        return q1 * std::cos(angle) + perpendicular * std::sin(angle);
+        return normalize(q1 * std::cos(angle) + perpendicular * std::sin(angle) + (q2 + q1) * u);
     }
     return q1 * (std::sin((T(1) - u) * theta) / sinTheta) + q2 * (std::sin(u * theta) / sinTheta);
 }
@@ -80,9 +83,33 @@ Quaternion<T> squad(const Quaternion<T>& q1, const Quaternion<T>& q2, const Quat
     return slerpNoFlip(slerpNoFlip(q1, q2, u), slerpNoFlip(s1, s2, u), T(2) * u * (T(1) - u));
 }
 
+// The inner control points of key q for keys spaced unevenly in time: `previous` came hPrevious
+// before it and `next` comes hNext after. Squad's velocity at a key is set by its control point,
+// per unit of the segment's own parameter u, and u runs at 1/h in time; so one control point, as
+// Shoemake's, gives a velocity in time that jumps at every key whose neighbouring intervals
+// differ. Here the key's angular velocity ω (log space, in q's frame) is the chord from the
+// previous key to the next over the time between them, and each side gets the control point
+// that gives it ω, scaled by its own interval (Kochanek and Bartels' adjustment of the tangent
+// for uneven spacing, which keeps the control points near the keys however uneven it is):
+//   a = log(q^-1 next), b = log(q^-1 previous),  ω = (a - b) / (hPrevious + hNext),
+//   incoming = q exp((-b - ω hPrevious) / 2),  outgoing = q exp((ω hNext - a) / 2).
+// With equal intervals both are squadControlPoint's.
+template <typename T>
+std::pair<Quaternion<T>, Quaternion<T>> squadControlPoints(const Quaternion<T>& previous,
+                                                           const Quaternion<T>& q,
+                                                           const Quaternion<T>& next, T hPrevious,
+                                                           T hNext) {
+    const Quaternion<T> qInverse = conjugate(q);
+    const Quaternion<T> a = log(qInverse * next), b = log(qInverse * previous);
+    const Quaternion<T> omega = (a - b) / (hPrevious + hNext);
+    const Quaternion<T> incoming = normalize(q * exp((-b - omega * hPrevious) * T(0.5)));
+    const Quaternion<T> outgoing = normalize(q * exp((omega * hNext - a) * T(0.5)));
+    return {incoming, outgoing};
+}
+
 // A rotation spline through keys at strictly increasing times: squad between neighbours, which
-// passes through every key with a continuous angular velocity. Before the first key and after
-// the last it holds the end key.
+// passes through every key with an angular velocity continuous in time, however unevenly the keys
+// are spaced (squadControlPoints). Before the first key and after the last it holds the end key.
 template <typename T>
 class QuaternionSpline {
   public:
@@ -101,12 +128,12 @@ class QuaternionSpline {
             // Neighbours on the same hemisphere, so that each segment takes the shorter arc.
             if (i > 0 && dot(keys_[i - 1], keys_[i]) < 0) keys_[i] = -keys_[i];
         }
-        controls_.resize(keys_.size());
-        for (std::size_t i = 0; i < keys_.size(); ++i) {
-            const bool interior = i > 0 && i + 1 < keys_.size();
-            controls_[i] =
-                interior ? squadControlPoint(keys_[i - 1], keys_[i], keys_[i + 1]) : keys_[i];
-        }
+        incoming_ = keys_;
+        outgoing_ = keys_;
+        for (std::size_t i = 1; i + 1 < keys_.size(); ++i)
+            std::tie(incoming_[i], outgoing_[i]) =
+                squadControlPoints(keys_[i - 1], keys_[i], keys_[i + 1], times_[i] - times_[i - 1],
+                                   times_[i + 1] - times_[i]);
     }
 
     std::size_t size() const { return keys_.size(); }
@@ -119,13 +146,14 @@ class QuaternionSpline {
         while (time >= times_[i + 1]) ++i;
         const T u = (time - times_[i]) / (times_[i + 1] - times_[i]);
         if (keys_.size() == 2) return slerpNoFlip(keys_[0], keys_[1], u);
-        return squad(keys_[i], keys_[i + 1], controls_[i], controls_[i + 1], u);
+        return squad(keys_[i], keys_[i + 1], outgoing_[i], incoming_[i + 1], u);
     }
 
   private:
     std::vector<T> times_;
     std::vector<Quaternion<T>> keys_;
-    std::vector<Quaternion<T>> controls_;
+    // Each key's control points toward the segment before it and the segment after it.
+    std::vector<Quaternion<T>> incoming_, outgoing_;
 };
 
 }  // namespace qjulia

@@ -119,12 +119,15 @@ T largestAbsComponent(const Quaternion<T>& q) {
     return std::max({std::abs(q.w), std::abs(q.x), std::abs(q.y), std::abs(q.z)});
 }
 
-// q / ||q||. Throws MathError for the zero quaternion, which has no direction.
+// q / ||q||. Throws MathError for the zero quaternion, which has no direction. The quaternion is
+// first scaled by its largest component, as tryInverse does: a subnormal quaternion's norm
+// rounds to a few bits, and dividing by it would leave the result far from unit length.
 template <typename T>
 Quaternion<T> normalize(const Quaternion<T>& q) {
-    const T n = robustNorm(q);
-    if (!(n > 0)) throw MathError("cannot normalize the zero quaternion");
-    return q / n;
+    const T scale = largestAbsComponent(q);
+    if (!(scale > 0)) throw MathError("cannot normalize the zero quaternion");
+    const Quaternion<T> p = q / scale;
+    return p / robustNorm(p);
 }
 
 // q^-1 = q* / ||q||^2 (eq. 9), or nothing when ||q|| = 0. The quaternion is first scaled by its

@@ -28,7 +28,7 @@ Vec3<T> rotateByProducts(const Quaternion<T>& q, const Vec3<T>& v) {
 }
 
 // L_q(v) without the two full products: with q = (w, u), q v q* = v + w t + u x t where
-// t = 2 (u x v). 15 multiplications and 15 additions instead of 32 and 24.
+// t = 2 (u x v). 18 multiplications and 12 additions instead of 32 and 24.
 template <typename T>
 constexpr Vec3<T> rotate(const Quaternion<T>& q, const Vec3<T>& v) {
     const Vec3<T> u = q.vector();
@@ -152,19 +152,45 @@ Quaternion<T> fromEuler(const EulerAngles<T>& e) {
     return fromEuler(e.psi, e.phi, e.theta);
 }
 
-// Reads eq. 13's matrix: R20 = -sin φ, (R21, R22) = cos φ (sin ψ, cos ψ),
-// (R10, R00) = cos φ (sin θ, cos θ). Lock is reported when cos φ is below `lockTolerance`.
+// Reads eq. 13's matrix: R20 = -sin φ and (R21, R22) = cos φ (sin ψ, cos ψ) give φ and ψ; θ then
+// comes from the matrix with ψ undone, R Rx(-ψ) = Rz(θ) Ry(φ), whose (R01, R11) = (-sin θ, cos θ)
+// are well conditioned at any φ. (R10, R00) = cos φ (sin θ, cos θ) would lose the digits that
+// cos φ lacks, so near the lock the rebuilt rotation would drift.
+// Lock is reported when cos φ is below `lockTolerance`: ψ is then set to the canonical 0 and θ
+// holds all the freedom. Within the band the rebuilt rotation errs by at most about cos φ, so the
+// band is only as wide as the rounding of an exact ±90° rotation needs.
 template <typename T>
 EulerAngles<T> toEuler(const Quaternion<T>& q,
-                       T lockTolerance = std::sqrt(std::numeric_limits<T>::epsilon()) * T(4)) {
+                       T lockTolerance = std::numeric_limits<T>::epsilon() * T(16)) {
     const Mat3<T> r = toMatrix(q);
     const T cosPhi = std::hypot(r.m[2][1], r.m[2][2]);
     const T phi = std::atan2(-r.m[2][0], cosPhi);
-    if (cosPhi < lockTolerance) {
-        // With ψ = 0, R = Rz(θ) Ry(±90°): R01 = -sin θ and R11 = cos θ.
-        return {0, phi, std::atan2(-r.m[0][1], r.m[1][1]), true};
-    }
-    return {std::atan2(r.m[2][1], r.m[2][2]), phi, std::atan2(r.m[1][0], r.m[0][0]), false};
+    const bool locked = cosPhi < lockTolerance;
+    const T psi = locked ? T(0) : std::atan2(r.m[2][1], r.m[2][2]);
+    const T c = std::cos(psi), s = std::sin(psi);
+    const T theta = std::atan2(-(c * r.m[0][1] - s * r.m[0][2]), c * r.m[1][1] - s * r.m[1][2]);
+    return {psi, phi, theta, locked};
+}
+
+// ---- Small-angle increments (eq. 20) -----------------------------------------------------------
+
+// Eq. 13's direction cosine matrix with eq. 20's approximations, cos a = 1 and sin a = a, for an
+// incremental rotation by small angles (ψ about x, then φ about y, then θ about z). Fast, and not
+// orthogonal: a sequence of them drifts, which orthonormalizePolar (vec.h) repairs.
+template <typename T>
+Mat3<T> smallAngleMatrix(T psi, T phi, T theta) {
+    return Mat3<T>::fromRows({T(1), phi * psi - theta, phi + theta * psi},
+                             {theta, theta * phi * psi + T(1), theta * phi - psi},
+                             {-phi, psi, T(1)});
+}
+
+// The quaternion form of the same increment: eq. 15 with cos(a/2) = 1 and sin(a/2) = a/2 for each
+// axis, composed in eq. 13's order. Not unit: a sequence of them drifts in norm, which normalize
+// repairs with one division.
+template <typename T>
+Quaternion<T> smallAngleQuaternion(T psi, T phi, T theta) {
+    const Quaternion<T> qx{1, psi / 2, 0, 0}, qy{1, 0, phi / 2, 0}, qz{1, 0, 0, theta / 2};
+    return qz * qy * qx;
 }
 
 // ---- Look-at orientation ---------------------------------------------------------------------

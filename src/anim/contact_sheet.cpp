@@ -1,6 +1,5 @@
 // src/anim/contact_sheet.cpp
 #include "src/anim/contact_sheet.h"
-#include "src/util/atomic_file.h"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -12,6 +11,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "src/util/atomic_file.h"
+
 namespace qjulia::anim {
 
 namespace {
@@ -22,8 +23,7 @@ constexpr int kGap = 4;  // pixels between cells
 OIIO::ImageBuf loadCell(const std::string& path, double exposure) {
     OIIO::ImageBuf image(path);
     if (!image.read(0, 0, true, OIIO::TypeDesc::FLOAT))
-        throw IoError(
-            fmt::format("contact sheet: cannot read {}: {}", path, image.geterror()));
+        throw IoError(fmt::format("contact sheet: cannot read {}: {}", path, image.geterror()));
     const int rgb[] = {0, 1, 2};
     OIIO::ImageBuf colour = OIIO::ImageBufAlgo::channels(image, 3, rgb);
     // Crops keep their data window; the sheet shows the whole frame.

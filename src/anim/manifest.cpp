@@ -1,6 +1,5 @@
 // src/anim/manifest.cpp
 #include "src/anim/manifest.h"
-#include "src/util/atomic_file.h"
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -14,6 +13,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+
+#include "src/util/atomic_file.h"
 
 namespace qjulia::anim {
 

@@ -86,10 +86,10 @@ void planeTrace(const PlaneData& plane, const RayPacket& rays) {
 }
 
 void planeIntersect(const RTCIntersectFunctionNArguments* args) {
-    planeTrace(*static_cast<const PlaneData*>(args->geometryUserPtr),
-               RayPacket(args->valid, RTCRayHitN_RayN(args->rayhit, args->N),
-                         RTCRayHitN_HitN(args->rayhit, args->N), args->N, args->geomID,
-                         args->context));
+    planeTrace(
+        *static_cast<const PlaneData*>(args->geometryUserPtr),
+        RayPacket(args->valid, RTCRayHitN_RayN(args->rayhit, args->N),
+                  RTCRayHitN_HitN(args->rayhit, args->N), args->N, args->geomID, args->context));
 }
 
 void planeOccluded(const RTCOccludedFunctionNArguments* args) {
@@ -101,17 +101,18 @@ void planeOccluded(const RTCOccludedFunctionNArguments* args) {
 
 void userBounds(const RTCBoundsFunctionArguments* args) {
     inBuild();
-    const Bounds b = static_cast<const UserGeometryEntry*>(args->geometryUserPtr)->geometry->bounds();
-    *args->bounds_o = {float(b.low.x), float(b.low.y), float(b.low.z), 0,
+    const Bounds b =
+        static_cast<const UserGeometryEntry*>(args->geometryUserPtr)->geometry->bounds();
+    *args->bounds_o = {float(b.low.x),  float(b.low.y),  float(b.low.z),  0,
                        float(b.high.x), float(b.high.y), float(b.high.z), 0};
 }
 
 void userIntersect(const RTCIntersectFunctionNArguments* args) {
     const auto& entry = *static_cast<const UserGeometryEntry*>(args->geometryUserPtr);
-    entry.geometry->trace(RayPacket(args->valid, RTCRayHitN_RayN(args->rayhit, args->N),
-                                    RTCRayHitN_HitN(args->rayhit, args->N), args->N, args->geomID,
-                                    args->context),
-                          entry.mask);
+    entry.geometry->trace(
+        RayPacket(args->valid, RTCRayHitN_RayN(args->rayhit, args->N),
+                  RTCRayHitN_HitN(args->rayhit, args->N), args->N, args->geomID, args->context),
+        entry.mask);
 }
 
 void userOccluded(const RTCOccludedFunctionNArguments* args) {

@@ -13,7 +13,8 @@
 
 namespace qjulia::embree {
 
-// ---- Ray masks -----------------------------------------------------------------------------------
+// ---- Ray masks
+// -----------------------------------------------------------------------------------
 
 // Bit 0: every surface. Bits 1..31: one per user geometry, so that a query can leave one out
 // (a fractal's own ambient-occlusion rays skip it and still see the others); user geometries from
@@ -22,14 +23,19 @@ constexpr unsigned kSurfaceMask = 1;
 constexpr unsigned kEverythingMask = ~0u;
 constexpr unsigned userGeometryMask(unsigned index) { return 2u << (index < 30 ? index : 30); }
 
-// ---- One packet of rays ----------------------------------------------------------------------------
+// ---- One packet of rays
+// ----------------------------------------------------------------------------
 
 // The rays of one callback, lane by lane. Directions need not be unit; t is in their units.
 class RayPacket {
   public:
     RayPacket(const int* valid, RTCRayN* ray, RTCHitN* hit, unsigned size, unsigned geometryId,
               const RTCIntersectContext* context)
-        : valid_(valid), ray_(ray), hit_(hit), size_(size), geometryId_(geometryId),
+        : valid_(valid),
+          ray_(ray),
+          hit_(hit),
+          size_(size),
+          geometryId_(geometryId),
           context_(context) {}
 
     unsigned size() const { return size_; }
@@ -80,7 +86,8 @@ class RayPacket {
     const RTCIntersectContext* context_;
 };
 
-// ---- The hook ----------------------------------------------------------------------------------------
+// ---- The hook
+// ----------------------------------------------------------------------------------------
 
 // World-space bounds; `empty` means there is nothing to hit, and the geometry is left out.
 struct Bounds {

@@ -20,7 +20,8 @@
 
 namespace qjulia::render {
 
-// ---- Query context ---------------------------------------------------------------------------------
+// ---- Query context
+// ---------------------------------------------------------------------------------
 
 // What a fractal's callbacks need from the query that reached them: the hit threshold of its
 // rays, eps(t) = epsBase + epsSlope t in world units, and where to count kernel work. Embree
@@ -36,7 +37,8 @@ struct QueryContext {
     QueryContext() { rtcInitIntersectContext(&embree); }
 };
 
-// ---- A world ray in a fractal's object space --------------------------------------------------------
+// ---- A world ray in a fractal's object space
+// --------------------------------------------------------
 
 // A world ray o + t d (d unit) in the fractal's object space, clipped to its bounding sphere (a
 // little beyond it, so that a surface grazing the sphere is not cut) and to world distance tMax.
@@ -64,7 +66,8 @@ inline bool clipToFractal(const BoundingSphere<float>& bounds, const Transform& 
     return out.t1 > out.t0;
 }
 
-// ---- The user geometry ----------------------------------------------------------------------------
+// ---- The user geometry
+// ----------------------------------------------------------------------------
 
 // One fractal object in Embree's scene: its marcher, bounds in object space and transform.
 class FractalGeometry : public embree::UserGeometry {

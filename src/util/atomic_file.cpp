@@ -54,8 +54,8 @@ void writeFileAtomically(const std::string& path, std::string_view contents) {
     const int writeErrno = errno;
     // fclose flushes: a full disk shows up here as often as in fwrite.
     if (std::fclose(out) != 0 || !written)
-        throw IoError(fmt::format("cannot write {}: {}", path,
-                                  std::strerror(written ? errno : writeErrno)));
+        throw IoError(
+            fmt::format("cannot write {}: {}", path, std::strerror(written ? errno : writeErrno)));
     file.commit();
 }
 

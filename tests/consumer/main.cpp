@@ -19,8 +19,9 @@ int main() {
     const Quaternion<double> quarter = fromAxisAngle(Vec3<double>{0, 0, 1}, std::acos(-1.0) / 2);
     const Quaternion<double> half = slerp(Quaternion<double>{1, 0, 0, 0}, quarter, 0.5);
     const Vec3<double> turned = rotate(half, Vec3<double>{1, 0, 0});
-    check(std::abs(turned.x - std::sqrt(0.5)) < 1e-12 && std::abs(turned.y - std::sqrt(0.5)) < 1e-12,
-          "slerp and rotate");
+    check(
+        std::abs(turned.x - std::sqrt(0.5)) < 1e-12 && std::abs(turned.y - std::sqrt(0.5)) < 1e-12,
+        "slerp and rotate");
 
     // The classic Julia set: a point far outside has a positive estimate, the origin of the
     // classic c is inside (estimate 0), on every kernel this CPU offers and the scalar one.
