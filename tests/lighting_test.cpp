@@ -256,6 +256,51 @@ shadows = false
     EXPECT_GT(brighter, 30);
 }
 
+// The mirror bounce re-enters tracing, hit completion and shading (with soft shadows through
+// Embree and ambient occlusion) while the primary rays' results are still to be mixed in. Each
+// depth has its own scratch, so a pixel's colour is the same whether it shares its tile with
+// every other pixel or renders alone, as a one-pixel crop, after other scenes have used the
+// thread's scratch.
+TEST(Reflection, TheBounceReEntersShadingAndSharesNothingWithItsCaller) {
+    const Scene scene = scene::parseScene(std::string(kFractal) + R"(
+[[object]]
+type = "plane"
+point = [0.0, -1.3, 0.0]
+material = { color = [0.2, 0.1, 0.1], reflectivity = 0.6 }
+[[object]]
+type = "sphere"
+center = [1.2, -0.9, 0.6]
+radius = 0.4
+material = { color = [0.2, 0.5, 0.9], reflectivity = 0.3 }
+[[light]]
+type = "directional"
+direction = [-0.3, -1.0, -0.6]
+angle = 6.0
+samples = 4
+[render]
+ao_samples = 3
+)",
+                                            "mirror.toml");
+    const Framebuffer whole = render(scene, 1);
+    // The other scenes' renders leave the thread's scratch full of their own rays.
+    (void)render(scene::parseScene(kFractal, "other.toml"), 1);
+    int mirrored = 0;
+    for (int y = 0; y < 64; y += 3)
+        for (int x = 0; x < 64; x += 3) {
+            const std::size_t p = std::size_t(y) * 64 + x;
+            if (whole.id[p] < kFirstObjectId) continue;  // only the mirrors
+            ++mirrored;
+            tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+            RenderOptions options;
+            options.crop = {x, y, x + 1, y + 1};
+            RenderStats stats;
+            const Framebuffer alone = renderScene(scene, options, stats);
+            for (int a = 0; a < 4; ++a)
+                ASSERT_EQ(alone.rgba[a], whole.rgba[4 * p + a]) << "pixel " << x << ", " << y;
+        }
+    EXPECT_GT(mirrored, 40);
+}
+
 TEST(Glow, LightsTheBackgroundNearTheSilhouetteOnly) {
     const Framebuffer plain = render(scene::parseScene(kFractal, "plain.toml"));
     const Framebuffer glowing =

@@ -56,6 +56,8 @@ class RayPacket {
                 RTCRayN_dir_z(ray_, size_, i)};
     }
     float tnear(unsigned i) const { return RTCRayN_tnear(ray_, size_, i); }
+    // The ray's id, as the query's caller set it.
+    unsigned id(unsigned i) const { return RTCRayN_id(ray_, size_, i); }
     float tfar(unsigned i) const { return RTCRayN_tfar(ray_, size_, i); }
 
     // An intersection query: lane i now ends at t, on this geometry, with geometric normal n.

@@ -41,8 +41,11 @@ void FractalGeometry::trace(const embree::RayPacket& packet, unsigned mask) cons
         const double t0 = std::max(r.t0, packet.tnear(i) / scale), t1 = r.t1;
         if (!(t1 > t0)) continue;
         // eps(t) = base + slope t in world distance is base / s + slope t' in object distance.
-        request.add(r.origin, r.direction, t0, t1, context->epsBase / transform_.scale,
-                    context->epsSlope);
+        const unsigned id = packet.id(i);
+        const float epsBase = context->laneEpsBase ? context->laneEpsBase[id] : context->epsBase;
+        const float epsSlope =
+            context->laneEpsSlope ? context->laneEpsSlope[id] : context->epsSlope;
+        request.add(r.origin, r.direction, t0, t1, epsBase / transform_.scale, epsSlope);
         lane.push_back(i);
         worldPerObject.push_back(scale);
     }

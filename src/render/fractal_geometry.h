@@ -30,6 +30,11 @@ struct QueryContext {
     RTCIntersectContext embree;
     float epsBase = 1e-4f;
     float epsSlope = 0;
+    // Per ray, when set: ray j of a packet (its RTCRay id is j) has threshold
+    // laneEpsBase[j] + laneEpsSlope[j] t. Each ray then keeps its own, so its hit does not depend
+    // on which rays share its packet: the same for any tile, crop and band.
+    const float* laneEpsBase = nullptr;
+    const float* laneEpsSlope = nullptr;
     KernelStats* stats = nullptr;
     // When set, the fractal's callbacks count the packets they receive by size N (tests).
     std::array<uint64_t, 17>* packetSizes = nullptr;

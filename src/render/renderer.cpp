@@ -17,8 +17,9 @@
 #include "src/embree/device.h"
 #include "src/embree/scene.h"
 #include "src/render/marcher.h"
-#include "src/util/thread_edges.h"
 #include "src/render/tile.h"
+#include "src/render/tile_scratch.h"
+#include "src/util/thread_edges.h"
 
 namespace qjulia::render {
 
@@ -46,7 +47,9 @@ struct TileJob {
 void runTile(TileJob& job) {
     const BandWork& w = *job.work;
     if (w.options->cancel && w.options->cancel->load()) return;
-    renderTile(*w.context, job.x0, job.y0, job.x1, job.y1, *w.fb, job.stats);
+    // The worker's scratch: owned here, for the thread's lifetime, and passed down to every stage.
+    thread_local TileScratch scratch;
+    renderTile(*w.context, job.x0, job.y0, job.x1, job.y1, *w.fb, job.stats, scratch);
     const int finished = ++*w.done;
     if (w.options->progress) w.options->progress(finished, w.tiles);
 }

@@ -6,68 +6,19 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include "src/render/beams.h"
 #include "src/render/shading.h"
+#include "src/render/tile_scratch.h"
 
 namespace qjulia::render {
 
 namespace {
 
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr int kPacket = 16;  // Embree's widest packet; rtcIntersect16 and rtcOccluded16
 
-// ---- Rays and what they hit ------------------------------------------------------------------
-
-// eps(t) = epsBase + epsSlope t is a ray's pixel footprint at distance t, before the fractal's
-// `detail`: the size below which nothing along it can be seen.
-struct RaySet {
-    std::vector<Vec3<double>> origin, direction;
-    std::vector<double> epsBase, epsSlope;
-    std::vector<uint32_t> owner;  // the primary ray (and so the pixel sample) it serves
-    // Tracing fills these:
-    std::vector<double> t;  // +inf for a miss
-    std::vector<int> id;    // 0 for a miss, else the `id` AOV's object id
-    std::vector<int32_t> steps;
-    std::vector<float> openness;       // with a glow: 1 - how near the ray passed a fractal
-    std::vector<Vec3<double>> normal;  // unit, facing the ray
-    // completeHits fills these:
-    std::vector<Vec3<double>> point;
-    std::vector<Color> albedo;
-    std::vector<float> smooth;
-
-    std::size_t size() const { return origin.size(); }
-    void clear() {
-        for (auto* v : {&origin, &direction, &normal, &point}) v->clear();
-        for (auto* v : {&epsBase, &epsSlope, &t}) v->clear();
-        owner.clear(), id.clear(), steps.clear(), albedo.clear(), smooth.clear();
-        openness.clear();
-    }
-    void add(const Vec3<double>& o, const Vec3<double>& d, double base, double slope,
-             uint32_t ownerRay) {
-        origin.push_back(o), direction.push_back(d);
-        epsBase.push_back(base), epsSlope.push_back(slope);
-        owner.push_back(ownerRay);
-        t.push_back(kInfinity), id.push_back(0), steps.push_back(0), openness.push_back(1);
-        normal.push_back({0, 0, 0});
-    }
-    // n rays to be set(), none traced yet. Filled by index: ten push_backs a primary ray were a
-    // visible part of a tile's set-up.
-    void reset(std::size_t n) {
-        origin.resize(n), direction.resize(n);
-        epsBase.resize(n), epsSlope.resize(n), owner.resize(n);
-        t.assign(n, kInfinity), id.assign(n, 0), steps.assign(n, 0), openness.assign(n, 1);
-        normal.assign(n, {0, 0, 0});
-        point.clear(), albedo.clear(), smooth.clear();
-    }
-    void set(std::size_t i, const Vec3<double>& o, const Vec3<double>& d, double base, double slope,
-             uint32_t ownerRay) {
-        origin[i] = o, direction[i] = d;
-        epsBase[i] = base, epsSlope[i] = slope;
-        owner[i] = ownerRay;
-    }
-    double footprint(std::size_t i) const { return epsBase[i] + epsSlope[i] * t[i]; }
-};
+// ---- Objects ---------------------------------------------------------------------------------
 
 const FractalInstance* fractalOf(const Context& c, int id) {
     return std::size_t(id) < c.fractalOfId.size() ? c.fractalOfId[std::size_t(id)] : nullptr;
@@ -93,16 +44,17 @@ struct PrimaryPixels {
 // anything nearer yet. With cones (one PrimaryBeams per fractal), each ray starts where its
 // block's cone left it.
 void marchFractals(const Context& c, RaySet& r, KernelStats& stats,
-                   const std::vector<PrimaryBeams>& beams, const PrimaryPixels& pixels) {
+                   const std::vector<PrimaryBeams>& beams, const PrimaryPixels& pixels,
+                   StageScratch& scratch) {
     const bool glow = c.scene.render.glowColor != Vec3<double>{0, 0, 0};
     for (std::size_t fi = 0; fi < c.fractals.size(); ++fi) {
         const auto& f = c.fractals[fi];
         const Transform& transform = f->desc.transform;
         const PrimaryBeams* coned = fi < beams.size() ? &beams[fi] : nullptr;
-        thread_local MarchRequest request;
-        thread_local std::vector<int32_t> sharedSteps;  // the cone's, per marched ray
-        thread_local MarchResult result;
-        thread_local std::vector<uint32_t> marched;
+        MarchRequest& request = scratch.request;
+        MarchResult& result = scratch.result;
+        std::vector<int32_t>& sharedSteps = scratch.sharedSteps;
+        std::vector<uint32_t>& marched = scratch.marched;
         request.clear();
         marched.clear();
         sharedSteps.clear();
@@ -155,9 +107,10 @@ void traceEmbree(const Context& c, RaySet& r, unsigned mask, KernelStats& stats)
             continue;
         alignas(64) int valid[kPacket];
         alignas(64) RTCRayHit16 packet;
+        alignas(64) float epsBase[kPacket], epsSlope[kPacket];
         QueryContext context;
         context.stats = &stats;
-        context.epsBase = float(kInfinity), context.epsSlope = float(kInfinity);
+        context.laneEpsBase = epsBase, context.laneEpsSlope = epsSlope;
         for (std::size_t j = 0; j < kPacket; ++j) {
             valid[j] = j < count ? -1 : 0;
             const std::size_t i = start + std::min(j, count - 1);
@@ -175,9 +128,7 @@ void traceEmbree(const Context& c, RaySet& r, unsigned mask, KernelStats& stats)
             packet.ray.flags[j] = 0;
             packet.hit.geomID[j] = RTC_INVALID_GEOMETRY_ID;
             packet.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
-            // One threshold per packet: the finest of its rays (neighbours differ little).
-            context.epsBase = std::min(context.epsBase, float(r.epsBase[i]));
-            context.epsSlope = std::min(context.epsSlope, float(r.epsSlope[i]));
+            epsBase[j] = float(r.epsBase[i]), epsSlope[j] = float(r.epsSlope[i]);
         }
         rtcIntersect16(valid, c.embree->get(), &context.embree, &packet);
         for (std::size_t j = 0; j < count; ++j) {
@@ -190,20 +141,6 @@ void traceEmbree(const Context& c, RaySet& r, unsigned mask, KernelStats& stats)
     }
 }
 
-// Rays toward lights or over the hemisphere: whether anything in `mask` blocks each before
-// tFar.
-struct OcclusionRays {
-    std::vector<Vec3<double>> origin, direction;
-    std::vector<double> tFar, epsBase;  // epsBase: the footprint at the origin
-    std::vector<unsigned> mask;
-    std::vector<uint8_t> blocked;
-    void clear() { origin.clear(), direction.clear(), tFar.clear(), epsBase.clear(), mask.clear(); }
-    void add(const Vec3<double>& o, const Vec3<double>& d, double t, double eps, unsigned m) {
-        origin.push_back(o), direction.push_back(d), tFar.push_back(t), epsBase.push_back(eps);
-        mask.push_back(m);
-    }
-};
-
 // surfacesOnly: every ray's mask is kSurfaceMask, so a packet that cannot reach a surface is open.
 void occludedEmbree(const Context& c, OcclusionRays& rays, bool surfacesOnly, KernelStats& stats) {
     const std::size_t n = rays.origin.size();
@@ -215,9 +152,10 @@ void occludedEmbree(const Context& c, OcclusionRays& rays, bool surfacesOnly, Ke
             continue;
         alignas(64) int valid[kPacket];
         alignas(64) RTCRay16 packet;
+        alignas(64) float epsBase[kPacket], epsSlope[kPacket] = {};
         QueryContext context;
         context.stats = &stats;
-        context.epsBase = float(kInfinity), context.epsSlope = 0;
+        context.laneEpsBase = epsBase, context.laneEpsSlope = epsSlope;
         for (std::size_t j = 0; j < kPacket; ++j) {
             valid[j] = j < count ? -1 : 0;
             const std::size_t i = start + std::min(j, count - 1);
@@ -233,7 +171,7 @@ void occludedEmbree(const Context& c, OcclusionRays& rays, bool surfacesOnly, Ke
             packet.time[j] = 0;
             packet.id[j] = unsigned(j);
             packet.flags[j] = 0;
-            context.epsBase = std::min(context.epsBase, float(rays.epsBase[i]));
+            epsBase[j] = float(rays.epsBase[i]);
         }
         rtcOccluded16(valid, c.embree->get(), &context.embree, &packet);
         for (std::size_t j = 0; j < count; ++j)
@@ -242,24 +180,24 @@ void occludedEmbree(const Context& c, OcclusionRays& rays, bool surfacesOnly, Ke
 }
 
 // For each of n hits, how many of its occlusion rays (ray k serves hit source[k]) got through.
-// Per-thread storage, valid until the next call.
-const std::vector<int>& openRaysPerHit(const OcclusionRays& rays,
-                                       const std::vector<uint32_t>& source, std::size_t n) {
-    thread_local std::vector<int> open;
+void countOpenRays(const OcclusionRays& rays, const std::vector<uint32_t>& source, std::size_t n,
+                   std::vector<int>& open) {
     open.assign(n, 0);
     for (std::size_t k = 0; k < source.size(); ++k) open[source[k]] += !rays.blocked[k];
-    return open;
 }
 
 // ---- Stage 2: normals and albedo -------------------------------------------------------------
 
 // The colour inputs and normals of one fractal's hits, from one kernel call with every output.
 void completeFractalHits(const Context& c, const FractalInstance& f, RaySet& r,
-                         const std::vector<uint32_t>& hits, KernelStats& stats) {
+                         const std::vector<uint32_t>& hits, KernelStats& stats,
+                         StageScratch& scratch) {
     const std::size_t h = hits.size();
     if (h == 0) return;
-    thread_local std::vector<float> hx, hy, hz, de, smooth, trap, gx, gy, gz;
-    thread_local std::vector<int32_t> iterations;
+    auto [hx, hy, hz, de, smooth, trap, gx, gy, gz] =
+        std::tie(scratch.hx, scratch.hy, scratch.hz, scratch.de, scratch.smooth, scratch.trap,
+                 scratch.gx, scratch.gy, scratch.gz);
+    std::vector<int32_t>& iterations = scratch.iterations;
     for (auto* v : {&hx, &hy, &hz, &de, &smooth, &trap, &gx, &gy, &gz}) v->resize(h);
     iterations.resize(h);
     const Transform& transform = f.desc.transform;
@@ -295,7 +233,7 @@ void completeFractalHits(const Context& c, const FractalInstance& f, RaySet& r,
     }
 }
 
-void completeHits(const Context& c, RaySet& r, KernelStats& stats) {
+void completeHits(const Context& c, RaySet& r, KernelStats& stats, StageScratch& scratch) {
     const std::size_t n = r.size();
     r.point.resize(n);
     r.albedo.assign(n, Color{0, 0, 0});
@@ -308,15 +246,14 @@ void completeHits(const Context& c, RaySet& r, KernelStats& stats) {
         Vec3<double> normal = normalize(r.normal[i]);
         if (dot(normal, r.direction[i]) > 0) normal = -normal;
         r.normal[i] = normal;
-        r.albedo[i] =
-            surfaceAlbedo(object.material, toObject(object.transform, r.point[i]));
+        r.albedo[i] = surfaceAlbedo(object.material, toObject(object.transform, r.point[i]));
     }
-    thread_local std::vector<uint32_t> hits;
+    std::vector<uint32_t>& hits = scratch.hits;
     for (const auto& f : c.fractals) {
         hits.clear();
         for (std::size_t i = 0; i < n; ++i)
             if (r.id[i] == f->id) hits.push_back(uint32_t(i));
-        completeFractalHits(c, *f, r, hits, stats);
+        completeFractalHits(c, *f, r, hits, stats, scratch);
     }
 }
 
@@ -326,12 +263,6 @@ Color background(const BackgroundDesc& b, const Vec3<double>& direction) {
     const double u = std::clamp(0.5 * (direction.y + 1), 0.0, 1.0);
     return b.bottom * (1 - u) + b.top * u;
 }
-
-struct Shaded {
-    std::vector<Color> color;
-    std::vector<float> shadow;  // intensity-weighted light visibility
-    std::vector<float> ao;
-};
 
 // Where secondary rays leave a hit. Rays that the marcher follows must clear the fractal's hit
 // threshold, four footprints; rays that only Embree's surfaces see need to clear float rounding
@@ -345,21 +276,18 @@ Vec3<double> leavingPoint(const Context& c, const RaySet& r, std::size_t i, bool
     return r.point[i] + r.normal[i] * (2e-4 * scale);
 }
 
-struct LeavingPoints {
-    std::vector<Vec3<double>> marched, traced;  // for the marcher; for Embree's surfaces
-};
-
 bool isSoft(const LightDesc& light) { return light.radius > 0 || light.angle > 0; }
 
 // How much of light l each hit sees past fractal f: its distance-estimate penumbra, or a hard
 // shadow; multiplied into `visibility`.
 void fractalShadow(const FractalInstance& f, const RaySet& r, const LightDesc& light,
-                   const LeavingPoints& from, std::vector<float>& visibility, KernelStats& stats) {
+                   const LeavingPoints& from, std::vector<float>& visibility, KernelStats& stats,
+                   StageScratch& scratch) {
     const Transform& transform = f.desc.transform;
     const bool soft = isSoft(light);
-    thread_local MarchRequest request;
-    thread_local MarchResult result;
-    thread_local std::vector<uint32_t> marched;
+    MarchRequest& request = scratch.request;
+    MarchResult& result = scratch.result;
+    std::vector<uint32_t>& marched = scratch.marched;
     request.clear();
     request.placeHits = false;  // a shadow needs only whether the ray reaches the set
     marched.clear();
@@ -367,8 +295,7 @@ void fractalShadow(const FractalInstance& f, const RaySet& r, const LightDesc& l
         if (r.id[i] == 0 || visibility[i] == 0) continue;
         const LightSample centre = lightCentre(light, from.marched[i]);
         ObjectRay o;
-        if (!f.geometry.clip(from.marched[i], centre.direction, centre.distance, o))
-            continue;
+        if (!f.geometry.clip(from.marched[i], centre.direction, centre.distance, o)) continue;
         // A penumbra of the light's own angular size: the same width a surface's sampled
         // shadow has, so the two agree where they meet.
         request.add(o.origin, o.direction, o.t0, o.t1, r.footprint(i) / transform.scale, 0);
@@ -385,17 +312,17 @@ void fractalShadow(const FractalInstance& f, const RaySet& r, const LightDesc& l
 // fraction of shadow rays to points of the light that no surface blocks.
 void lightVisibility(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys,
                      const LeavingPoints& from, std::size_t l, std::vector<float>& visibility,
-                     KernelStats& stats) {
+                     KernelStats& stats, StageScratch& scratch) {
     const LightDesc& light = c.scene.lights[l];
     const std::size_t n = r.size();
     visibility.assign(n, 1.0f);
     if (!light.shadows) return;
-    for (const auto& f : c.fractals) fractalShadow(*f, r, light, from, visibility, stats);
+    for (const auto& f : c.fractals) fractalShadow(*f, r, light, from, visibility, stats, scratch);
     if (!hasSurfaces(c)) return;
     const bool soft = isSoft(light);
     const int samples = soft ? light.samples : 1;
-    thread_local OcclusionRays rays;
-    thread_local std::vector<uint32_t> source;
+    OcclusionRays& rays = scratch.occlusion;
+    std::vector<uint32_t>& source = scratch.source;
     rays.clear();
     source.clear();
     for (std::size_t i = 0; i < n; ++i) {
@@ -417,7 +344,8 @@ void lightVisibility(const Context& c, const RaySet& r, const std::vector<Sample
         }
     }
     occludedEmbree(c, rays, /*surfacesOnly=*/true, stats);
-    const std::vector<int>& open = openRaysPerHit(rays, source, n);
+    std::vector<int>& open = scratch.open;
+    countOpenRays(rays, source, n, open);
     for (std::size_t i = 0; i < n; ++i)
         if (r.id[i] != 0 && visibility[i] > 0) visibility[i] *= float(open[i]) / samples;
 }
@@ -426,12 +354,12 @@ void lightVisibility(const Context& c, const RaySet& r, const std::vector<Sample
 // nearer than the probe's height, something occludes (Quilez's distance-estimated ambient
 // occlusion). Multiplied into `ao`.
 void fractalOcclusion(const Context& c, const FractalInstance& f, const RaySet& r,
-                      std::vector<float>& ao, KernelStats& stats) {
+                      std::vector<float>& ao, KernelStats& stats, StageScratch& scratch) {
     constexpr int kProbes = 5;
     const double radius = c.scene.render.aoRadius;
     const Transform& transform = f.desc.transform;
-    thread_local std::vector<uint32_t> probed;
-    thread_local std::vector<float> px, py, pz, de;
+    std::vector<uint32_t>& probed = scratch.probed;
+    auto [px, py, pz, de] = std::tie(scratch.px, scratch.py, scratch.pz, scratch.probeDistance);
     probed.clear(), px.clear(), py.clear(), pz.clear();
     for (std::size_t i = 0; i < r.size(); ++i) {
         if (r.id[i] != f.id) continue;
@@ -461,25 +389,25 @@ void fractalOcclusion(const Context& c, const FractalInstance& f, const RaySet& 
 
 // Ambient occlusion in [0, 1] (1 = open) for every hit.
 void ambientOcclusion(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys,
-                      const LeavingPoints& from, std::vector<float>& ao, KernelStats& stats) {
+                      const LeavingPoints& from, std::vector<float>& ao, KernelStats& stats,
+                      StageScratch& scratch) {
     const std::size_t n = r.size();
     ao.assign(n, 1.0f);
     const RenderDesc& settings = c.scene.render;
     if (settings.aoSamples == 0) return;
-    for (const auto& f : c.fractals) fractalOcclusion(c, *f, r, ao, stats);
+    for (const auto& f : c.fractals) fractalOcclusion(c, *f, r, ao, stats, scratch);
 
     // Hemisphere rays through Embree: a fractal's hits ask everything but that fractal (its
     // probes covered it), surface hits ask everything, fractals included as user geometry.
     if (!c.embree) return;
-    thread_local OcclusionRays rays;
-    thread_local std::vector<uint32_t> source;
+    OcclusionRays& rays = scratch.occlusion;
+    std::vector<uint32_t>& source = scratch.source;
     rays.clear();
     source.clear();
     for (std::size_t i = 0; i < n; ++i) {
         if (r.id[i] == 0) continue;
         const FractalInstance* f = fractalOf(c, r.id[i]);
-        const unsigned mask =
-            f ? embree::kEverythingMask & ~f->mask : embree::kEverythingMask;
+        const unsigned mask = f ? embree::kEverythingMask & ~f->mask : embree::kEverythingMask;
         Vec3<double> a, b;
         orthonormalFrame(r.normal[i], a, b);
         for (int s = 0; s < settings.aoSamples; ++s) {
@@ -491,18 +419,19 @@ void ambientOcclusion(const Context& c, const RaySet& r, const std::vector<Sampl
         }
     }
     occludedEmbree(c, rays, /*surfacesOnly=*/false, stats);
-    const std::vector<int>& open = openRaysPerHit(rays, source, n);
+    std::vector<int>& open = scratch.open;
+    countOpenRays(rays, source, n, open);
     for (std::size_t i = 0; i < n; ++i)
         if (r.id[i] != 0) ao[i] *= float(open[i]) / settings.aoSamples;
 }
 
 void shade(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys, Shaded& out,
-           KernelStats& stats) {
+           KernelStats& stats, StageScratch& scratch) {
     const Scene& scene = c.scene;
     const std::size_t n = r.size();
     out.color.resize(n);
     out.shadow.assign(n, 0);
-    thread_local LeavingPoints from;
+    LeavingPoints& from = scratch.from;
     from.marched.resize(n);
     from.traced.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -510,11 +439,11 @@ void shade(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys
         from.marched[i] = leavingPoint(c, r, i, true);
         from.traced[i] = leavingPoint(c, r, i, false);
     }
-    thread_local std::vector<std::vector<float>> visibility;
+    std::vector<std::vector<float>>& visibility = scratch.visibility;
     visibility.resize(scene.lights.size());
     for (std::size_t l = 0; l < scene.lights.size(); ++l)
-        lightVisibility(c, r, keys, from, l, visibility[l], stats);
-    ambientOcclusion(c, r, keys, from, out.ao, stats);
+        lightVisibility(c, r, keys, from, l, visibility[l], stats, scratch);
+    ambientOcclusion(c, r, keys, from, out.ao, stats, scratch);
 
     double totalIntensity = 0;
     for (const LightDesc& light : scene.lights) totalIntensity += light.intensity;
@@ -554,12 +483,15 @@ void shade(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys
 
 // ---- Stage 3b: one mirror bounce -------------------------------------------------------------
 
+// The bounce is a pass of its own at depth 1: it traces, completes and shades its rays in its own
+// stage scratch while `primary` and `shaded` (depth 0's) are still to be read.
 void reflect(const Context& c, const RaySet& primary, const std::vector<SampleKey>& keys,
-             Shaded& shaded, KernelStats& stats) {
+             Shaded& shaded, KernelStats& stats, TileScratch& scratch) {
     if (!c.embree) return;
-    thread_local RaySet bounce;
-    thread_local Shaded bounced;
-    thread_local std::vector<SampleKey> bounceKeys;
+    RaySet& bounce = scratch.bounce;
+    Shaded& bounced = scratch.bounced;
+    std::vector<SampleKey>& bounceKeys = scratch.bounceKeys;
+    StageScratch& stage = scratch.stages[1];
     bounce.clear();
     bounceKeys.clear();
     for (std::size_t i = 0; i < primary.size(); ++i) {
@@ -573,8 +505,8 @@ void reflect(const Context& c, const RaySet& primary, const std::vector<SampleKe
     }
     if (bounce.size() == 0) return;
     traceEmbree(c, bounce, embree::kEverythingMask, stats);
-    completeHits(c, bounce, stats);
-    shade(c, bounce, bounceKeys, bounced, stats);
+    completeHits(c, bounce, stats, stage);
+    shade(c, bounce, bounceKeys, bounced, stats, stage);
     std::size_t k = 0;
     for (std::size_t i = 0; i < primary.size(); ++i) {
         if (primary.id[i] == 0) continue;
@@ -643,22 +575,21 @@ void primaryRays(const Context& c, int tx0, int ty0, int tx1, int ty1, int s, Ra
 // ---- One tile --------------------------------------------------------------------------------
 
 void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffer& fb,
-                KernelStats& stats) {
+                KernelStats& stats, TileScratch& scratch) {
     const Scene& scene = c.scene;
     const int samples = scene.image.samples;
     const int tilePixels = (tx1 - tx0) * (ty1 - ty0);
 
-    // Per-thread scratch, reused across tiles (see MarchRequest::clear).
-    thread_local RaySet rays;
-    thread_local Shaded shaded;
-    thread_local std::vector<SampleKey> keys;
-    // Ray i is the tile's pixel i, in raster order, for every sample.
-    thread_local std::vector<int> rayX, rayY;  // the image pixel
-    thread_local std::vector<Color> sum;
+    RaySet& rays = scratch.rays;
+    Shaded& shaded = scratch.shaded;
+    std::vector<SampleKey>& keys = scratch.keys;
+    std::vector<int>&rayX = scratch.rayX, &rayY = scratch.rayY;
+    std::vector<Color>& sum = scratch.sum;
+    StageScratch& stage = scratch.stages[0];
     sum.assign(tilePixels, Color{0, 0, 0});
 
     // The primary rays' cones: the same for every sample, since they bound whole pixels.
-    thread_local std::vector<PrimaryBeams> beams;
+    std::vector<PrimaryBeams>& beams = scratch.beams;
     const bool marched = !(c.fractalThroughEmbree && c.embree);
     beams.resize(marched && c.primaryCones ? c.fractals.size() : 0);
     for (std::size_t f = 0; f < beams.size(); ++f)
@@ -672,12 +603,12 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
         if (c.fractalThroughEmbree && c.embree) {
             traceEmbree(c, rays, embree::kEverythingMask, stats);
         } else {
-            marchFractals(c, rays, stats, beams, PrimaryPixels{rayX, rayY});
+            marchFractals(c, rays, stats, beams, PrimaryPixels{rayX, rayY}, stage);
             if (hasSurfaces(c)) traceEmbree(c, rays, embree::kSurfaceMask, stats);
         }
-        completeHits(c, rays, stats);
-        shade(c, rays, keys, shaded, stats);
-        reflect(c, rays, keys, shaded, stats);
+        completeHits(c, rays, stats, stage);
+        shade(c, rays, keys, shaded, stats, stage);
+        reflect(c, rays, keys, shaded, stats, scratch);
 
         // ---- Sums and the AOVs (AOVs from the first sample).
         for (std::size_t i = 0; i < rays.size(); ++i) {

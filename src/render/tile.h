@@ -61,7 +61,11 @@ struct Context {
     const std::atomic<int>* cancel;
 };
 
+struct TileScratch;  // tile_scratch.h
+
+// Renders pixels [tx0, tx1) x [ty0, ty1) into fb (whose pixels are c.crop's) with the calling
+// thread's scratch, which holds nothing across calls that the tile reads.
 void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffer& fb,
-                KernelStats& stats);
+                KernelStats& stats, TileScratch& scratch);
 
 }  // namespace qjulia::render
