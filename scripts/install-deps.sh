@@ -14,7 +14,9 @@ packages=(
     build-essential cmake pkg-config
     # Libraries (find_package targets)
     libembree-dev
-    libopenimageio-dev libopenexr-dev
+    # Debian's OpenImageIO CMake package names its command-line tools as imported targets, and
+    # find_package fails when they are missing: openimageio-tools is a build dependency.
+    libopenimageio-dev openimageio-tools libopenexr-dev
     libtbb-dev
     libhwy-dev
     libtomlplusplus-dev
@@ -32,8 +34,6 @@ case "${1:-}" in
             # Tests and benchmarks (BUILD_TESTING)
             libgtest-dev libgmock-dev
             libbenchmark-dev
-            # oiiotool and idiff: the CLI tests compare images, scripts/contact-sheet.sh tiles them
-            openimageio-tools
             # The Slurm integration test runs a private cluster; scripts/encode-video.sh
             slurm-wlm munge
             ffmpeg

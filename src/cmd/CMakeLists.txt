@@ -1,7 +1,8 @@
 # cmd: the qjulia command line: flags, library calls, exit codes. A library of its own, so that
 # tests reach its helpers (byte sizes, signals); main.cpp alone makes the binary.
 qjulia_add_room(cmd
-    SOURCES info.cpp render.cpp animate.cpp signals.cpp memory.cpp
+    SOURCES info.cpp render.cpp animate.cpp animate_plan.cpp animate_run.cpp signals.cpp
+            memory.cpp
     ROOMS util kernels scene embree render io anim
     PRIVATE CLI11::CLI11 fmt::fmt hwy::hwy OpenImageIO::OpenImageIO)
 target_compile_definitions(qjulia_cmd PRIVATE QJULIA_VERSION="${PROJECT_VERSION}")
