@@ -1,5 +1,5 @@
 // bench/bench_main.cpp: qjulia-bench's entry point: Google Benchmark plus a summary table of the
-// figures README quotes.
+// figures docs/performance.md quotes.
 //
 //   qjulia-bench                          every case, default sizes
 //   qjulia-bench --benchmark_filter=julia/quadratic/f32

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # bench/povray.sh: POV-Ray 3.7's julia_fractal on the view, set and light of scenes/default.toml
-# (bench/povray/julia.pov), at 1920x1080 on all cores, for the side-by-side in README's
-# Performance section. Prints POV-Ray's own trace time and its CPU seconds, per run.
+# (bench/povray/julia.pov), at 1920x1080 on all cores, for the side-by-side in
+# docs/performance.md. Prints POV-Ray's own trace time and its CPU seconds, per run.
 # Needs povray (apt-get install povray). usage: bench/povray.sh [RUNS]   (default 3)
 set -euo pipefail
 cd "$(dirname "$0")/.."

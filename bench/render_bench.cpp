@@ -1,4 +1,4 @@
-// bench/render_bench.cpp: the renderer's figures, as README quotes them:
+// bench/render_bench.cpp: the renderer's figures, as docs/performance.md quotes them:
 // - scenes/default.toml (c = -0.2 + 0.8i) at 640x360 and 1920x1080, 1 sample, one directional
 //   light with hard shadows, RGBA only, on every core; and the same image with primary rays
 //   through Embree (the Embree-overhead comparison);
@@ -63,7 +63,7 @@ void registerRenderBenchmarks() {
     for (const auto& [width, height] : {std::pair{640, 360}, std::pair{1920, 1080}}) {
         const std::string size = fmt::format("{}x{}", width, height);
         registerRender("render/default/" + size, "default.toml", width, height, Variant::AsIs);
-        // The same image two ways through Embree (README, performance): with an unseen sphere,
+        // The same image two ways through Embree (docs/performance.md): with an unseen sphere,
         // so every primary and shadow ray is also traced against Embree's surfaces (what a
         // scene with objects pays), and with primary rays sent to the fractal as Embree user
         // geometry, in packets of 16, instead of the wavefront marcher.

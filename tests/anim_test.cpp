@@ -1,15 +1,13 @@
 // tests/anim_test.cpp: frame selection, shards, output names, the shared manifest, the
 // background writer and contact sheets.
-#include <fmt/format.h>
-
-#include <filesystem>
-#include <set>
-#include <thread>
-
 #include <OpenImageIO/imagebuf.h>
+#include <fmt/format.h>
 
 #include <atomic>
 #include <chrono>
+#include <filesystem>
+#include <set>
+#include <thread>
 
 #include "src/anim/contact_sheet.h"
 #include "src/anim/frames.h"
@@ -126,7 +124,6 @@ TEST(Manifest, ConcurrentWritersLoseNoRecord) {
     EXPECT_EQ(readManifest(path).size(), 200u);
 }
 
-
 // ---- The background writer -------------------------------------------------------------------
 
 TEST(SerialWorker, RunsTasksInOrderOneAtATimeAndFinishesThemAll) {
@@ -175,10 +172,9 @@ TEST(ContactSheet, LaysTheCellsOutInRowsWithTheirColours) {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     // Linear 1.0 and 0.0 are sRGB 1.0 and 0.0 whatever the curve, so each cell's centre is exact.
-    const std::vector<SheetCell> cells{
-        {solidImage(dir + "/a.png", 40, 30, 1, 0, 0), "red"},
-        {solidImage(dir + "/b.png", 40, 30, 0, 1, 0), "green"},
-        {solidImage(dir + "/c.png", 40, 30, 0, 0, 1), "blue"}};
+    const std::vector<SheetCell> cells{{solidImage(dir + "/a.png", 40, 30, 1, 0, 0), "red"},
+                                       {solidImage(dir + "/b.png", 40, 30, 0, 1, 0), "green"},
+                                       {solidImage(dir + "/c.png", 40, 30, 0, 0, 1), "blue"}};
     const std::string sheetPath = dir + "/sheet.png";
     writeContactSheet(sheetPath, cells, 2);
     OIIO::ImageBuf sheet(sheetPath);

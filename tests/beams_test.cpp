@@ -97,7 +97,7 @@ TEST(PrimaryCones, ClearOnlyEmptySpace) {
 
 // The cones change where each ray's samples fall, so silhouettes and thin sheets may flip a
 // pixel either way (against a render at a twentieth of the hit threshold, both are as exact:
-// README, Performance); they must not change the picture, and they must save evaluations.
+// docs/performance.md); they must not change the picture, and they must save evaluations.
 TEST(PrimaryCones, KeepTheImageAndSaveEvaluations) {
     const Scene s = coneScene(12, "perspective", 240, 160);
     RenderOptions options;

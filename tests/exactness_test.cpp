@@ -6,8 +6,8 @@
 
 #include "src/render/marcher.h"
 #include "src/render/renderer.h"
-#include "tests/render_support.h"
 #include "src/scene/scene_loader.h"
+#include "tests/render_support.h"
 
 namespace qjulia {
 namespace {
@@ -30,8 +30,7 @@ slice = { basis = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]] }
 shadows = false
 )",
                                           "exactness.toml");
-    const render::Framebuffer fb =
-        testing::renderForTest(scene, {.threads = 0, .allAovs = false});
+    const render::Framebuffer fb = testing::renderForTest(scene, {.threads = 0, .allAovs = false});
 
     // The brute-force mask.
     FractalParams<float> params;

@@ -8,8 +8,8 @@
 #include <gtest/gtest.h>
 
 #include "src/render/renderer.h"
-#include "tests/render_support.h"
 #include "src/scene/scene_loader.h"
+#include "tests/render_support.h"
 
 namespace qjulia {
 namespace {
@@ -29,8 +29,7 @@ TEST_P(GoldenImage, MatchesTheReference) {
     const std::string source = QJULIA_SOURCE_DIR;
     const Scene scene = scene::loadScene(source + "/scenes/" + name + ".toml",
                                          {{"image.width=64"}, {"image.height=64"}});
-    const render::Framebuffer fb =
-        testing::renderForTest(scene, {.threads = 0, .allAovs = false});
+    const render::Framebuffer fb = testing::renderForTest(scene, {.threads = 0, .allAovs = false});
     const OIIO::ImageBuf rendered = toImageBuf(fb);
 
     OIIO::ImageBuf reference(source + "/tests/golden/" + name + ".exr");

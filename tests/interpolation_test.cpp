@@ -203,8 +203,8 @@ TYPED_TEST(InterpolationTest, SplineAngularVelocityIsContinuousForUnevenKeyTimes
         const QuaternionSpline<T> random(t, q);
         for (int k = 1; k + 1 < 5; ++k) {
             ASSERT_TRUE(sameRotation(random.evaluate(t[k]), q[k], Tolerance<T>::kLoose * 10));
-            const T step = (sizeof(T) == 4 ? T(5e-3) : T(1e-4)) *
-                           std::min(t[k] - t[k - 1], t[k + 1] - t[k]);
+            const T step =
+                (sizeof(T) == 4 ? T(5e-3) : T(1e-4)) * std::min(t[k] - t[k - 1], t[k + 1] - t[k]);
             const Vec3<T> before = angularVelocity(random, t[k], step, -1);
             const Vec3<T> after = angularVelocity(random, t[k], step, +1);
             // What the differences themselves err by: a per cent of the speed in float, where

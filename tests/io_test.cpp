@@ -158,9 +158,8 @@ TEST(ImageStream, BandsMakeTheSameFileAsAWholeWrite) {
             band.width = 8;
             band.height = std::min(3, 10 - y0);
             auto rows = [&](const util::PixelBuffer& v, int channels) {
-                return util::PixelBuffer(
-                    v.begin() + std::size_t(y0) * 8 * channels,
-                    v.begin() + std::size_t(y0 + band.height) * 8 * channels);
+                return util::PixelBuffer(v.begin() + std::size_t(y0) * 8 * channels,
+                                         v.begin() + std::size_t(y0 + band.height) * 8 * channels);
             };
             band.rgba = rows(fb.rgba, 4);
             band.depth = rows(fb.depth, 1);

@@ -8,8 +8,8 @@
 
 #include "src/render/marcher.h"
 #include "src/render/renderer.h"
-#include "tests/render_support.h"
 #include "src/scene/scene_loader.h"
+#include "tests/render_support.h"
 
 namespace qjulia::render {
 namespace {
@@ -280,7 +280,7 @@ samples = 4
 [render]
 ao_samples = 3
 )",
-                                            "mirror.toml");
+                                          "mirror.toml");
     const Framebuffer whole = render(scene, 1);
     // The other scenes' renders leave the thread's scratch full of their own rays.
     (void)render(scene::parseScene(kFractal, "other.toml"), 1);

@@ -10,8 +10,8 @@
 #include "src/render/march_update.h"
 #include "src/render/marcher.h"
 #include "src/render/renderer.h"
-#include "tests/render_support.h"
 #include "src/scene/scene_loader.h"
+#include "tests/render_support.h"
 
 namespace qjulia::render {
 namespace {

@@ -11,8 +11,8 @@
 
 #include "src/io/image_writer.h"
 #include "src/render/renderer.h"
-#include "tests/render_support.h"
 #include "src/scene/scene_loader.h"
+#include "tests/render_support.h"
 
 namespace qjulia {
 namespace {
@@ -76,8 +76,7 @@ TEST_P(Robustness, EveryChannelIsFinite) {
     Scene scene = scene::parseScene(
         std::string("[image]\nwidth = 48\nheight = 32\n") + GetParam().toml, GetParam().name);
     scene.output.aovs = knownAovs();
-    const render::Framebuffer fb =
-        testing::renderForTest(scene, {.threads = 0, .allAovs = false});
+    const render::Framebuffer fb = testing::renderForTest(scene, {.threads = 0, .allAovs = false});
 
     const std::filesystem::path dir = std::filesystem::temp_directory_path() / "qjulia_robust";
     std::filesystem::create_directories(dir);

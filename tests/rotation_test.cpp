@@ -254,8 +254,8 @@ TYPED_TEST(RotationTest, EulerRebuildsTheRotationAsWellJustInsideTheLockBandAsOu
             const Quaternion<T> q = fromEuler(psi, phi, theta);
             const EulerAngles<T> e = toEuler(q);
             const T error = maxAbsDifference(toMatrix(fromEuler(e)), toMatrix(q));
-            (e.gimbalLock ? worstInside : worstOutside) = std::max(
-                e.gimbalLock ? worstInside : worstOutside, error);
+            (e.gimbalLock ? worstInside : worstOutside) =
+                std::max(e.gimbalLock ? worstInside : worstOutside, error);
         }
     }
     // The rebuilt rotation errs at rounding level on both sides of the band's edge.

@@ -196,7 +196,7 @@ TEST(SceneReader, OverridesCreateOnlyAFewArrayElements) {
 
 // Every seed and every input a fuzzer once crashed on, through the scene and the mesh readers:
 // each parses, or fails with a SceneError or a MeshError.
-// ---- Objects, lights, lens and looks (issue 5) -----------------------------------------------
+// ---- Objects, lights, lens and looks ---------------------------------------------------------
 
 TEST(SceneObjects, ReadsEveryKindWithTransformAndMaterial) {
     const std::string dir = ::testing::TempDir() + "/objects";
@@ -346,7 +346,8 @@ TEST(SceneFuzz, CorpusAndRegressionsKeepTheReadersPromises) {
                 ASSERT_GE(sequence.count(), 1) << name;
                 fuzz::Invariants invariants;
                 invariants.scene(sceneFor(sequence, sequence.count() - 1));
-                EXPECT_TRUE(invariants.hold()) << name << " (as a sequence): " << invariants.broken();
+                EXPECT_TRUE(invariants.hold())
+                    << name << " (as a sequence): " << invariants.broken();
                 (void)sequence.label(sequence.count() / 2);
             } catch (const SceneError&) {
             }

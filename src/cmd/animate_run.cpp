@@ -92,8 +92,7 @@ class SequenceRun {
         std::error_code error;
         std::filesystem::create_directories(directory, error);
         if (!std::filesystem::is_directory(directory))
-            throw IoError(
-                fmt::format("cannot create {}: {}", directory.string(), error.message()));
+            throw IoError(fmt::format("cannot create {}: {}", directory.string(), error.message()));
     }
 
     // --resume: what is finished already is skipped; the rest is queued in the manifest at once
@@ -192,8 +191,8 @@ class SequenceRun {
         const double elapsed = secondsSince(start_);
         const double eta = elapsed / double(finished_) * double(plan_.items.size() - finished_);
         fmt::print(stderr, "qjulia: [{}/{}] {}  {:3.0f}%  ETA {:.1f} s\n", finished_,
-                   plan_.items.size(), line,
-                   100.0 * double(finished_) / double(plan_.items.size()), eta);
+                   plan_.items.size(), line, 100.0 * double(finished_) / double(plan_.items.size()),
+                   eta);
     }
 
     // Finished frames reach the manifest in batches, at most twice a second and at the end: a

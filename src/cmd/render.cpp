@@ -55,12 +55,11 @@ class Progress {
     std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
-}  // namespace
+// ---- The steps of a render ------------------------------------------------------------------
 
-int runRender(const RenderArgs& args) {
-    // ---- Input: everything is checked before any pixel is computed.
-    Scene scene;
-    Kernel kernel;
+// The scene as the flags make it, and how to render it. Everything is checked before any pixel
+// is computed: kOk, or the error has been printed and this is the exit code.
+int readRender(const RenderArgs& args, Scene& scene, render::RenderOptions& options) {
     const int input = readInput(args.scenePath, [&] {
         std::vector<scene::Override> overrides;
         for (const std::string& s : args.sets) overrides.push_back({s});
@@ -72,30 +71,30 @@ int runRender(const RenderArgs& args) {
         (void)prepareFractal(scene.fractal.params);  // the kernels' own checks, before any work
         (void)io::formatForPath(scene.output.path);
         if (!args.preview.empty()) (void)io::formatForPath(args.preview);
-        if (!parseKernel(args.kernel, kernel))
+        if (!parseKernel(args.kernel, options.kernel))
             throw std::invalid_argument(fmt::format("--kernel {}: unknown; available: {}",
                                                     args.kernel,
                                                     fmt::join(availableKernelNames(), ", ")));
     });
     if (input != kOk) return input;
-    render::RenderOptions options;
-    options.kernel = kernel;
-    if (!args.crop.empty()) {
-        const auto& c = args.crop;
-        options.crop = {c[0], c[1], c[2], c[3]};
-        if (c[0] < 0 || c[1] < 0 || c[2] > scene.image.width || c[3] > scene.image.height ||
-            c[0] >= c[2] || c[1] >= c[3]) {
-            fmt::print(stderr, "qjulia: error: --crop {} {} {} {} is not inside the {}x{} image\n",
-                       c[0], c[1], c[2], c[3], scene.image.width, scene.image.height);
-            return kBadInput;
-        }
+    if (args.crop.empty()) return kOk;
+    const auto& c = args.crop;
+    options.crop = {c[0], c[1], c[2], c[3]};
+    if (c[0] < 0 || c[1] < 0 || c[2] > scene.image.width || c[3] > scene.image.height ||
+        c[0] >= c[2] || c[1] >= c[3]) {
+        fmt::print(stderr, "qjulia: error: --crop {} {} {} {} is not inside the {}x{} image\n",
+                   c[0], c[1], c[2], c[3], scene.image.width, scene.image.height);
+        return kBadInput;
     }
+    return kOk;
+}
 
-    // ---- Memory: refuse up front what would not fit.
-    const int width = options.crop.width() > 0 ? options.crop.width() : scene.image.width;
-    const int height = options.crop.height() > 0 ? options.crop.height() : scene.image.height;
+// What a render of width x height pixels (the crop) holds at once: a band's buffers and its
+// packed copy per output file, plus per-thread tile scratch. Refused up front, with exit code 2,
+// when over the limit.
+int checkMemory(const RenderArgs& args, const Scene& scene, const render::RenderOptions& options,
+                int width, int height) {
     const int rows = render::bandRows(scene, options, width, height);
-    // The band's buffers and its packed copy per output file, plus per-thread tile scratch.
     const std::size_t outputs = args.preview.empty() ? 1 : 2;
     const double planned =
         double(rows) * width * render::bytesPerPixel(scene, options) * double(1 + outputs) +
@@ -107,24 +106,16 @@ int runRender(const RenderArgs& args) {
         fmt::print(stderr, "qjulia: error: {}\n", e.what());
         return kBadInput;
     }
-    if (planned > double(limit)) {
-        fmt::print(stderr,
-                   "qjulia: error: this render needs about {} of buffers ({}x{} in bands of {} "
-                   "rows), over the memory limit of {}; raise --memory-limit or lower the size\n",
-                   formatBytes(planned), width, height, rows, formatBytes(double(limit)));
-        return kBadInput;
-    }
+    if (planned <= double(limit)) return kOk;
+    fmt::print(stderr,
+               "qjulia: error: this render needs about {} of buffers ({}x{} in bands of {} "
+               "rows), over the memory limit of {}; raise --memory-limit or lower the size\n",
+               formatBytes(planned), width, height, rows, formatBytes(double(limit)));
+    return kBadInput;
+}
 
-    // ---- Render and write. An image of one band is written when complete, with its render
-    // time in the header; a larger one streams band by band into its file as the bands finish.
-    std::optional<tbb::global_control> threads;
-    if (args.threads > 0)
-        threads.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(args.threads));
-    Progress progress(args.quiet);
-    options.progress = [&](int done, int total) { progress(done, total); };
-    options.cancel = &installStopSignals();
-    const bool streaming = rows < height;
-
+// Everything the files need but the pixels.
+io::WriteRequest writeRequestFor(const Scene& scene, const render::RenderOptions& options) {
     io::WriteRequest request;
     request.fullWidth = scene.image.width;
     request.fullHeight = scene.image.height;
@@ -134,10 +125,27 @@ int runRender(const RenderArgs& args) {
     request.compression = scene.output.compression;
     request.exposure = scene.render.exposure;
     request.filmic = scene.render.filmic;
+    const Kernel kernel = options.kernel;
     const std::string kernelUsed =
         kernelName(kernel.target == Kernel::kAuto ? bestSimdKernel() : kernel);
     request.metadata = {
         QJULIA_VERSION, io::hashText(scene.sourceText), scene.sourceText, kernelUsed, -1, -1, ""};
+    return request;
+}
+
+// How long the render took, apart from writing its files.
+struct RenderTimes {
+    render::RenderStats stats;
+    double writeSeconds = 0;  // inside renderBands' sink, so not the render's time
+};
+
+// Renders the crop and writes the output (and the preview): an image of one band is written
+// when complete, with its render time in the header; a larger one streams band by band into its
+// files as the bands finish. kOk, or the error has been printed and this is the exit code.
+int renderAndWrite(const RenderArgs& args, const Scene& scene, const render::RenderOptions& options,
+                   int width, int height, RenderTimes& times) {
+    io::WriteRequest request = writeRequestFor(scene, options);
+    const bool streaming = render::bandRows(scene, options, width, height) < height;
     std::vector<std::unique_ptr<io::ImageStream>> files;
     std::vector<std::string> paths{scene.output.path};
     if (!args.preview.empty()) paths.push_back(args.preview);
@@ -145,36 +153,39 @@ int runRender(const RenderArgs& args) {
         for (const std::string& path : paths)
             files.push_back(std::make_unique<io::ImageStream>(path, request, width, height));
     };
-
-    render::RenderStats stats;
     const auto start = std::chrono::steady_clock::now();
-    double writeSeconds = 0;  // inside renderBands' sink, so not the render's time
     try {
         if (streaming) openFiles();  // before any pixel: an unwritable path fails at once
-        render::renderBands(scene, options, stats, [&](render::Framebuffer& band, int y) {
+        render::renderBands(scene, options, times.stats, [&](render::Framebuffer& band, int y) {
             const auto sinkStart = std::chrono::steady_clock::now();
             if (!streaming) {
                 request.metadata.renderSeconds = secondsBetween(start, sinkStart);
                 openFiles();
             }
             for (auto& file : files) file->write(band, y);
-            writeSeconds += secondsBetween(sinkStart, std::chrono::steady_clock::now());
+            times.writeSeconds += secondsBetween(sinkStart, std::chrono::steady_clock::now());
         });
-        if (options.cancel->load()) throw qjulia::Interrupted();
+        if (options.cancel->load()) throw Interrupted();
         const auto commitStart = std::chrono::steady_clock::now();
         for (auto& file : files) file->commit();
-        writeSeconds += secondsBetween(commitStart, std::chrono::steady_clock::now());
-    } catch (const qjulia::Interrupted&) {
+        times.writeSeconds += secondsBetween(commitStart, std::chrono::steady_clock::now());
+    } catch (const Interrupted&) {
         files.clear();  // removes the temporary files
         fmt::print(stderr, "\nqjulia: interrupted; {} was not written\n", scene.output.path);
         return exitCodeForSignal();
-    } catch (const qjulia::IoError& e) {
+    } catch (const IoError& e) {
         files.clear();
         fmt::print(stderr, "qjulia: error: {}\n", e.what());
         return kFailure;
     }
-    // Rendering and writing, separately: the Mpixel/s figure is the renderer's.
-    const double renderSeconds = stats.seconds - writeSeconds;
+    return kOk;
+}
+
+// The last line on stdout. Rendering and writing separately: the Mpixel/s figure is the
+// renderer's.
+void printSummary(const RenderArgs& args, const Scene& scene, int width, int height,
+                  const RenderTimes& times) {
+    const double renderSeconds = times.stats.seconds - times.writeSeconds;
     const double megapixels = double(width) * height * 1e-6;
     const int threadCount =
         args.threads > 0
@@ -183,10 +194,34 @@ int runRender(const RenderArgs& args) {
     fmt::print(
         "qjulia: {} {}x{} ({} spp) in {:.3f} s (+{:.3f} s writing): {:.2f} Mpixel/s, {:.2f} "
         "Giter/s, kernel {}, {} threads\n",
-        scene.output.path, width, height, scene.image.samples, renderSeconds, writeSeconds,
+        scene.output.path, width, height, scene.image.samples, renderSeconds, times.writeSeconds,
         megapixels / renderSeconds,
-        double(stats.kernel.usefulLaneIterations) * 1e-9 / renderSeconds, stats.kernelName,
-        threadCount);
+        double(times.stats.kernel.usefulLaneIterations) * 1e-9 / renderSeconds,
+        times.stats.kernelName, threadCount);
+}
+
+}  // namespace
+
+int runRender(const RenderArgs& args) {
+    Scene scene;
+    render::RenderOptions options;
+    if (const int input = readRender(args, scene, options); input != kOk) return input;
+    const int width = options.crop.width() > 0 ? options.crop.width() : scene.image.width;
+    const int height = options.crop.height() > 0 ? options.crop.height() : scene.image.height;
+    if (const int memory = checkMemory(args, scene, options, width, height); memory != kOk)
+        return memory;
+
+    std::optional<tbb::global_control> threads;
+    if (args.threads > 0)
+        threads.emplace(tbb::global_control::max_allowed_parallelism, std::size_t(args.threads));
+    Progress progress(args.quiet);
+    options.progress = [&](int done, int total) { progress(done, total); };
+    options.cancel = &installStopSignals();
+    RenderTimes times;
+    if (const int rendered = renderAndWrite(args, scene, options, width, height, times);
+        rendered != kOk)
+        return rendered;
+    printSummary(args, scene, width, height, times);
     return kOk;
 }
 

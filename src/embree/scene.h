@@ -43,8 +43,8 @@ class Scene {
     // Whether the stretch [0, tFar] of the ray o + t d can reach a surface at all: false when it
     // misses the box around every surface (a little enlarged for float rounding; an infinite
     // plane has no box, and then every ray may). The renderer skips Embree for packets of rays
-    // that cannot: a call per packet cost as much as a fifth of a frame for a scene with one
-    // small object off to the side, where nearly every ray misses it.
+    // that cannot: a call per packet was a large part of a frame for a scene with one small
+    // object off to the side, where nearly every ray misses it.
     bool mayReachSurface(const Vec3<double>& o, const Vec3<double>& d, double tFar) const;
 
   private:

@@ -2,7 +2,7 @@
 //
 // Computes exactly what reference.h computes (see there for the maths: seed eqs. 4 and 10-12 for
 // the powers, Hart, Sandin & Kauffman 1989 for DE = 0.5 |z| ln|z| / |z'|), for a stream of
-// points. What keeps the lanes busy (all measured; README, Performance):
+// points. What keeps the lanes busy (all measured; docs/performance.md):
 //
 // - Blocks of neighbours. Points escape after very different iteration counts, and a lane whose
 //   point has escaped idles until the slowest lane of its vector is done. Neighbouring points
@@ -202,9 +202,8 @@ HWY_NOINLINE uint64_t Finish(D d, const Constants<D>& k, const Stream<D>& stream
 //
 // Measured alternative, not kept: refilling as soon as half the lanes are free, by compacting
 // the live lanes (Compress) and permuting fresh points in behind them. It raised the useful-lane
-// fraction (0.53 -> 0.69 on the standard case, 0.29 -> 0.61 at 256 iterations) but lost
-// throughput on every target (AVX3 1.35 -> 1.25 Giter/s, AVX2 0.74 -> 0.36 at 256 iterations):
-// the per-lane bookkeeping costs more than the idle lanes it saves. See README, Performance.
+// fraction but lost throughput on every target: the per-lane bookkeeping costs more than the
+// idle lanes it saves (docs/performance.md has the figures).
 template <class C, class D>
 HWY_INLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>& stream) {
     const size_t lanes = hn::Lanes(d);
@@ -274,16 +273,14 @@ HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& chunk, uint64_
     // Four groups in flight, as named locals: with Refill and Flush inlined, nothing takes their
     // address and the compiler keeps the hot state in registers. (An array of groups, or state in
     // memory, puts a store-to-load round trip on every step's dependency chain.) One step is a
-    // chain of about 25 cycles; four independent chains cover it (measured: 2 groups 1.32,
-    // 3 groups 1.43, 4 groups 1.51 Giter/s on AVX3, before the refills went by pairs).
+    // long dependency chain; four independent chains cover its latency, and fewer or more
+    // measured slower.
     //
     // The groups are refilled in pairs, when both of a pair's lanes are all done. Whether a
     // group is done is data, so the refill branch mispredicts about once per refill, and a
-    // mispredict costs several steps' worth of work here: with every group forced to a
-    // predictable 33 steps, a step took 5.6 cycles, against 9.4 with the refills as they come.
-    // A pair's two blocks are neighbours with alike orbits, so it waits little for its slower
-    // half: the useful-lane fraction fell from 0.61 to 0.52 but the rate rose 4-10%. All four
-    // groups at once (0.42) was slower again.
+    // mispredict costs several steps' worth of work here. A pair's two blocks are neighbours
+    // with alike orbits, so it waits little for its slower half: fewer useful lanes, a higher
+    // rate. All four groups at once idles too many lanes and was slower again.
     auto init = [&](LaneGroup<D>& g) {
         for (int i = 0; i < 4; ++i) g.z[i] = g.c[i] = g.dz[i] = k.zero;
         g.r2 = k.zero;
@@ -299,7 +296,7 @@ HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& chunk, uint64_
     init(g2);
     init(g3);
     // Long orbits spread a pair's two lengths further apart and make the mispredicts rarer per
-    // step: at 256 iterations pairs were 18% slower. The standard 32 gains from them.
+    // step, so past 48 iterations single refills are faster. The standard 32 gains from pairs.
     const bool paired = C::kPairedRefills && k.maxIterations <= 48;
     uint64_t groupSteps = 0;  // a local: an add through `loops` went to memory every round
     auto refillIfDue = [&](LaneGroup<D>& g) {
@@ -356,8 +353,7 @@ HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& chunk, uint64_
 
 // Points per chunk: 32 KiB per array, so that a chunk's records stay in L2 (12 arrays, 384 KiB
 // of stack), while the four groups' drain at each chunk's end (some groups idle while the last
-// blocks finish) stays rare: from 2048 to 8192 float points per chunk, the useful-lane fraction
-// went from 0.478 to 0.486 and the rate up 3%.
+// blocks finish) stays rare: larger chunks than the first 2048 points measured faster.
 template <class T>
 constexpr size_t ChunkPoints() {
     return 32768 / sizeof(T);
@@ -414,9 +410,9 @@ HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const 
                          records[2],
                          {records[3], records[4], records[5], records[6], records[7]}};
         // An axis-aligned slice (the pure slice (x, y, z) -> (0, x, y, z) is the default) reads
-        // a chunk where it lies: copying it cost a tenth of the kernel's time on streams larger
-        // than L2, whose loads the refills otherwise overlap with the steps, and mapping every
-        // small batch of the renderer's marcher a twentieth of a frame.
+        // a chunk where it lies: copying it was a visible part of the kernel's time on streams
+        // larger than L2, whose loads the refills otherwise overlap with the steps, and so was
+        // mapping every small batch of the renderer's marcher.
         if (inPlace) {
             const T* input[3] = {x + start, y + start, z + start};
             stream.wholeEnd = n / lanes * lanes;

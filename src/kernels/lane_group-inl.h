@@ -30,7 +30,7 @@ namespace hn = hwy::HWY_NAMESPACE;
 // ---- Compile-time configuration --------------------------------------------------------------
 
 // Where the deferred factor 4 of Config::kDeferredFour pays: on AVX2 its periodic rescale
-// branch cost more than the multiply it saves (8% at 256 iterations).
+// branch cost more than the multiply it saves.
 constexpr bool kDeferredFourTarget = HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL;
 
 // kPower: 2 or 3 for the exact products, 0 for the general polar form.
@@ -50,11 +50,11 @@ struct Config {
     // Refill the lane groups two at a time (RunChunk) where a step is cheap enough, and orbits
     // short enough, that a mispredicted refill costs more than the lanes a pair leaves idle.
     static constexpr bool kPairedRefills = !kQuaternionDerivative_;
-    // |z|^2 in Test as (z0^2 + z1^2) + (z2^2 + z3^2), two chains of two and an add: 11 cycles
-    // where four chained multiply-adds take 16, on the path from one step's z to the next. It
-    // pays where that path bounds the step, z^2 with a scalar |z'| (AVX3_DL: +21-23% on the
-    // quadratic cases, +3% on Mandelbrot), and costs where the step is bound by its multiplies,
-    // as with a quaternion z' (-13%) or z^3 (-3%), which keep the chain of four.
+    // |z|^2 in Test as (z0^2 + z1^2) + (z2^2 + z3^2), two chains of two and an add, shorter than
+    // four chained multiply-adds on the path from one step's z to the next. It pays where that
+    // path bounds the step, z^2 with a scalar |z'|, and costs where the step is bound by its
+    // multiplies, as with a quaternion z' or z^3, which keep the chain of four
+    // (docs/performance.md).
     static constexpr bool kPairwiseNorm = kPower_ == 2 && !kQuaternionDerivative_;
     static constexpr bool kMandelbrot = kMandelbrot_;
     static constexpr int kPower = kPower_;

@@ -91,8 +91,8 @@ class Marcher {
 };
 
 // [t0, t1] where the ray o + t d (d unit) is inside the sphere; false if it misses.
-// Inline: the renderer clips every primary and shadow ray, and a call per ray was a twentieth of
-// a frame.
+// Inline: the renderer clips every primary and shadow ray, and a call per ray showed in a
+// frame's profile.
 inline bool clipToSphere(const Vec3<double>& o, const Vec3<double>& d, const Vec3<double>& center,
                          double radius, double& t0, double& t1) {
     const Vec3<double> oc = o - center;

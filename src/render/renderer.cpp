@@ -101,24 +101,26 @@ int bandRows(const Scene& scene, const RenderOptions& options, int cropWidth, in
     return int(std::min<std::size_t>(std::size_t(cropHeight), tileRows * kTileSize));
 }
 
-void renderBands(const Scene& scene, const RenderOptions& options, RenderStats& stats,
-                 const BandSink& sink) {
-    const auto start = std::chrono::steady_clock::now();
-    Crop crop = options.crop;
-    if (crop.width() <= 0 || crop.height() <= 0)
-        crop = {0, 0, scene.image.width, scene.image.height};
+namespace {
 
-    const Camera camera(scene.camera, scene.image.width, scene.image.height);
-    // The fractals: [fractal], then the [[object]]s of type "fractal". One whose slice misses
-    // its set has nothing to trace and is left out.
+// The scene's fractals and, when it needs one, its Embree scene: what every band shares.
+struct SceneSetup {
+    // [fractal], then the [[object]]s of type "fractal". One whose slice misses its set has
+    // nothing to trace and is left out.
     std::vector<std::unique_ptr<FractalInstance>> fractals;
-    std::vector<const FractalInstance*> fractalOfId(kFirstObjectId + scene.objects.size(), nullptr);
+    std::vector<const FractalInstance*> fractalOfId;  // by `id`; null for surfaces
+    std::optional<embree::Device> device;
+    std::optional<embree::Scene> embree;
+};
+
+void setUp(const Scene& scene, const RenderOptions& options, SceneSetup& setup) {
+    setup.fractalOfId.assign(kFirstObjectId + scene.objects.size(), nullptr);
     auto addFractal = [&](int id, const FractalDesc& desc) {
-        auto f = std::make_unique<FractalInstance>(id, fractals.size(), desc, scene.render.maxSteps,
-                                                   options.kernel);
+        auto f = std::make_unique<FractalInstance>(id, setup.fractals.size(), desc,
+                                                   scene.render.maxSteps, options.kernel);
         if (f->prepared.bounds.empty) return;  // nothing of it can be hit, shadow or occlude
-        fractalOfId[std::size_t(id)] = f.get();
-        fractals.push_back(std::move(f));
+        setup.fractalOfId[std::size_t(id)] = f.get();
+        setup.fractals.push_back(std::move(f));
     };
     addFractal(kFractalId, scene.fractal);
     bool surfaces = false;
@@ -129,84 +131,104 @@ void renderBands(const Scene& scene, const RenderOptions& options, RenderStats& 
             surfaces = true;
     }
     // Embree only when there is something for it to do: fractals alone are the wavefront
-    // marcher's, at no cost (the measured reason is in README's performance section).
-    std::optional<embree::Device> device;
-    std::optional<embree::Scene> embreeScene;
-    if (surfaces || options.fractalThroughEmbree) {
-        std::vector<embree::UserGeometryEntry> objects;
-        for (const auto& f : fractals) objects.push_back({&f->geometry, unsigned(f->id), f->mask});
-        device.emplace();
-        embreeScene.emplace(*device, scene.objects, objects);
-    }
-    stats.setupSeconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    // Only the AOVs the scene asks for (id is always kept: tests and masks use it).
+    // marcher's, at no cost (docs/architecture.md, the Embree scene).
+    if (!surfaces && !options.fractalThroughEmbree) return;
+    std::vector<embree::UserGeometryEntry> objects;
+    for (const auto& f : setup.fractals)
+        objects.push_back({&f->geometry, unsigned(f->id), f->mask});
+    setup.device.emplace();
+    setup.embree.emplace(*setup.device, scene.objects, objects);
+}
+
+// The band's buffers, `fb.width` x `fb.height`: RGBA, id, and the AOVs the scene asks for (all
+// with options.allAovs). Uninitialised (pixel_buffer.h): the tiles write every pixel of each.
+void allocateBand(const Scene& scene, const RenderOptions& options, Framebuffer& fb) {
     auto wanted = [&](const char* name) {
         const auto& aovs = scene.output.aovs;
         return options.allAovs || std::find(aovs.begin(), aovs.end(), name) != aovs.end();
     };
+    const std::size_t pixels = std::size_t(fb.width) * fb.height;
+    util::resizeUninitialised(fb.rgba, 4 * pixels);
+    util::resizeUninitialised(fb.id, pixels);
+    auto aov = [&](const char* name, PixelBuffer& buffer, std::size_t perPixel) {
+        if (wanted(name)) util::resizeUninitialised(buffer, perPixel * pixels);
+    };
+    aov("Z", fb.depth, 1);
+    aov("N", fb.normal, 3);
+    aov("P", fb.position, 3);
+    aov("iterations", fb.iterations, 1);
+    aov("steps", fb.steps, 1);
+    aov("albedo", fb.albedo, 3);
+    aov("shadow", fb.shadow, 1);
+    aov("ao", fb.ao, 1);
+}
+
+// The tiles of one band over TBB's threads. One job per tile, each with its own stats slot. The
+// loop body captures nothing: all it reads comes through the jobs, written before the loop (see
+// thread_edges.h).
+void renderBandTiles(const BandWork& work, const Crop& band, std::vector<TileJob>& jobs,
+                     KernelStats& stats) {
+    const int tilesX = (band.width() + kTileSize - 1) / kTileSize;
+    const int tilesY = (band.height() + kTileSize - 1) / kTileSize;
+    jobs.resize(std::size_t(tilesX) * tilesY);
+    for (std::size_t t = 0; t < jobs.size(); ++t) {
+        const int tx0 = band.x0 + int(t % tilesX) * kTileSize;
+        const int ty0 = band.y0 + int(t / tilesX) * kTileSize;
+        jobs[t] = {&work,
+                   tx0,
+                   ty0,
+                   std::min(tx0 + kTileSize, band.x1),
+                   std::min(ty0 + kTileSize, band.y1),
+                   KernelStats{}};
+    }
+    util::ParallelForEdges::beforeLoop();
+    tbb::parallel_for(tbb::blocked_range<TileJob*>(jobs.data(), jobs.data() + jobs.size(), 1),
+                      [](const tbb::blocked_range<TileJob*>& r) {
+                          util::ParallelForEdges::bodyStarts();
+                          for (TileJob* job = r.begin(); job != r.end(); ++job) runTile(*job);
+                          util::ParallelForEdges::bodyEnds();
+                      });
+    util::ParallelForEdges::afterLoop();
+    for (const TileJob& job : jobs) stats += job.stats;
+}
+
+}  // namespace
+
+void renderBands(const Scene& scene, const RenderOptions& options, RenderStats& stats,
+                 const BandSink& sink) {
+    const auto start = std::chrono::steady_clock::now();
+    Crop crop = options.crop;
+    if (crop.width() <= 0 || crop.height() <= 0)
+        crop = {0, 0, scene.image.width, scene.image.height};
+    const Camera camera(scene.camera, scene.image.width, scene.image.height);
+    SceneSetup setup;
+    setUp(scene, options, setup);
+    stats.setupSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     const int rowsPerBand = bandRows(scene, options, crop.width(), crop.height());
-    const int tilesX = (crop.width() + kTileSize - 1) / kTileSize;
-    const int tiles = tilesX * ((crop.height() + kTileSize - 1) / kTileSize);
+    const int tiles = ((crop.width() + kTileSize - 1) / kTileSize) *
+                      ((crop.height() + kTileSize - 1) / kTileSize);
     std::atomic<int> done{0};
     std::vector<TileJob> jobs;
     Framebuffer fb;
     for (int bandY0 = crop.y0; bandY0 < crop.y1; bandY0 += rowsPerBand) {
-        const int bandY1 = std::min(bandY0 + rowsPerBand, crop.y1);
-        fb.width = crop.width();
-        fb.height = bandY1 - bandY0;
-        const std::size_t pixels = std::size_t(fb.width) * fb.height;
-        // Uninitialised (pixel_buffer.h): the tiles write every pixel of each.
-        util::resizeUninitialised(fb.rgba, 4 * pixels);
-        util::resizeUninitialised(fb.id, pixels);
-        auto aov = [&](const char* name, PixelBuffer& buffer, std::size_t perPixel) {
-            if (wanted(name)) util::resizeUninitialised(buffer, perPixel * pixels);
-        };
-        aov("Z", fb.depth, 1);
-        aov("N", fb.normal, 3);
-        aov("P", fb.position, 3);
-        aov("iterations", fb.iterations, 1);
-        aov("steps", fb.steps, 1);
-        aov("albedo", fb.albedo, 3);
-        aov("shadow", fb.shadow, 1);
-        aov("ao", fb.ao, 1);
-
-        const Crop band{crop.x0, bandY0, crop.x1, bandY1};
-        const int bandTilesY = (band.height() + kTileSize - 1) / kTileSize;
+        const Crop band{crop.x0, bandY0, crop.x1, std::min(bandY0 + rowsPerBand, crop.y1)};
+        fb.width = band.width();
+        fb.height = band.height();
+        allocateBand(scene, options, fb);
         const Context context{scene,
                               camera,
-                              fractals,
-                              fractalOfId,
+                              setup.fractals,
+                              setup.fractalOfId,
                               options.kernel,
-                              embreeScene ? &*embreeScene : nullptr,
+                              setup.embree ? &*setup.embree : nullptr,
                               options.fractalThroughEmbree,
                               options.primaryCones,
                               band,
                               options.cancel};
-        // One job per tile, each with its own stats slot. The loop body captures nothing: all it
-        // reads comes through the jobs, written before the loop (see thread_edges.h).
         const BandWork work{&context, &fb, &options, &done, tiles};
-        jobs.resize(std::size_t(tilesX) * bandTilesY);
-        for (std::size_t t = 0; t < jobs.size(); ++t) {
-            const int tx0 = band.x0 + int(t % tilesX) * kTileSize;
-            const int ty0 = band.y0 + int(t / tilesX) * kTileSize;
-            jobs[t] = {&work,
-                       tx0,
-                       ty0,
-                       std::min(tx0 + kTileSize, band.x1),
-                       std::min(ty0 + kTileSize, band.y1),
-                       KernelStats{}};
-        }
-        util::ParallelForEdges::beforeLoop();
-        tbb::parallel_for(tbb::blocked_range<TileJob*>(jobs.data(), jobs.data() + jobs.size(), 1),
-                          [](const tbb::blocked_range<TileJob*>& r) {
-                              util::ParallelForEdges::bodyStarts();
-                              for (TileJob* job = r.begin(); job != r.end(); ++job) runTile(*job);
-                              util::ParallelForEdges::bodyEnds();
-                          });
-        util::ParallelForEdges::afterLoop();
-        for (const TileJob& job : jobs) stats.kernel += job.stats;
+        renderBandTiles(work, band, jobs, stats.kernel);
         if (options.cancel && options.cancel->load()) throw Interrupted();
         sink(fb, bandY0 - crop.y0);
     }

@@ -43,7 +43,7 @@ struct RenderOptions {
     // Rows per band for renderBands; 0 picks whole tile rows up to kBandBytes of buffers.
     int bandRows = 0;
     // Primary rays find the fractal through Embree (as user geometry) instead of the wavefront
-    // marcher: the same image, for measuring what Embree costs (README, performance).
+    // marcher: the same image, for measuring what Embree costs (docs/performance.md).
     bool fractalThroughEmbree = false;
     // Primary rays start where their block's shared cone left them (beams.h). Off, every ray
     // marches from its own entry into the bounding sphere: for tests and for measuring the cones.

@@ -125,9 +125,9 @@ struct LightDisc {
 // scenes made before named palettes.
 inline Color cosinePalette(double t, const Color& tint) {
     // cos 2pi(t + phase) for the three phases 0, 0.33 and 0.67, from one sine and cosine of 2pi t
-    // by the angle-addition formula: three library cosines per shaded point were 3.5% of a frame.
-    // In single precision, of t's fraction: 1e-7 of a colour is far below any output's step, and
-    // the double sine and cosine were still 2% of a frame.
+    // by the angle-addition formula: three library cosines per shaded point were a visible part
+    // of a frame. In single precision, of t's fraction: 1e-7 of a colour is far below any
+    // output's step, and the double sine and cosine still showed in a profile.
     const double twoPi = 6.283185307179586;
     const float angle = float(twoPi * (t - std::floor(t)));
     const double c = std::cos(angle), s = std::sin(angle);

@@ -332,7 +332,7 @@ void lightVisibility(const Context& c, const RaySet& r, const std::vector<Sample
             rays.add(from.traced[i], toLight.direction, far, r.footprint(i), embree::kSurfaceMask);
             source.push_back(uint32_t(i));
         };
-        if (!soft) {  // one ray to the centre; no disc to sample (its frame and tan cost a tenth)
+        if (!soft) {  // one ray to the centre; no disc to sample (building its frame is not free)
             addRay(lightCentre(light, from.traced[i]));
             continue;
         }
@@ -468,7 +468,8 @@ void shade(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys
             const double lambert = std::max(0.0, dot(normal, toLight.direction));
             if (lambert <= 0) continue;
             const Vec3<double> half = normalize(toLight.direction + toEye);
-            // powf: the double pow was 2% of a frame, for a highlight that 1e-7 cannot change.
+            // powf: the double pow showed in a frame's profile, for a highlight that 1e-7 cannot
+            // change.
             const double specular =
                 m.specular * std::pow(float(std::max(0.0, dot(normal, half))), float(m.shininess));
             const Color radiance = light.color * (light.intensity * toLight.falloff * v);
@@ -534,7 +535,7 @@ void primaryRays(const Context& c, int tx0, int ty0, int tx1, int ty1, int s, Ra
     rayY.resize(n);
     // One sample through a pinhole, the common case, in a loop of its own: the lens's and the
     // jitter's calls in the same loop made GCC keep each ray on the stack, and reloading it
-    // stalled on store forwarding, a tenth of the tile's own time.
+    // stalled on store forwarding.
     if (samples == 1 && !c.camera.hasLens()) {
         for (int y = ty0, i = 0; y < ty1; ++y)
             for (int x = tx0; x < tx1; ++x, ++i) {

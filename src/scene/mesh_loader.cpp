@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <sstream>
 
@@ -236,19 +237,46 @@ class PlyReader {
     std::size_t wordIndex_ = 0;
 };
 
-}  // namespace
-
-TriangleMesh parsePly(std::string_view bytes, const std::string& name) {
-    // ---- Header
-    std::size_t pos = 0;
-    std::string_view line;
-    int lineNumber = 0;
-    std::vector<PlyElement> elements;
+// What a PLY header says: its format, its elements in order, and where the body starts.
+struct PlyHeader {
     PlyFormat format = PlyFormat::Ascii;
+    std::vector<PlyElement> elements;
+    std::size_t bodyOffset = 0;
+    int lines = 0;  // the header's lines, end_header included
+};
+
+// One header line's property: `property <type> <name>` or `property list <count> <value> <name>`.
+PlyProperty plyProperty(const std::vector<std::string_view>& w,
+                        const std::function<void(const std::string&)>& fail) {
+    PlyProperty p;
+    if (w.size() == 5 && w[1] == "list") {
+        bool countFloat = false, valueFloat = false, valueSigned = false;
+        int valueSize = 0;
+        if (!plyType(w[2], p.countSize, countFloat, p.countSigned) || countFloat ||
+            !plyType(w[3], valueSize, valueFloat, valueSigned))
+            fail("unknown list types '" + std::string(w[2]) + " " + std::string(w[3]) + "'");
+        p.isList = true;
+        p.size = valueSize, p.isFloat = valueFloat, p.isSigned = valueSigned;
+        p.name = std::string(w[4]);
+    } else if (w.size() == 3) {
+        if (!plyType(w[1], p.size, p.isFloat, p.isSigned))
+            fail("unknown property type '" + std::string(w[1]) + "'");
+        p.name = std::string(w[2]);
+    } else {
+        fail("expected 'property <type> <name>' or 'property list <type> <type> <name>'");
+    }
+    return p;
+}
+
+PlyHeader readPlyHeader(std::string_view bytes, const std::string& name) {
+    PlyHeader header;
+    std::string_view line;
     bool sawFormat = false, ended = false;
-    while (!ended && nextLine(bytes, pos, line)) {
-        ++lineNumber;
-        auto fail = [&](const std::string& message) { throw MeshError(name, lineNumber, message); };
+    while (!ended && nextLine(bytes, header.bodyOffset, line)) {
+        const int lineNumber = ++header.lines;
+        const std::function<void(const std::string&)> fail = [&](const std::string& message) {
+            throw MeshError(name, lineNumber, message);
+        };
         const std::vector<std::string_view> w = splitWords(line);
         if (lineNumber == 1) {
             if (w.size() != 1 || w[0] != "ply") fail("not a PLY file: it must start with 'ply'");
@@ -258,11 +286,11 @@ TriangleMesh parsePly(std::string_view bytes, const std::string& name) {
         if (w[0] == "format") {
             if (w.size() != 3 || w[2] != "1.0") fail("expected 'format <kind> 1.0'");
             if (w[1] == "ascii")
-                format = PlyFormat::Ascii;
+                header.format = PlyFormat::Ascii;
             else if (w[1] == "binary_little_endian")
-                format = PlyFormat::BinaryLittle;
+                header.format = PlyFormat::BinaryLittle;
             else if (w[1] == "binary_big_endian")
-                format = PlyFormat::BinaryBig;
+                header.format = PlyFormat::BinaryBig;
             else
                 fail("unknown PLY format '" + std::string(w[1]) + "'");
             sawFormat = true;
@@ -271,112 +299,122 @@ TriangleMesh parsePly(std::string_view bytes, const std::string& name) {
             if (w.size() != 3 || !parseNumber(w[2], count))
                 fail("expected 'element <name> <count>'");
             if (count > kMaxElements) fail("too many " + std::string(w[1]) + " elements");
-            elements.push_back({std::string(w[1]), count, {}, lineNumber});
+            header.elements.push_back({std::string(w[1]), count, {}, lineNumber});
         } else if (w[0] == "property") {
-            if (elements.empty()) fail("a property before any element");
-            PlyProperty p;
-            if (w.size() == 5 && w[1] == "list") {
-                bool countFloat = false, valueFloat = false, valueSigned = false;
-                int valueSize = 0;
-                if (!plyType(w[2], p.countSize, countFloat, p.countSigned) || countFloat ||
-                    !plyType(w[3], valueSize, valueFloat, valueSigned))
-                    fail("unknown list types '" + std::string(w[2]) + " " + std::string(w[3]) +
-                         "'");
-                p.isList = true;
-                p.size = valueSize, p.isFloat = valueFloat, p.isSigned = valueSigned;
-                p.name = std::string(w[4]);
-            } else if (w.size() == 3) {
-                if (!plyType(w[1], p.size, p.isFloat, p.isSigned))
-                    fail("unknown property type '" + std::string(w[1]) + "'");
-                p.name = std::string(w[2]);
-            } else {
-                fail("expected 'property <type> <name>' or 'property list <type> <type> <name>'");
-            }
-            elements.back().properties.push_back(p);
+            if (header.elements.empty()) fail("a property before any element");
+            header.elements.back().properties.push_back(plyProperty(w, fail));
         } else if (w[0] == "end_header") {
             ended = true;
         } else {
             fail("unknown PLY header line '" + std::string(w[0]) + "'");
         }
     }
-    if (!ended) throw MeshError(name, std::max(1, lineNumber), "the header has no end_header");
-    if (!sawFormat) throw MeshError(name, lineNumber, "the header has no format line");
+    if (!ended) throw MeshError(name, std::max(1, header.lines), "the header has no end_header");
+    if (!sawFormat) throw MeshError(name, header.lines, "the header has no format line");
+    return header;
+}
 
-    const auto vertexIt = std::find_if(elements.begin(), elements.end(),
-                                       [](const PlyElement& e) { return e.name == "vertex"; });
-    const auto faceIt = std::find_if(elements.begin(), elements.end(),
-                                     [](const PlyElement& e) { return e.name == "face"; });
-    if (vertexIt == elements.end() || faceIt == elements.end())
-        throw MeshError(name, lineNumber, "a mesh needs 'element vertex' and 'element face'");
+// Where a mesh's data are among the header's elements: the vertex and face elements, the
+// vertices' x, y and z properties, the faces' index list.
+struct PlyMeshLayout {
+    const PlyElement* vertex = nullptr;
+    const PlyElement* face = nullptr;
     int axis[3] = {-1, -1, -1};
-    for (std::size_t k = 0; k < vertexIt->properties.size(); ++k)
-        for (int a = 0; a < 3; ++a)
-            if (vertexIt->properties[k].name == std::string(1, char('x' + a)) &&
-                !vertexIt->properties[k].isList)
-                axis[a] = int(k);
-    if (axis[0] < 0 || axis[1] < 0 || axis[2] < 0)
-        throw MeshError(name, vertexIt->line, "vertices need x, y and z properties");
     int indices = -1;
-    for (std::size_t k = 0; k < faceIt->properties.size(); ++k) {
-        const PlyProperty& p = faceIt->properties[k];
-        if (p.isList && !p.isFloat && (p.name == "vertex_indices" || p.name == "vertex_index"))
-            indices = int(k);
-    }
-    if (indices < 0)
-        throw MeshError(name, faceIt->line, "faces need an integer list 'vertex_indices'");
+};
 
-    // ---- Body: every element in header order; only vertices and faces are kept.
-    PlyReader reader(bytes.substr(pos), format, name, lineNumber);
-    TriangleMesh mesh;
-    std::vector<uint32_t> polygon;
-    for (const PlyElement& element : elements) {
-        // A corrupt count must not allocate: each item takes at least a byte per property.
-        std::size_t minimum = 0;
-        for (const PlyProperty& p : element.properties)
-            minimum += reader.ascii() ? 2 : std::size_t(p.isList ? p.countSize : p.size);
-        if (minimum > 0 && element.count > reader.remaining() / minimum)
-            reader.fail("the header promises " + std::to_string(element.count) + " " +
-                        element.name + " elements, more than the file holds");
-        const bool isVertex = &element == &*vertexIt, isFace = &element == &*faceIt;
-        for (std::size_t item = 0; item < element.count; ++item) {
-            const std::string where = element.name + " " + std::to_string(item);
-            float p[3] = {0, 0, 0};
-            for (std::size_t k = 0; k < element.properties.size(); ++k) {
-                const PlyProperty& prop = element.properties[k];
-                if (!prop.isList) {
-                    const double v = reader.value(prop.size, prop.isFloat, prop.isSigned, where);
-                    for (int a = 0; a < 3; ++a)
-                        if (isVertex && int(k) == axis[a]) p[a] = float(v);
-                    continue;
-                }
-                const double n = reader.value(prop.countSize, false, prop.countSigned, where);
-                if (n < 0 || n > 1e6 || n != std::floor(n))
-                    reader.fail(where + ": a list of " + std::to_string(n) + " values");
-                const bool keep = isFace && int(k) == indices;
-                if (keep) polygon.clear();
-                for (std::size_t j = 0; j < std::size_t(n); ++j) {
-                    const double v = reader.value(prop.size, prop.isFloat, prop.isSigned, where);
-                    if (!keep) continue;
-                    if (v < 0 || v >= double(vertexIt->count))
-                        // (As a double: an index like 2e77 does not fit any integer type.)
-                        reader.fail(fmt::format("{}: vertex {:.15g} does not exist ({} vertices)",
-                                                where, v, vertexIt->count));
-                    polygon.push_back(uint32_t(v));
-                }
-                if (keep) {
-                    if (polygon.size() < 3) reader.fail(where + ": a face needs three vertices");
-                    addPolygon(mesh, polygon);
-                }
-            }
-            if (isVertex) {
-                if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-                    reader.fail(where + ": the position does not fit a float");
-                mesh.positions.push_back({p[0], p[1], p[2]});
-            }
-            reader.endItem(where);
-        }
+PlyMeshLayout plyMeshLayout(const PlyHeader& header, const std::string& name) {
+    PlyMeshLayout layout;
+    for (const PlyElement& e : header.elements) {
+        if (e.name == "vertex" && !layout.vertex) layout.vertex = &e;
+        if (e.name == "face" && !layout.face) layout.face = &e;
     }
-    if (mesh.triangles.empty()) throw MeshError(name, faceIt->line, "no faces");
+    if (!layout.vertex || !layout.face)
+        throw MeshError(name, header.lines, "a mesh needs 'element vertex' and 'element face'");
+    const std::vector<PlyProperty>& vertex = layout.vertex->properties;
+    for (std::size_t k = 0; k < vertex.size(); ++k)
+        for (int a = 0; a < 3; ++a)
+            if (vertex[k].name == std::string(1, char('x' + a)) && !vertex[k].isList)
+                layout.axis[a] = int(k);
+    if (layout.axis[0] < 0 || layout.axis[1] < 0 || layout.axis[2] < 0)
+        throw MeshError(name, layout.vertex->line, "vertices need x, y and z properties");
+    const std::vector<PlyProperty>& face = layout.face->properties;
+    for (std::size_t k = 0; k < face.size(); ++k)
+        if (face[k].isList && !face[k].isFloat &&
+            (face[k].name == "vertex_indices" || face[k].name == "vertex_index"))
+            layout.indices = int(k);
+    if (layout.indices < 0)
+        throw MeshError(name, layout.face->line, "faces need an integer list 'vertex_indices'");
+    return layout;
+}
+
+// One list property of an item; a face's index list becomes triangles of `mesh`.
+void readPlyList(PlyReader& reader, const PlyProperty& prop, bool isIndexList,
+                 std::size_t vertexCount, const std::string& where, TriangleMesh& mesh,
+                 std::vector<uint32_t>& polygon) {
+    const double n = reader.value(prop.countSize, false, prop.countSigned, where);
+    if (n < 0 || n > 1e6 || n != std::floor(n))
+        reader.fail(where + ": a list of " + std::to_string(n) + " values");
+    polygon.clear();
+    for (std::size_t j = 0; j < std::size_t(n); ++j) {
+        const double v = reader.value(prop.size, prop.isFloat, prop.isSigned, where);
+        if (!isIndexList) continue;
+        if (v < 0 || v >= double(vertexCount))
+            // (As a double: an index like 2e77 does not fit any integer type.)
+            reader.fail(fmt::format("{}: vertex {:.15g} does not exist ({} vertices)", where, v,
+                                    vertexCount));
+        polygon.push_back(uint32_t(v));
+    }
+    if (!isIndexList) return;
+    if (polygon.size() < 3) reader.fail(where + ": a face needs three vertices");
+    addPolygon(mesh, polygon);
+}
+
+// Every item of one element; only vertices' positions and faces' indices are kept.
+void readPlyElement(PlyReader& reader, const PlyElement& element, const PlyMeshLayout& layout,
+                    TriangleMesh& mesh) {
+    // A corrupt count must not allocate: each item takes at least a byte per property.
+    std::size_t minimum = 0;
+    for (const PlyProperty& p : element.properties)
+        minimum += reader.ascii() ? 2 : std::size_t(p.isList ? p.countSize : p.size);
+    if (minimum > 0 && element.count > reader.remaining() / minimum)
+        reader.fail("the header promises " + std::to_string(element.count) + " " + element.name +
+                    " elements, more than the file holds");
+    const bool isVertex = &element == layout.vertex, isFace = &element == layout.face;
+    std::vector<uint32_t> polygon;
+    for (std::size_t item = 0; item < element.count; ++item) {
+        const std::string where = element.name + " " + std::to_string(item);
+        float p[3] = {0, 0, 0};
+        for (std::size_t k = 0; k < element.properties.size(); ++k) {
+            const PlyProperty& prop = element.properties[k];
+            if (prop.isList) {
+                readPlyList(reader, prop, isFace && int(k) == layout.indices, layout.vertex->count,
+                            where, mesh, polygon);
+                continue;
+            }
+            const double v = reader.value(prop.size, prop.isFloat, prop.isSigned, where);
+            for (int a = 0; a < 3; ++a)
+                if (isVertex && int(k) == layout.axis[a]) p[a] = float(v);
+        }
+        if (isVertex) {
+            if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+                reader.fail(where + ": the position does not fit a float");
+            mesh.positions.push_back({p[0], p[1], p[2]});
+        }
+        reader.endItem(where);
+    }
+}
+
+}  // namespace
+
+TriangleMesh parsePly(std::string_view bytes, const std::string& name) {
+    const PlyHeader header = readPlyHeader(bytes, name);
+    const PlyMeshLayout layout = plyMeshLayout(header, name);
+    // Every element in header order: the body is read through, whatever it holds besides.
+    PlyReader reader(bytes.substr(header.bodyOffset), header.format, name, header.lines);
+    TriangleMesh mesh;
+    for (const PlyElement& element : header.elements) readPlyElement(reader, element, layout, mesh);
+    if (mesh.triangles.empty()) throw MeshError(name, layout.face->line, "no faces");
     return mesh;
 }
 

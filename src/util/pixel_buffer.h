@@ -2,7 +2,7 @@
 //
 // A 1080p frame's buffers are tens of megabytes. Zero-filling them on one thread before the
 // tiles start, and then taking a page fault for every 4 KiB of them, cost several percent of a
-// frame (README, Performance). The tiles write every pixel of every buffer, misses included, so
+// frame (docs/performance.md). The tiles write every pixel of every buffer, misses included, so
 // PixelBuffer leaves new elements uninitialised, and a large buffer asks the kernel for
 // transparent huge pages (MADV_HUGEPAGE; a hint, ignored where they are off), so that the tiles
 // fault it in, in parallel, 2 MiB at a time.
