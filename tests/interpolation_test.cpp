@@ -146,15 +146,7 @@ TYPED_TEST(InterpolationTest, SplinePassesThroughKeysSmoothly) {
     EXPECT_EQ(single.evaluate(-1), Quaternion<T>::i());
 }
 
-}  // namespace
-}  // namespace qjulia
 
-namespace qjulia {
-namespace {
-
-using testing::kPropertyCases;
-using testing::Random;
-using testing::Tolerance;
 
 // ---- Uneven key times, the antipode ----------------------------------------------------------
 

@@ -230,11 +230,7 @@ TYPED_TEST(QuaternionTest, NoNanForFiniteInputs) {
             }
 }
 
-}  // namespace
-}  // namespace qjulia
 
-namespace qjulia {
-namespace {
 
 TYPED_TEST(QuaternionTest, NormalizeIsUnitFromSubnormalToHuge) {
     using T = TypeParam;

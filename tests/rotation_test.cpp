@@ -231,11 +231,7 @@ TYPED_TEST(RotationTest, PlaneRotationsOfR4) {
     EXPECT_FALSE(parsePlane4("xx", plane));
 }
 
-}  // namespace
-}  // namespace qjulia
 
-namespace qjulia {
-namespace {
 
 // ---- Euler angles near the lock ----------------------------------------------------------------
 
