@@ -225,5 +225,6 @@ set_tests_properties(house.rooms_reject_an_upward_include PROPERTIES
     PASS_REGULAR_EXPRESSION "src/io may include only the rooms it links.*upward.cpp: #include \"src/render/renderer.h\"  \\(room render\\)")
 # cmake --install into a temporary prefix; an out-of-tree project finds and links the package.
 add_test(NAME house.install_and_find_package
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 "${QJULIA_SANITIZE}")
 set_tests_properties(house.install_and_find_package PROPERTIES LABELS install TIMEOUT 600)

@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
-# install_test.sh BUILD_DIR SOURCE_DIR: installs the build into a temporary prefix, checks what
-# the prefix holds, and builds and runs tests/consumer, an out-of-tree project that finds the
-# installed package with find_package(qjulia) and links qjulia::math and qjulia::kernels.
+# install_test.sh BUILD_DIR SOURCE_DIR [SANITIZE]: installs the build into a temporary prefix,
+# checks what the prefix holds, and builds and runs tests/consumer, an out-of-tree project that
+# finds the installed package with find_package(qjulia) and links qjulia::math and
+# qjulia::kernels. SANITIZE is the build's -fsanitize= list, which the consumer must link with
+# too when the installed library was built with it.
 set -euo pipefail
 build=$1
 source=$2
+sanitize=${3:-}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
@@ -22,7 +25,11 @@ done
     -o "$work/default.png" --width 32 --height 18 -q >/dev/null
 [ -s "$work/default.png" ] || { echo "install_test: the installed qjulia rendered nothing" >&2; exit 1; }
 
+flags=()
+[ -z "$sanitize" ] || flags=(-DCMAKE_CXX_FLAGS="-fsanitize=$sanitize"
+                             -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=$sanitize")
 cmake -S "$source/tests/consumer" -B "$work/consumer" -DCMAKE_PREFIX_PATH="$work/prefix" \
-    -DCMAKE_BUILD_TYPE=Release >"$work/configure.log" || { cat "$work/configure.log" >&2; exit 1; }
+    -DCMAKE_BUILD_TYPE=Release "${flags[@]}" >"$work/configure.log" ||
+    { cat "$work/configure.log" >&2; exit 1; }
 cmake --build "$work/consumer" >"$work/build.log" || { cat "$work/build.log" >&2; exit 1; }
 "$work/consumer/consumer"
