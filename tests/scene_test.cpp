@@ -192,6 +192,29 @@ TEST(SceneReader, OverridesCreateOnlyAFewArrayElements) {
     EXPECT_EQ(s.lights[2].intensity, 5);
     const SceneError e = errorOf("[image]\n", {{"light.99999999999.intensity=1"}});
     EXPECT_NE(std::string(e.what()).find("no element 99999999999"), std::string::npos) << e.what();
+    // Beside the file's own [[light]]s too, up to the same bound.
+    const std::string oneLight = "[[light]]\nintensity = 2.0\n";
+    const Scene two = parseScene(oneLight, "t.toml", {{"light.1.intensity=1"}});
+    ASSERT_EQ(two.lights.size(), 2u);
+    EXPECT_EQ(two.lights[0].intensity, 2);
+    EXPECT_EQ(two.lights[1].intensity, 1);
+    EXPECT_EQ(parseScene(oneLight, "t.toml", {{"light.63.intensity=1"}}).lights.size(), 64u);
+    EXPECT_NE(errorOf(oneLight, {{"light.64.intensity=1"}}).message().find("no element 64"),
+              std::string::npos);
+}
+
+// The renderer marches in float: every power it would refuse is refused here, located.
+TEST(SceneReader, PowerIsCheckedAtBothEndsOfItsRange) {
+    for (const char* fine : {"2", "2.5", "1e6"})
+        EXPECT_NO_THROW(parseScene(std::string("[fractal]\npower = ") + fine + "\n", "t.toml"))
+            << fine;
+    for (const char* bad : {"1.999", "1000000.5", "1e39", "-3"}) {
+        const SceneError e = errorOf(std::string("[fractal]\npower = ") + bad + "\n");
+        EXPECT_EQ(e.key(), "fractal.power") << bad;
+        EXPECT_EQ(e.line(), 2) << bad;
+        EXPECT_EQ(e.message(), "must be a real in [2, 1e6]") << bad;
+    }
+    EXPECT_EQ(errorOf("[image]\n", {{"fractal.power=1e39"}}).key(), "fractal.power");
 }
 
 // Every seed and every input a fuzzer once crashed on, through the scene and the mesh readers:

@@ -11,6 +11,7 @@
 #include "src/cmd/animate_plan.h"
 #include "src/cmd/animate_run.h"
 #include "src/cmd/commands.h"
+#include "src/cmd/console.h"
 #include "src/cmd/input_errors.h"
 #include "src/cmd/signals.h"
 
@@ -33,8 +34,8 @@ int reportStatus(const Plan& plan) {
                 break;
             case FrameState::Stale:
                 stale.push_back(item);
-                fmt::print("stale  {}: {}\n", plan.pattern->pathFor(plan.sequence.indices(item)),
-                           why);
+                say(stdout, "stale  {}: {}\n", plan.pattern->pathFor(plan.sequence.indices(item)),
+                    why);
                 break;
         }
     }
@@ -44,13 +45,13 @@ int reportStatus(const Plan& plan) {
         if (auto it = log.find(item); it != log.end() && it->second.status == "queued")
             inFlight.push_back(
                 fmt::format("{} ({} shard {})", item, it->second.host, it->second.shard));
-    fmt::print("{}: {} of {} done\n", plan.pattern->pattern(), done.size(), plan.range.size());
-    if (!done.empty()) fmt::print("done:    {}\n", compressRanges(done));
-    if (!missing.empty()) fmt::print("missing: {}\n", compressRanges(missing));
-    if (!stale.empty()) fmt::print("stale:   {}\n", compressRanges(stale));
+    say(stdout, "{}: {} of {} done\n", plan.pattern->pattern(), done.size(), plan.range.size());
+    if (!done.empty()) say(stdout, "done:    {}\n", compressRanges(done));
+    if (!missing.empty()) say(stdout, "missing: {}\n", compressRanges(missing));
+    if (!stale.empty()) say(stdout, "stale:   {}\n", compressRanges(stale));
     if (!inFlight.empty())
-        fmt::print("queued by a run that has not finished them (manifest): {}\n",
-                   fmt::join(inFlight, ", "));
+        say(stdout, "queued by a run that has not finished them (manifest): {}\n",
+            fmt::join(inFlight, ", "));
     return missing.empty() && stale.empty() ? kOk : kFailure;
 }
 
@@ -65,16 +66,16 @@ int assembleSheet(const Plan& plan, const AnimateArgs& args) {
             {plan.pattern->pathFor(plan.sequence.indices(item)), plan.sequence.label(item)});
     }
     if (!unfinished.empty()) {
-        fmt::print(stderr,
-                   "qjulia: error: contact sheet {}: {} not finished yet ({}); run again with "
-                   "--resume once every shard is done\n",
-                   args.contactSheet, unfinished.size(), compressRanges(unfinished));
+        say(stderr,
+            "qjulia: error: contact sheet {}: {} not finished yet ({}); run again with "
+            "--resume once every shard is done\n",
+            args.contactSheet, unfinished.size(), compressRanges(unfinished));
         return kFailure;
     }
     const double exposure = scene::sceneFor(plan.sequence, plan.range.front()).render.exposure;
     anim::writeContactSheet(args.contactSheet, cells, columnsFor(plan.sequence, int(cells.size())),
                             exposure);
-    if (!args.quiet) fmt::print(stderr, "qjulia: contact sheet {}\n", args.contactSheet);
+    if (!args.quiet) say(stderr, "qjulia: contact sheet {}\n", args.contactSheet);
     return kOk;
 }
 
@@ -94,10 +95,10 @@ int runAnimate(const AnimateArgs& args) {
         return code;
     } catch (const qjulia::Interrupted&) {
         // The frame being rendered is dropped; frames already handed to the writer were finished.
-        fmt::print(stderr, "\nqjulia: interrupted; --resume carries on from here\n");
+        say(stderr, "\nqjulia: interrupted; --resume carries on from here\n");
         return exitCodeForSignal();
     } catch (const std::runtime_error& e) {  // manifest or contact sheet I/O
-        fmt::print(stderr, "qjulia: error: {}\n", e.what());
+        say(stderr, "qjulia: error: {}\n", e.what());
         return kFailure;
     }
 }

@@ -58,8 +58,9 @@ Plan makePlan(const AnimateArgs& args) {
     (void)io::formatForPath(plan.pattern->pattern());
     if (!args.contactSheet.empty()) (void)io::formatForPath(args.contactSheet);
 
-    const anim::FrameRange range = args.frames.empty() ? anim::FrameRange{0, count - 1, 1}
-                                                       : anim::parseFrameRange(args.frames, count);
+    // An empty --frames is a mistake, not "every frame".
+    const anim::FrameRange range = !args.framesGiven ? anim::FrameRange{0, count - 1, 1}
+                                                     : anim::parseFrameRange(args.frames, count);
     plan.range = anim::selectItems(range, {0, 1, "all"});
     plan.shard = args.shard.empty() ? anim::shardFromEnvironment() : anim::parseShard(args.shard);
     plan.items = anim::selectItems(range, plan.shard);
@@ -90,6 +91,12 @@ FrameState inspectItem(const Plan& plan, int item, std::string* why) {
     const std::string path = plan.pattern->pathFor(plan.sequence.indices(item));
     std::error_code error;
     if (!std::filesystem::exists(path, error)) return FrameState::Missing;
+    // A FIFO or a device under a frame's name (or a link to one) is no finished frame, and
+    // reading it could block forever: stale, without opening it.
+    if (!std::filesystem::is_regular_file(path, error)) {
+        if (why) *why = "not a regular file";
+        return FrameState::Stale;
+    }
     const io::ImageStamp stamp = io::inspectImage(path);
     const std::string hash = io::hashText(scene::sceneFor(plan.sequence, item).sourceText);
     std::string problem;

@@ -40,8 +40,9 @@ Plan makePlan(const AnimateArgs& args);
 
 enum class FrameState { Done, Missing, Stale };
 
-// Whether item's file is finished: it exists, reads back whole, and carries the item's number
-// and the hash of the scene that would render it now. `why` says what is wrong with a stale one.
+// Whether item's file is finished: it exists as a regular file, reads back whole, and carries
+// the item's number and the hash of the scene that would render it now. `why` says what is
+// wrong with a stale one.
 FrameState inspectItem(const Plan& plan, int item, std::string* why = nullptr);
 
 // The contact sheet's columns: a sweep's last axis, else a square.

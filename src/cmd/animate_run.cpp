@@ -12,6 +12,7 @@
 
 #include "src/anim/manifest.h"
 #include "src/anim/serial_worker.h"
+#include "src/cmd/console.h"
 #include "src/cmd/signals.h"
 #include "src/io/image_writer.h"
 #include "src/render/renderer.h"
@@ -65,7 +66,7 @@ class SequenceRun {
         flushLog();
         printSummary();
         if (!manifestError_.empty()) {
-            fmt::print(stderr, "qjulia: error: {}\n", manifestError_);
+            say(stderr, "qjulia: error: {}\n", manifestError_);
             return kFailure;
         }
         return totals_.failed ? kFailure : kOk;
@@ -78,9 +79,9 @@ class SequenceRun {
 
     void announce() const {
         if (args_.quiet) return;
-        fmt::print(stderr, "qjulia: {} of {} {} for shard {} ({}), to {}\n", plan_.items.size(),
-                   plan_.range.size(), plan_.sequence.isSweep ? "variants" : "frames", shard_,
-                   plan_.shard.source, plan_.pattern->pattern());
+        say(stderr, "qjulia: {} of {} {} for shard {} ({}), to {}\n", plan_.items.size(),
+            plan_.range.size(), plan_.sequence.isSweep ? "variants" : "frames", shard_,
+            plan_.shard.source, plan_.pattern->pattern());
     }
 
     // A sequence gets its own folder (out/shot/frame_####.exr): make it, as a farm job would.
@@ -168,7 +169,7 @@ class SequenceRun {
         } catch (const IoError& e) {
             record.status = "failed";
             record.error = e.what();
-            fmt::print(stderr, "qjulia: error: {}\n", e.what());
+            say(stderr, "qjulia: error: {}\n", e.what());
         }
         std::lock_guard<std::mutex> lock(totalsMutex_);
         totals_.writeSeconds += secondsSince(step);
@@ -190,9 +191,8 @@ class SequenceRun {
         ++finished_;
         const double elapsed = secondsSince(start_);
         const double eta = elapsed / double(finished_) * double(plan_.items.size() - finished_);
-        fmt::print(stderr, "qjulia: [{}/{}] {}  {:3.0f}%  ETA {:.1f} s\n", finished_,
-                   plan_.items.size(), line, 100.0 * double(finished_) / double(plan_.items.size()),
-                   eta);
+        say(stderr, "qjulia: [{}/{}] {}  {:3.0f}%  ETA {:.1f} s\n", finished_, plan_.items.size(),
+            line, 100.0 * double(finished_) / double(plan_.items.size()), eta);
     }
 
     // Finished frames reach the manifest in batches, at most twice a second and at the end: a
@@ -225,7 +225,7 @@ class SequenceRun {
     void printSummary() const {
         const double wall = secondsSince(start_);
         const int worked = totals_.rendered + totals_.failed;
-        fmt::print(
+        say(stdout,
             "qjulia: animate: {} rendered, {} skipped, {} failed in {:.3f} s; {:.3f} s per frame "
             "({:.3f} s rendering), {:.2f} Mpixel/s, shard {}\n",
             totals_.rendered, totals_.skipped, totals_.failed, wall, worked ? wall / worked : 0.0,
@@ -236,8 +236,7 @@ class SequenceRun {
             double(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
         const double overhead = totals_.sceneSeconds + totals_.setupSeconds +
                                 (totals_.writeCpuSeconds + totals_.manifestCpuSeconds) / threads;
-        fmt::print(
-            stderr,
+        say(stderr,
             "qjulia: per frame: scene {:.2f} ms, render setup {:.2f} ms; in the background: "
             "image write {:.2f} ms ({:.2f} ms CPU), manifest {:.2f} ms ({:.2f} ms CPU); batch "
             "overhead {:.1f}% of the frame time\n",

@@ -31,7 +31,8 @@ struct AnimateArgs {
     std::string scenePath;
     std::string output;  // the pattern; default: [output] path with _#### before the extension
     std::string frames;  // A-B[:STEP]
-    std::string shard;   // I/N; default: from SLURM_ARRAY_TASK_ID / JOB_COMPLETION_INDEX
+    bool framesGiven = false;  // --frames was on the command line, even if empty
+    std::string shard;         // I/N; default: from SLURM_ARRAY_TASK_ID / JOB_COMPLETION_INDEX
     std::string contactSheet;
     std::string memoryLimit;
     int width = 0, height = 0, samples = 0, threads = 0;

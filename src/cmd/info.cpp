@@ -8,6 +8,7 @@
 
 #include "hwy/highway.h"
 #include "src/cmd/commands.h"
+#include "src/cmd/console.h"
 #include "src/embree/device.h"
 
 namespace qjulia::cmd {
@@ -23,26 +24,27 @@ std::string join(const std::vector<std::string>& items) {
 }  // namespace
 
 int runInfo() {
-    fmt::print("qjulia {}\n", QJULIA_VERSION);
+    say(stdout, "qjulia {}\n", QJULIA_VERSION);
 
     std::vector<std::string> simd;
     for (Kernel k : availableSimdKernels()) simd.push_back(kernelName(k));
-    fmt::print("SIMD targets compiled in and supported by this CPU (Highway {}.{}.{}): {}\n",
-               HWY_MAJOR, HWY_MINOR, HWY_PATCH, join(simd));
-    fmt::print("Kernels: {} (auto = {})\n", join(availableKernelNames()),
-               kernelName(bestSimdKernel()));
-    fmt::print("Formulas: julia and mandelbrot, powers 2, 3 and any real >= 2; float and double\n");
+    say(stdout, "SIMD targets compiled in and supported by this CPU (Highway {}.{}.{}): {}\n",
+        HWY_MAJOR, HWY_MINOR, HWY_PATCH, join(simd));
+    say(stdout, "Kernels: {} (auto = {})\n", join(availableKernelNames()),
+        kernelName(bestSimdKernel()));
+    say(stdout,
+        "Formulas: julia and mandelbrot, powers 2, 3 and any real >= 2; float and double\n");
 
     try {
         embree::Device device;
-        fmt::print("Embree {}\n", device.version());
+        say(stdout, "Embree {}\n", device.version());
     } catch (const qjulia::EmbreeError& e) {
-        fmt::print("Embree: unavailable ({})\n", e.what());
+        say(stdout, "Embree: unavailable ({})\n", e.what());
     }
     const int oiio = OIIO::openimageio_version();
-    fmt::print("OpenImageIO {}.{}.{}\n", oiio / 10000, oiio / 100 % 100, oiio % 100);
-    fmt::print("oneTBB {} (interface {}), {} hardware threads\n", TBB_runtime_version(),
-               TBB_runtime_interface_version(), tbb::info::default_concurrency());
+    say(stdout, "OpenImageIO {}.{}.{}\n", oiio / 10000, oiio / 100 % 100, oiio % 100);
+    say(stdout, "oneTBB {} (interface {}), {} hardware threads\n", TBB_runtime_version(),
+        TBB_runtime_interface_version(), tbb::info::default_concurrency());
     return kOk;
 }
 

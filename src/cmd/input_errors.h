@@ -9,6 +9,7 @@
 #include <string>
 
 #include "src/cmd/commands.h"
+#include "src/cmd/console.h"
 #include "src/scene/scene_loader.h"
 
 namespace qjulia::cmd {
@@ -21,13 +22,13 @@ inline int readInput(const std::string& scenePath, const std::function<void()>& 
         read();
         return kOk;
     } catch (const qjulia::SceneError& e) {
-        fmt::print(stderr, "qjulia: error: {}\n", e.what());
+        say(stderr, "qjulia: error: {}\n", e.what());
     } catch (const std::invalid_argument& e) {
-        fmt::print(stderr, "qjulia: error: {}\n", e.what());
+        say(stderr, "qjulia: error: {}\n", e.what());
     } catch (const MathError& e) {
-        fmt::print(stderr, "qjulia: error: {}: {}\n", scenePath, e.what());
+        say(stderr, "qjulia: error: {}: {}\n", scenePath, e.what());
     } catch (const std::runtime_error& e) {  // the scene file cannot be read
-        fmt::print(stderr, "qjulia: error: {}\n", e.what());
+        say(stderr, "qjulia: error: {}\n", e.what());
     }
     return kBadInput;
 }

@@ -3,14 +3,20 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <csignal>
 #include <exception>
 #include <string>
 
 #include "src/cmd/commands.h"
+#include "src/cmd/console.h"
+#include "src/scene/scene_loader.h"
 
 int main(int argc, char** argv) {
     using namespace qjulia;
     using namespace qjulia::cmd;
+    // A closed stdout or stderr must not kill a render half-way (console.h).
+    std::signal(SIGPIPE, SIG_IGN);
     CLI::App app{"qjulia: a renderer for quaternion Julia and Mandelbrot fractals"};
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string(QJULIA_VERSION));
@@ -59,7 +65,8 @@ int main(int argc, char** argv) {
         ->required();
     animateCommand->add_option("-o,--output", animate.output,
                                "Output pattern, #### = frame (default: [output] path + _####)");
-    animateCommand->add_option("--frames", animate.frames, "Frames or variants A-B[:STEP]");
+    CLI::Option* framesOption =
+        animateCommand->add_option("--frames", animate.frames, "Frames or variants A-B[:STEP]");
     animateCommand->add_option("--shard", animate.shard,
                                "Render frames f with f mod N = I (default: from Slurm/k8s env)");
     animateCommand->add_flag("--resume", animate.resume,
@@ -92,6 +99,17 @@ int main(int argc, char** argv) {
         "  sbatch --array=0-7 scripts/slurm/render-array.sbatch SCENE.toml 'out/f_####.exr'\n\n"
         "Manual: man qjulia; farms: docs/farm.md; sequence keys: docs/scene-format.md.");
 
+    // A first word that is no option and no subcommand is a misspelt command: name it, rather
+    // than CLI11's "A subcommand is required".
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+    if (argc > 1 && argv[1][0] != '-' &&
+        std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+        const std::string guess = scene::closestMatch(argv[1], names);
+        say(stderr, "qjulia: error: unknown command '{}'{} (qjulia --help lists the commands)\n",
+            argv[1], guess.empty() ? "" : fmt::format("; did you mean '{}'?", guess));
+        return kBadInput;
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -99,12 +117,13 @@ int main(int argc, char** argv) {
         return code == 0 ? kOk : kBadInput;
     }
 
+    animate.framesGiven = framesOption->count() > 0;
     try {
         if (info->parsed()) return runInfo();
         if (renderCommand->parsed()) return runRender(render);
         if (animateCommand->parsed()) return runAnimate(animate);
     } catch (const std::exception& e) {
-        fmt::print(stderr, "qjulia: error: {}\n", e.what());
+        say(stderr, "qjulia: error: {}\n", e.what());
         return exitCodeFor(e);
     }
     return kBadInput;

@@ -34,6 +34,11 @@ std::size_t parseByteSize(const std::string& text) {
     if (used == 0 || !(value > 0) || !std::isfinite(value * scale))
         throw std::invalid_argument(
             fmt::format("--memory-limit {}: expected a size such as 512M, 8G or 1.5G", text));
+    // Past 2^64 bytes the conversion to size_t is undefined (it gave 0): too large is bad input.
+    constexpr double kAddressable = 18446744073709551616.0;  // 2^64
+    if (value * scale >= kAddressable)
+        throw std::invalid_argument(
+            fmt::format("--memory-limit {}: more than can be addressed; at most 16777215T", text));
     return std::size_t(value * scale);
 }
 

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "src/cmd/commands.h"
+#include "src/cmd/console.h"
 #include "src/cmd/input_errors.h"
 #include "src/cmd/memory.h"
 #include "src/cmd/signals.h"
@@ -39,12 +40,11 @@ class Progress {
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
             const double eta = done > 0 ? elapsed * (total - done) / done : 0;
             const int filled = percent / 4;
-            fmt::print(stderr, "\r[{:<25}] {:3d}%  ETA {:.1f} s ", std::string(filled, '#'),
-                       percent, eta);
-            if (done == total) fmt::print(stderr, "\n");
+            say(stderr, "\r[{:<25}] {:3d}%  ETA {:.1f} s ", std::string(filled, '#'), percent, eta);
+            if (done == total) say(stderr, "\n");
         } else if (percent >= lastPrinted_ + 10 || done == total) {
             lastPrinted_ = percent;
-            fmt::print(stderr, "qjulia: {}% ({} of {} tiles)\n", percent, done, total);
+            say(stderr, "qjulia: {}% ({} of {} tiles)\n", percent, done, total);
         }
     }
 
@@ -82,8 +82,8 @@ int readRender(const RenderArgs& args, Scene& scene, render::RenderOptions& opti
     options.crop = {c[0], c[1], c[2], c[3]};
     if (c[0] < 0 || c[1] < 0 || c[2] > scene.image.width || c[3] > scene.image.height ||
         c[0] >= c[2] || c[1] >= c[3]) {
-        fmt::print(stderr, "qjulia: error: --crop {} {} {} {} is not inside the {}x{} image\n",
-                   c[0], c[1], c[2], c[3], scene.image.width, scene.image.height);
+        say(stderr, "qjulia: error: --crop {} {} {} {} is not inside the {}x{} image\n", c[0], c[1],
+            c[2], c[3], scene.image.width, scene.image.height);
         return kBadInput;
     }
     return kOk;
@@ -103,14 +103,14 @@ int checkMemory(const RenderArgs& args, const Scene& scene, const render::Render
     try {
         limit = args.memoryLimit.empty() ? defaultMemoryLimit() : parseByteSize(args.memoryLimit);
     } catch (const std::invalid_argument& e) {
-        fmt::print(stderr, "qjulia: error: {}\n", e.what());
+        say(stderr, "qjulia: error: {}\n", e.what());
         return kBadInput;
     }
     if (planned <= double(limit)) return kOk;
-    fmt::print(stderr,
-               "qjulia: error: this render needs about {} of buffers ({}x{} in bands of {} "
-               "rows), over the memory limit of {}; raise --memory-limit or lower the size\n",
-               formatBytes(planned), width, height, rows, formatBytes(double(limit)));
+    say(stderr,
+        "qjulia: error: this render needs about {} of buffers ({}x{} in bands of {} "
+        "rows), over the memory limit of {}; raise --memory-limit or lower the size\n",
+        formatBytes(planned), width, height, rows, formatBytes(double(limit)));
     return kBadInput;
 }
 
@@ -171,11 +171,11 @@ int renderAndWrite(const RenderArgs& args, const Scene& scene, const render::Ren
         times.writeSeconds += secondsBetween(commitStart, std::chrono::steady_clock::now());
     } catch (const Interrupted&) {
         files.clear();  // removes the temporary files
-        fmt::print(stderr, "\nqjulia: interrupted; {} was not written\n", scene.output.path);
+        say(stderr, "\nqjulia: interrupted; {} was not written\n", scene.output.path);
         return exitCodeForSignal();
     } catch (const IoError& e) {
         files.clear();
-        fmt::print(stderr, "qjulia: error: {}\n", e.what());
+        say(stderr, "qjulia: error: {}\n", e.what());
         return kFailure;
     }
     return kOk;
@@ -191,7 +191,7 @@ void printSummary(const RenderArgs& args, const Scene& scene, int width, int hei
         args.threads > 0
             ? args.threads
             : int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-    fmt::print(
+    say(stdout,
         "qjulia: {} {}x{} ({} spp) in {:.3f} s (+{:.3f} s writing): {:.2f} Mpixel/s, {:.2f} "
         "Giter/s, kernel {}, {} threads\n",
         scene.output.path, width, height, scene.image.samples, renderSeconds, times.writeSeconds,

@@ -1,8 +1,10 @@
-// src/cmd/signals.cpp
+// src/cmd/signals.cpp: the stop flag, and the second signal's immediate exit.
 #include "src/cmd/signals.h"
 
 #include <signal.h>
 #include <unistd.h>
+
+#include "src/util/atomic_file.h"
 
 namespace qjulia::cmd {
 
@@ -12,7 +14,10 @@ std::atomic<int> received{0};
 static_assert(std::atomic<int>::is_always_lock_free, "the flag is set from a signal handler");
 
 void onSignal(int signal) {
-    if (received.exchange(signal) != 0) _exit(128 + signal);  // the second one: stop now
+    if (received.exchange(signal) == 0) return;  // the first: the workers stop within a pass
+    // The second one: stop now, but leave no temporary file behind.
+    util::removeTemporaryFilesNow();
+    _exit(128 + signal);
 }
 
 }  // namespace

@@ -206,7 +206,7 @@ void readObject(TableReader& t, ObjectDesc& o, const std::string& sceneFile) {
         case ObjectType::Mesh: {
             const toml::node* n = t.get("path");
             if (!n) t.failTable("a mesh needs path = \"file.obj\" (or .ply)");
-            o.path = t.string("path", "");
+            o.path = t.path("path", "");
             std::filesystem::path file(o.path);
             // Relative to the scene file, so scenes and their meshes move together.
             if (file.is_relative()) file = std::filesystem::path(sceneFile).parent_path() / file;
@@ -230,7 +230,9 @@ void readFractal(TableReader& t, FractalDesc& f, bool asObject) {
     p.formula = FractalFormula(t.choice("formula", int(p.formula), {"julia", "mandelbrot"}));
     if (const toml::node* n = t.node("power")) {
         p.power = t.number("power", p.power);
-        if (!(p.power >= 2)) t.fail(*n, "power", "must be a real >= 2");
+        // The renderer marches in float: a power beyond float's range would pass here and fail
+        // later, unlocated. Far beyond any useful set, and well inside float.
+        if (!(p.power >= 2 && p.power <= 1e6)) t.fail(*n, "power", "must be a real in [2, 1e6]");
     } else {
         t.get("power");
     }
@@ -343,7 +345,7 @@ void readRender(TableReader& t, RenderDesc& r) {
 }
 
 void readOutput(TableReader& t, OutputDesc& o) {
-    o.path = t.string("path", o.path);
+    o.path = t.path("path", o.path);
     if (o.path.empty()) t.failTable("output.path must not be empty");
     static const std::vector<std::string> compressions{"zip",   "zip:1", "zip:2", "zip:3", "zip:4",
                                                        "zip:5", "zip:6", "zip:7", "zip:8", "zip:9",
@@ -370,7 +372,8 @@ void readOutput(TableReader& t, OutputDesc& o) {
 
 // ---- Overrides -------------------------------------------------------------------------------
 
-// `--set light.3.intensity=2` may create [[light]] tables up to index 3; no further.
+// `--set light.3.intensity=2` may create [[light]] tables up to index 3, beside those the file
+// has or without any; no further than 64.
 constexpr std::size_t kMaxCreatedElements = 64;
 
 void applyOverride(toml::table& root, const Override& o) {
@@ -412,9 +415,14 @@ void applyOverride(toml::table& root, const Override& o) {
             }
             where = t->get(parts[i]);
         } else if (toml::array* a = where->as_array()) {
-            // light.0.intensity: an element of an array of tables.
-            const std::size_t index = std::strtoul(parts[i].c_str(), nullptr, 10);
-            if (parts[i].find_first_not_of("0123456789") != std::string::npos || index >= a->size())
+            // light.0.intensity: an element of an array of tables. One past the file's last
+            // creates tables up to it, as for an array the file does not have, and no further.
+            const bool digits = !parts[i].empty() && parts[i].size() <= 3 &&
+                                parts[i].find_first_not_of("0123456789") == std::string::npos;
+            const std::size_t index = digits ? std::strtoul(parts[i].c_str(), nullptr, 10) : 1000;
+            if (index >= a->size() && index < kMaxCreatedElements && a->is_array_of_tables())
+                while (a->size() <= index) a->push_back(toml::table{});
+            if (index >= a->size())
                 throw SceneError(origin, 1, 1, path, "no element " + parts[i] + " here");
             where = a->get(index);
         } else {

@@ -82,6 +82,14 @@ class TableReader {
         if (!n->is_string()) fail(*n, key, "expected a string");
         return n->as_string()->get();
     }
+    // A file name: a string without NUL, which no file system allows in a path (the system
+    // calls would cut the name at it and open another file).
+    std::string path(const std::string& key, const std::string& fallback) {
+        std::string value = string(key, fallback);
+        if (value.find('\0') != std::string::npos)
+            fail(*get(key), key, "a path cannot contain a NUL character (\\u0000)");
+        return value;
+    }
     // One of `choices`, as a string.
     int choice(const std::string& key, int fallback, const std::vector<std::string>& choices) {
         const toml::node* n = get(key);

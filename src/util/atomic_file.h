@@ -37,7 +37,13 @@ class AtomicFile {
   private:
     std::string path_, temporary_;
     bool done_ = false;
+    int slot_ = -1;  // in the registry removeTemporaryFilesNow reads, or -1
 };
+
+// Removes every AtomicFile's temporary file that is being written now. Async-signal-safe: for a
+// signal handler that must end the process at once (a second SIGINT), so that even then no
+// temporary file is left behind.
+void removeTemporaryFilesNow() noexcept;
 
 // `contents` as the whole of `path`, atomically. Throws IoError naming `path` and the reason.
 void writeFileAtomically(const std::string& path, std::string_view contents);

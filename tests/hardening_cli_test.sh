@@ -1,0 +1,114 @@
+#!/usr/bin/env bash
+# tests/hardening_cli_test.sh QJULIA WORKDIR: hostile conditions, for real.
+#   - a second SIGINT right after the first still removes the temporary file;
+#   - progress and summaries written to a closed pipe do not stop a render: the output is
+#     complete and the exit code 0;
+#   - a FIFO or a link to a device under a frame's name is stale for --status and --resume,
+#     which never block on it;
+#   - a NUL in a path, an unaddressable --memory-limit, an empty --frames and a misspelt
+#     command are bad input (exit 2), with messages that say so.
+set -euo pipefail
+qjulia=$1
+work=$2
+scene=$(cd "$(dirname "$0")/../scenes" && pwd)/default.toml
+. "$(dirname "$0")/cli_support.sh"
+fresh_workdir "$work"
+cd "$work"
+
+# expect_bad_input MESSAGE_REGEX COMMAND...: exit 2, and stderr matches.
+expect_bad_input() {
+    local pattern=$1
+    shift
+    local code=0
+    "$@" >out.txt 2>err.txt || code=$?
+    [ "$code" -eq 2 ] || fail "$*: exit $code, expected 2: $(cat err.txt)"
+    grep -Eq -e "$pattern" err.txt || fail "$*: stderr does not match '$pattern': $(cat err.txt)"
+}
+
+# ---- Two SIGINTs close together -------------------------------------------------------------
+for round in 1 2 3; do
+    "$qjulia" render "$scene" -o poster.exr --width 4000 --height 4000 -q 2>/dev/null &
+    pid=$!
+    for _ in $(seq 400); do ls .poster.tmp-* >/dev/null 2>&1 && break; sleep 0.02; done
+    ls .poster.tmp-* >/dev/null 2>&1 || fail "the streamed poster has no temporary file"
+    kill -INT "$pid"
+    sleep 0.005
+    kill -INT "$pid" 2>/dev/null || true
+    code=0
+    wait "$pid" || code=$?
+    [ "$code" -eq 130 ] || fail "double SIGINT: exit $code"
+    ! ls .poster.tmp-* >/dev/null 2>&1 || fail "double SIGINT left a temporary file: $(ls -a)"
+    [ ! -e poster.exr ] || fail "double SIGINT left poster.exr"
+done
+echo "double SIGINT: exit 130 and nothing left behind, 3 of 3"
+
+# ---- Closed pipes -----------------------------------------------------------------------------
+# The reader of stderr goes away after 5 bytes, while the progress lines keep coming.
+set +o pipefail
+"$qjulia" render "$scene" -o piped.exr --width 1200 --height 1200 2>&1 >/dev/null | head -c 5 \
+    >/dev/null
+code=${PIPESTATUS[0]}
+set -o pipefail
+[ "$code" -eq 0 ] || fail "closed stderr: exit $code"
+iinfo piped.exr >/dev/null || fail "closed stderr: piped.exr is not a complete image"
+! ls .piped.tmp-* >/dev/null 2>&1 || fail "closed stderr left a temporary file"
+# stdout closed before the summary line.
+set +o pipefail
+"$qjulia" render "$scene" -o summary.png --width 64 --height 48 -q | true
+code=${PIPESTATUS[0]}
+set -o pipefail
+[ "$code" -eq 0 ] || fail "closed stdout: exit $code"
+[ -s summary.png ] || fail "closed stdout: no summary.png"
+echo "closed pipes: the renders finished, exit 0"
+
+# ---- Frames that are not regular files --------------------------------------------------------
+cat >anim.toml <<'TOML'
+[image]
+width = 32
+height = 24
+[fractal]
+max_iterations = 6
+[output]
+path = "anim/f_####.exr"
+[animation]
+frames = 4
+[[animation.track]]
+key = "fractal.rotation_4d.degrees"
+keys = [{ frame = 0, value = 0.0 }, { frame = 4, value = 90.0 }]
+TOML
+"$qjulia" animate anim.toml -q >/dev/null
+rm anim/f_0002.exr anim/f_0003.exr
+mkfifo anim/f_0002.exr
+ln -s /dev/zero anim/f_0003.exr
+code=0
+timeout 30 "$qjulia" animate anim.toml --status >status.txt 2>&1 || code=$?
+[ "$code" -ne 124 ] || fail "--status blocked on a FIFO"
+[ "$code" -eq 1 ] || fail "--status: exit $code, expected 1 (not all done): $(cat status.txt)"
+grep -q "f_0002.exr: not a regular file" status.txt || fail "--status: $(cat status.txt)"
+grep -q "f_0003.exr: not a regular file" status.txt || fail "--status: $(cat status.txt)"
+code=0
+timeout 60 "$qjulia" animate anim.toml --resume -q >/dev/null 2>&1 || code=$?
+[ "$code" -eq 0 ] || fail "--resume over a FIFO: exit $code"
+[ -f anim/f_0002.exr ] && [ ! -p anim/f_0002.exr ] || fail "--resume left the FIFO"
+[ ! -L anim/f_0003.exr ] || fail "--resume left the link to /dev/zero"
+timeout 30 "$qjulia" animate anim.toml --status >/dev/null || fail "not complete after --resume"
+echo "FIFO and device frames: stale, re-rendered by --resume"
+
+# ---- Bad input -------------------------------------------------------------------------------
+mkdir -p o
+printf '[output]\npath = "o/x\\u0000.exr"\n' >nul.toml
+expect_bad_input "nul.toml:2:8: 'output.path': a path cannot contain a NUL character" \
+    "$qjulia" render nul.toml -q
+[ -z "$(ls o)" ] || fail "a NUL path wrote $(ls o)"
+printf '[[object]]\ntype = "mesh"\npath = "m\\u0000.obj"\n' >nulmesh.toml
+expect_bad_input "'object.0.path': a path cannot contain a NUL character" \
+    "$qjulia" render nulmesh.toml -o o/y.exr -q
+for size in 1e30 17179869184G 18446744073709551615; do
+    expect_bad_input "--memory-limit $size: more than can be addressed" \
+        "$qjulia" render "$scene" -o o/z.exr --memory-limit "$size" -q
+done
+expect_bad_input "unknown command 'rendr'; did you mean 'render'\\?" "$qjulia" rendr "$scene"
+expect_bad_input "--frames" "$qjulia" animate anim.toml --frames "" -q
+[ -z "$(ls o)" ] || fail "bad input wrote $(ls o)"
+echo "bad input: NUL paths, unaddressable sizes, empty --frames, a misspelt command: exit 2"
+echo "hardening: all passed"
