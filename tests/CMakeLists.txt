@@ -217,7 +217,7 @@ endforeach()
 add_test(NAME cli.hardening
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hardening_cli_test.sh $<TARGET_FILE:qjulia>
                  ${CMAKE_CURRENT_BINARY_DIR}/hardening)
-set_tests_properties(cli.hardening PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "hardening: all passed")
+set_tests_properties(cli.hardening PROPERTIES TIMEOUT 900 PASS_REGULAR_EXPRESSION "hardening: all passed")
 
 # ---- The house: rooms, install, package ------------------------------------------------------
 # The room check rejects an include of a room above (here io including render).

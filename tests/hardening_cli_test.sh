@@ -5,8 +5,10 @@
 #     complete and the exit code 0;
 #   - a FIFO or a link to a device under a frame's name is stale for --status and --resume,
 #     which never block on it;
-#   - a NUL in a path, an unaddressable --memory-limit, an empty --frames and a misspelt
-#     command are bad input (exit 2), with messages that say so.
+#   - a NUL in a path, an unaddressable --memory-limit, an empty --frames, a misspelt command
+#     and a JPEG wider than libjpeg allows are bad input (exit 2), with messages that say so;
+#   - on a full disk (a 64 KiB tmpfs, where this test may mount one) PNG, JPEG, a preview and a
+#     contact sheet fail with exit 1 and leave the user's file as it was.
 set -euo pipefail
 qjulia=$1
 work=$2
@@ -111,4 +113,47 @@ expect_bad_input "unknown command 'rendr'; did you mean 'render'\\?" "$qjulia" r
 expect_bad_input "--frames" "$qjulia" animate anim.toml --frames "" -q
 [ -z "$(ls o)" ] || fail "bad input wrote $(ls o)"
 echo "bad input: NUL paths, unaddressable sizes, empty --frames, a misspelt command: exit 2"
+expect_bad_input "wide.jpg: a JPEG is at most 65500 pixels" \
+    "$qjulia" render "$scene" --width 65501 --height 8 -o o/wide.jpg -q
+expect_bad_input "a JPEG is at most 65500 pixels" \
+    "$qjulia" render "$scene" --width 8 --height 65501 -o o/tall.exr --preview o/tall.jpg -q
+[ -z "$(ls -A o)" ] || fail "an over-wide JPEG left $(ls -A o)"
+
+# ---- A full disk ------------------------------------------------------------------------------
+disk="$work/disk"
+mkdir -p "$disk"
+if mount -t tmpfs -o size=64k tmpfs "$disk" 2>/dev/null; then
+    trap 'umount "$disk" 2>/dev/null || true' EXIT
+    # expect_full_disk FILE COMMAND...: exit 1, FILE (made small beforehand) unchanged, and no
+    # temporary file anywhere on the disk.
+    expect_full_disk() {
+        local file=$1
+        shift
+        local before code=0
+        before=$(sha256sum "$file")
+        "$@" >out.txt 2>err.txt || code=$?
+        [ "$code" -eq 1 ] || fail "full disk, $*: exit $code, expected 1: $(cat err.txt)"
+        grep -q "No space left on device" err.txt || fail "full disk, $*: $(cat err.txt)"
+        [ "$(sha256sum "$file")" = "$before" ] || fail "full disk, $*: $file was replaced"
+        [ -z "$(ls -A "$disk" | grep '\.tmp-')" ] || fail "full disk, $*: left $(ls -A "$disk")"
+    }
+    for ext in png jpg; do
+        "$qjulia" render "$scene" --width 16 --height 16 -o "$disk/keep.$ext" -q >/dev/null
+        expect_full_disk "$disk/keep.$ext" \
+            "$qjulia" render "$scene" --width 1200 --height 1200 -o "$disk/keep.$ext" -q
+    done
+    expect_full_disk "$disk/keep.png" "$qjulia" render "$scene" --width 1200 --height 1200 \
+        -o "$work/full.exr" --preview "$disk/keep.png" -q
+    sed -e 's/width = 32/width = 600/' -e 's/height = 24/height = 450/' anim.toml >big.toml
+    "$qjulia" animate big.toml -q >/dev/null
+    "$qjulia" animate big.toml --resume --contact-sheet "$disk/keep.png" -q >/dev/null 2>&1 &&
+        [ "$(stat -c %s "$disk/keep.png")" -lt 60000 ] &&
+        fail "the contact sheet fits the small disk: the test proves nothing"
+    "$qjulia" render "$scene" --width 16 --height 16 -o "$disk/keep.png" -q >/dev/null
+    expect_full_disk "$disk/keep.png" \
+        "$qjulia" animate big.toml --resume --contact-sheet "$disk/keep.png" -q
+    echo "full disk: PNG, JPEG, a preview and a contact sheet fail cleanly, the old files kept"
+else
+    echo "full disk: SKIPPED, no tmpfs can be mounted here"
+fi
 echo "hardening: all passed"

@@ -1,6 +1,7 @@
 // src/anim/contact_sheet.cpp
 #include "src/anim/contact_sheet.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <fmt/format.h>
@@ -10,6 +11,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <stdexcept>
+#include <string_view>
+#include <vector>
 
 #include "src/util/atomic_file.h"
 
@@ -69,11 +72,17 @@ void writeContactSheet(const std::string& path, const std::vector<SheetCell>& ce
                                               cells[i].label, fontSize, "DejaVuSans", ink);
     }
 
-    util::AtomicFile file(path);
+    // Encoded in memory, then written whole and checked (util::writeFileAtomically): an image
+    // library writing to the file itself can miss a full disk (PNG) or end the process on it
+    // (libjpeg's default error handler).
+    std::vector<unsigned char> encoded;
+    OIIO::Filesystem::IOVecOutput memory(encoded);
     sheet.set_write_format(OIIO::TypeDesc::UINT8);
-    if (!sheet.write(file.temporaryPath()))
+    sheet.set_write_ioproxy(&memory);
+    if (!sheet.write(path))
         throw IoError(fmt::format("cannot write {}: {}", path, sheet.geterror()));
-    file.commit();
+    util::writeFileAtomically(
+        path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
 }
 
 }  // namespace qjulia::anim

@@ -74,6 +74,7 @@ Plan makePlan(const AnimateArgs& args) {
     for (int item : plan.items) {
         const Scene scene = scene::sceneFor(plan.sequence, item);
         (void)prepareFractal(scene.fractal.params);
+        io::checkImageSize(plan.pattern->pattern(), scene.image.width, scene.image.height);
         const double planned = 3.0 * scene.image.width * scene.image.height *
                                    render::bytesPerPixel(scene, render::RenderOptions{}) +
                                64.0 * (1 << 20);

@@ -77,16 +77,23 @@ int readRender(const RenderArgs& args, Scene& scene, render::RenderOptions& opti
                                                     fmt::join(availableKernelNames(), ", ")));
     });
     if (input != kOk) return input;
-    if (args.crop.empty()) return kOk;
-    const auto& c = args.crop;
-    options.crop = {c[0], c[1], c[2], c[3]};
-    if (c[0] < 0 || c[1] < 0 || c[2] > scene.image.width || c[3] > scene.image.height ||
-        c[0] >= c[2] || c[1] >= c[3]) {
-        say(stderr, "qjulia: error: --crop {} {} {} {} is not inside the {}x{} image\n", c[0], c[1],
-            c[2], c[3], scene.image.width, scene.image.height);
-        return kBadInput;
+    if (!args.crop.empty()) {
+        const auto& c = args.crop;
+        options.crop = {c[0], c[1], c[2], c[3]};
+        if (c[0] < 0 || c[1] < 0 || c[2] > scene.image.width || c[3] > scene.image.height ||
+            c[0] >= c[2] || c[1] >= c[3]) {
+            say(stderr, "qjulia: error: --crop {} {} {} {} is not inside the {}x{} image\n", c[0],
+                c[1], c[2], c[3], scene.image.width, scene.image.height);
+            return kBadInput;
+        }
     }
-    return kOk;
+    // A format's own limits are bad input too, found before any work.
+    const int width = options.crop.width() > 0 ? options.crop.width() : scene.image.width;
+    const int height = options.crop.height() > 0 ? options.crop.height() : scene.image.height;
+    return readInput(args.scenePath, [&] {
+        io::checkImageSize(scene.output.path, width, height);
+        if (!args.preview.empty()) io::checkImageSize(args.preview, width, height);
+    });
 }
 
 // What a render of width x height pixels (the crop) holds at once: a band's buffers and its

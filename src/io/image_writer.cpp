@@ -100,6 +100,15 @@ std::string hashText(const std::string& text) {
     return fmt::format("{:016x}", h);
 }
 
+void checkImageSize(const std::string& path, int width, int height) {
+    constexpr int kJpegLimit = 65500;
+    if (formatForPath(path) == ImageFormat::Jpeg && (width > kJpegLimit || height > kJpegLimit))
+        throw UsageError(fmt::format(
+            "{}: a JPEG is at most {} pixels wide and high, and this image is {}x{}; write .png, "
+            ".tif or .exr instead",
+            path, kJpegLimit, width, height));
+}
+
 void encodeOnWritingThread() { OIIO::attribute("exr_threads", -1); }
 
 // ---- Streaming -------------------------------------------------------------------------------
@@ -111,7 +120,10 @@ struct ImageStream::State {
     static constexpr std::size_t kFileBufferBytes = std::size_t(1) << 20;
     FILE* file = nullptr;
     std::unique_ptr<char[]> fileBuffer;  // not zeroed: a small file touches few of its pages
-    std::unique_ptr<OIIO::Filesystem::IOFile> proxy;
+    // A JPEG is encoded into memory and copied to the file at commit(): libjpeg ends the
+    // process when a write fails (its default error handler calls exit), so it never writes.
+    std::vector<unsigned char> encoded;
+    std::unique_ptr<OIIO::Filesystem::IOProxy> proxy;  // after `encoded`, which it may point to
     std::unique_ptr<OIIO::ImageOutput> out;
     Channels channels;
     std::vector<uint16_t> halves;       // one band's RGBA, as half floats
@@ -161,15 +173,21 @@ ImageStream::ImageStream(const std::string& path, const WriteRequest& request, i
     const std::string& temporary = file_->temporaryPath();
     state_->out = OIIO::ImageOutput::create(temporary);
     if (!state_->out) throw IoError(fmt::format("cannot write {}: {}", path, OIIO::geterror()));
-    // EXR only: libtiff reads back what it wrote, which a write-only stream cannot give.
-    if (format_ == ImageFormat::Exr && state_->out->supports("ioproxy")) {
+    // Through a FILE of our own, whose every write commit() checks: OpenImageIO's PNG writer
+    // reports no error when the disk fills, and its file would be renamed over the user's. Not
+    // TIFF: libtiff reads back what it wrote, which a write-only stream cannot give; its own
+    // errors reach close().
+    if (format_ != ImageFormat::Tiff && state_->out->supports("ioproxy")) {
         state_->file = std::fopen(temporary.c_str(), "wb");
         if (!state_->file)
             throw IoError(fmt::format("cannot write {}: {}", path, std::strerror(errno)));
         state_->fileBuffer.reset(new char[State::kFileBufferBytes]);
         std::setvbuf(state_->file, state_->fileBuffer.get(), _IOFBF, State::kFileBufferBytes);
-        state_->proxy = std::make_unique<OIIO::Filesystem::IOFile>(
-            state_->file, OIIO::Filesystem::IOProxy::Write);
+        if (format_ == ImageFormat::Jpeg)
+            state_->proxy = std::make_unique<OIIO::Filesystem::IOVecOutput>(state_->encoded);
+        else
+            state_->proxy = std::make_unique<OIIO::Filesystem::IOFile>(
+                state_->file, OIIO::Filesystem::IOProxy::Write);
         state_->out->set_ioproxy(state_->proxy.get());
     }
 
@@ -276,6 +294,9 @@ void ImageStream::write(const util::Framebuffer& band, int y) {
 void ImageStream::commit() {
     if (!state_->out->close())
         throw IoError(fmt::format("cannot write {}: {}", path_, state_->out->geterror()));
+    // The encoded JPEG, into the file; close() below reports a failed write.
+    if (!state_->encoded.empty() && state_->file)
+        (void)std::fwrite(state_->encoded.data(), 1, state_->encoded.size(), state_->file);
     if (!state_->close())
         throw IoError(fmt::format("cannot write {}: {}", path_, std::strerror(errno)));
     file_->commit();

@@ -23,6 +23,10 @@ enum class ImageFormat { Exr, Png, Jpeg, Tiff };
 // Throws std::invalid_argument naming the supported extensions for anything else.
 ImageFormat formatForPath(const std::string& path);
 
+// Throws UsageError (bad input) when a width x height image cannot be written in the format
+// `path` asks for: JPEG stops at 65500 pixels a side (libjpeg's limit).
+void checkImageSize(const std::string& path, int width, int height);
+
 struct ImageMetadata {
     std::string version, sceneHash, sceneText, kernel;
     double renderSeconds = 0;
