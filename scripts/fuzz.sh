@@ -8,7 +8,7 @@
 # (tests/fuzz/regressions/). A crash, a sanitizer report, a timeout (10 s per input) or an
 # out-of-memory (2 GiB) fails the run and leaves the input in build/fuzz/artifacts/: add it to
 # tests/fuzz/regressions/ with the fix, where the normal test suite replays it too. Prints the
-# number of executions per target.
+# number of executions per target. The targets run side by side, one per core.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -17,22 +17,31 @@ cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz -j "$(nproc)"
 
 mkdir -p build/fuzz/artifacts
-status=0
-for target in scene mesh; do
-    binary=build/fuzz/qjulia_fuzz_$target
+# One target per core, side by side: libFuzzer runs one input at a time, so running them in turn
+# would leave every core but one idle.
+run_target() {
+    local target=$1 binary=build/fuzz/qjulia_fuzz_$1 work log runs
     work=$(mktemp -d)
-    cp tests/fuzz/corpus/$target/* "$work"/
+    cp tests/fuzz/corpus/"$target"/* "$work"/
     cp tests/fuzz/regressions/* "$work"/ 2>/dev/null || true
     log=build/fuzz/$target.log
     if "$binary" "$work" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
         -print_final_stats=1 -artifact_prefix=build/fuzz/artifacts/ >"$log" 2>&1; then
         runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$')
         echo "fuzz $target: ${runs:-?} executions in ${seconds} s, no failures"
+        rm -rf "$work"
     else
-        status=1
         echo "fuzz $target: FAILED; the input is in build/fuzz/artifacts/:" >&2
         grep -E "ERROR|SUMMARY|Test unit written" "$log" | head -n 20 >&2
+        rm -rf "$work"
+        return 1
     fi
-    rm -rf "$work"
+}
+pids=()
+for target in scene mesh; do
+    run_target "$target" &
+    pids+=($!)
 done
+status=0
+for pid in "${pids[@]}"; do wait "$pid" || status=1; done
 exit $status

@@ -95,6 +95,14 @@ timeout 60 "$qjulia" animate anim.toml --resume -q >/dev/null 2>&1 || code=$?
 [ ! -L anim/f_0003.exr ] || fail "--resume left the link to /dev/zero"
 timeout 30 "$qjulia" animate anim.toml --status >/dev/null || fail "not complete after --resume"
 echo "FIFO and device frames: stale, re-rendered by --resume"
+# A manifest that is a directory: a clear error naming it, not a stream's.
+mkdir -p mdir/shot/f.manifest.json
+sed -e 's|anim/f_|mdir/shot/f_|' anim.toml >mdir.toml
+code=0
+"$qjulia" animate mdir.toml --status >out.txt 2>err.txt || code=$?
+[ "$code" -eq 1 ] || fail "a manifest directory: exit $code"
+grep -q "cannot read manifest mdir/shot/f.manifest.json: a directory" err.txt ||
+    fail "a manifest directory: $(cat err.txt)"
 
 # ---- Bad input -------------------------------------------------------------------------------
 mkdir -p o
@@ -112,7 +120,16 @@ done
 expect_bad_input "unknown command 'rendr'; did you mean 'render'\\?" "$qjulia" rendr "$scene"
 expect_bad_input "--frames" "$qjulia" animate anim.toml --frames "" -q
 [ -z "$(ls o)" ] || fail "bad input wrote $(ls o)"
-echo "bad input: NUL paths, unaddressable sizes, empty --frames, a misspelt command: exit 2"
+echo "bad input: NUL paths, link loops, unaddressable sizes, empty --frames, a misspelt command, wide JPEGs: exit 2"
+ln -s loop-b.toml loop-a.toml
+ln -s loop-a.toml loop-b.toml
+expect_bad_input "cannot read scene file loop-a.toml: Too many levels of symbolic links" \
+    "$qjulia" render loop-a.toml -q
+ln -s loop-b.obj loop-a.obj
+ln -s loop-a.obj loop-b.obj
+printf '[[object]]\ntype = "mesh"\npath = "loop-a.obj"\n' >loopmesh.toml
+expect_bad_input "loop-a.obj:1: Too many levels of symbolic links" \
+    "$qjulia" render loopmesh.toml -o o/m.exr -q
 expect_bad_input "wide.jpg: a JPEG is at most 65500 pixels" \
     "$qjulia" render "$scene" --width 65501 --height 8 -o o/wide.jpg -q
 expect_bad_input "a JPEG is at most 65500 pixels" \

@@ -91,6 +91,22 @@ std::string header(const char* format) {
     return buffer;
 }
 
+// A binary file read as OBJ or PLY: its bytes reach the message quoted printably, so escape
+// codes in it cannot drive the user's terminal.
+TEST(MeshReader, GarbageIsQuotedPrintably) {
+    const std::string escape = "\x1b[31mRED\x07";
+    const MeshError obj = objError("v 0 0 0\n" + escape + " 1 2\n");
+    EXPECT_EQ(obj.line(), 2);
+    EXPECT_NE(std::string(obj.what()).find("'\\x1b[31mRED\\x07'"), std::string::npos) << obj.what();
+    const MeshError ply = plyError("ply\nformat ascii 1.0\n" + escape + "\n");
+    EXPECT_NE(std::string(ply.what()).find("\\x1b[31mRED\\x07"), std::string::npos) << ply.what();
+    for (const MeshError& e : {obj, ply})
+        for (char c : std::string(e.what()))
+            EXPECT_TRUE(c >= 0x20 && c < 0x7f) << int(c) << " in " << e.what();
+    const MeshError longWord = objError(std::string(500, 'q') + " 1\n");
+    EXPECT_LT(std::string(longWord.what()).size(), 120u) << longWord.what();
+}
+
 TEST(MeshReader, PlyAscii) {
     const std::string ply =
         header("ascii") + "0 0 0 255\n1 0 0 255\n1 1 0 255\n0 1 0 255\n4 0 1 2 3\n3 0 2 1\n";

@@ -203,6 +203,14 @@ TEST(SceneReader, OverridesCreateOnlyAFewArrayElements) {
               std::string::npos);
 }
 
+// image.seed is any integer >= 0 that TOML can write, as documented.
+TEST(SceneReader, SeedTakesEveryNonNegativeTomlInteger) {
+    EXPECT_EQ(parseScene("[image]\nseed = 9223372036854775807\n", "t.toml").image.seed,
+              uint64_t(9223372036854775807ull));
+    EXPECT_EQ(parseScene("[image]\nseed = 4294967296\n", "t.toml").image.seed, 4294967296ull);
+    EXPECT_EQ(errorOf("[image]\nseed = -1\n").key(), "image.seed");
+}
+
 // The renderer marches in float: every power it would refuse is refused here, located.
 TEST(SceneReader, PowerIsCheckedAtBothEndsOfItsRange) {
     for (const char* fine : {"2", "2.5", "1e6"})

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include <stdexcept>
 
 #include "src/util/atomic_file.h"
+#include "src/util/files.h"
 
 namespace qjulia::anim {
 
@@ -73,8 +75,13 @@ std::string utcNow() {
 
 std::map<int, FrameRecord> readManifest(const std::string& path) {
     std::map<int, FrameRecord> records;
+    // No manifest yet is an empty one; anything but a file under its name is an error.
+    if (const std::string why = util::whyNotARegularFile(path); why == "no such file")
+        return records;
+    else if (!why.empty())
+        throw IoError(fmt::format("cannot read manifest {}: {}", path, why));
     std::ifstream in(path);
-    if (!in) return records;
+    if (!in) throw IoError(fmt::format("cannot read manifest {}: {}", path, std::strerror(errno)));
     try {
         const json manifest = json::parse(in);
         for (const json& frame : manifest.at("frames")) {

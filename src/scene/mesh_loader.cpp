@@ -14,11 +14,28 @@
 #include <limits>
 #include <sstream>
 
+#include "src/util/files.h"
+
 namespace qjulia::scene {
 
 namespace {
 
 constexpr std::size_t kMaxElements = std::size_t(1) << 30;
+
+// A word of the file as a message shows it: bytes outside printable ASCII as \xHH, and no more
+// than 40 of them, so that a binary file's garbage cannot drive the user's terminal.
+std::string printable(std::string_view word) {
+    std::string out;
+    for (std::size_t i = 0; i < word.size() && i < 40; ++i) {
+        const unsigned char c = static_cast<unsigned char>(word[i]);
+        if (c >= 0x20 && c < 0x7f && c != '\\')
+            out += char(c);
+        else
+            out += fmt::format("\\x{:02x}", c);
+    }
+    if (word.size() > 40) out += "...";
+    return out;
+}
 
 std::vector<std::string_view> splitWords(std::string_view line) {
     std::vector<std::string_view> words;
@@ -79,7 +96,7 @@ TriangleMesh parseObj(std::string_view text, const std::string& name) {
             float p[3];
             for (int a = 0; a < 3; ++a)
                 if (!parseNumber(words[a + 1], p[a]) || !std::isfinite(p[a]))
-                    fail(fmt::format("'{}' is not a finite number", words[a + 1]));
+                    fail(fmt::format("'{}' is not a finite number", printable(words[a + 1])));
             if (mesh.positions.size() >= kMaxElements) fail("too many vertices");
             mesh.positions.push_back({p[0], p[1], p[2]});
         } else if (words[0] == "f") {
@@ -89,7 +106,8 @@ TriangleMesh parseObj(std::string_view text, const std::string& name) {
                 const std::string_view ref = words[k].substr(0, words[k].find('/'));
                 long long index = 0;
                 if (!parseNumber(ref, index) || index == 0)
-                    fail(fmt::format("'{}' is not a vertex reference (1-based)", words[k]));
+                    fail(fmt::format("'{}' is not a vertex reference (1-based)",
+                                     printable(words[k])));
                 const long long count = static_cast<long long>(mesh.positions.size());
                 const long long resolved = index > 0 ? index - 1 : count + index;
                 if (resolved < 0 || resolved >= count)
@@ -100,7 +118,7 @@ TriangleMesh parseObj(std::string_view text, const std::string& name) {
             if (mesh.triangles.size() + polygon.size() >= kMaxElements) fail("too many faces");
             addPolygon(mesh, polygon);
         } else if (std::find(ignored.begin(), ignored.end(), words[0]) == ignored.end()) {
-            fail(fmt::format("unknown OBJ statement '{}'", words[0]));
+            fail(fmt::format("unknown OBJ statement '{}'", printable(words[0])));
         }
     }
     if (mesh.triangles.empty()) throw MeshError(name, std::max(1, lineNumber), "no faces");
@@ -163,7 +181,7 @@ class PlyReader {
             const std::string_view word = nextWord(where);
             double v = 0;
             if (!parseNumber(word, v) || !std::isfinite(v))
-                fail(fmt::format("{}: '{}' is not a finite number", where, word));
+                fail(fmt::format("{}: '{}' is not a finite number", where, printable(word)));
             return v;
         }
         if (remaining() < std::size_t(size)) fail(where + ": the file ends here");
@@ -254,13 +272,13 @@ PlyProperty plyProperty(const std::vector<std::string_view>& w,
         int valueSize = 0;
         if (!plyType(w[2], p.countSize, countFloat, p.countSigned) || countFloat ||
             !plyType(w[3], valueSize, valueFloat, valueSigned))
-            fail("unknown list types '" + std::string(w[2]) + " " + std::string(w[3]) + "'");
+            fail("unknown list types '" + printable(w[2]) + " " + printable(w[3]) + "'");
         p.isList = true;
         p.size = valueSize, p.isFloat = valueFloat, p.isSigned = valueSigned;
         p.name = std::string(w[4]);
     } else if (w.size() == 3) {
         if (!plyType(w[1], p.size, p.isFloat, p.isSigned))
-            fail("unknown property type '" + std::string(w[1]) + "'");
+            fail("unknown property type '" + printable(w[1]) + "'");
         p.name = std::string(w[2]);
     } else {
         fail("expected 'property <type> <name>' or 'property list <type> <type> <name>'");
@@ -292,21 +310,21 @@ PlyHeader readPlyHeader(std::string_view bytes, const std::string& name) {
             else if (w[1] == "binary_big_endian")
                 header.format = PlyFormat::BinaryBig;
             else
-                fail("unknown PLY format '" + std::string(w[1]) + "'");
+                fail("unknown PLY format '" + printable(w[1]) + "'");
             sawFormat = true;
         } else if (w[0] == "element") {
             std::size_t count = 0;
             if (w.size() != 3 || !parseNumber(w[2], count))
                 fail("expected 'element <name> <count>'");
-            if (count > kMaxElements) fail("too many " + std::string(w[1]) + " elements");
-            header.elements.push_back({std::string(w[1]), count, {}, lineNumber});
+            if (count > kMaxElements) fail("too many " + printable(w[1]) + " elements");
+            header.elements.push_back({printable(w[1]), count, {}, lineNumber});
         } else if (w[0] == "property") {
             if (header.elements.empty()) fail("a property before any element");
             header.elements.back().properties.push_back(plyProperty(w, fail));
         } else if (w[0] == "end_header") {
             ended = true;
         } else {
-            fail("unknown PLY header line '" + std::string(w[0]) + "'");
+            fail("unknown PLY header line '" + printable(w[0]) + "'");
         }
     }
     if (!ended) throw MeshError(name, std::max(1, header.lines), "the header has no end_header");
@@ -426,10 +444,8 @@ TriangleMesh loadMesh(const std::string& path) {
                    [](unsigned char c) { return std::tolower(c); });
     if (extension != ".obj" && extension != ".ply")
         throw MeshError(path, 1, "unknown mesh format '" + extension + "'; use .obj or .ply");
-    std::error_code error;
-    if (!std::filesystem::is_regular_file(path, error))
-        throw MeshError(
-            path, 1, std::filesystem::exists(path, error) ? "not a regular file" : "no such file");
+    if (const std::string why = util::whyNotARegularFile(path); !why.empty())
+        throw MeshError(path, 1, why);
     std::ifstream in(path, std::ios::binary);
     std::stringstream data;
     data << in.rdbuf();

@@ -13,6 +13,7 @@
 
 #include "src/scene/mesh_loader.h"
 #include "src/scene/table_reader.h"
+#include "src/util/files.h"
 
 namespace qjulia::scene {
 
@@ -61,7 +62,8 @@ void readImage(TableReader& t, ImageDesc& image) {
     image.width = t.integer("width", image.width, 1, 65535);
     image.height = t.integer("height", image.height, 1, 65535);
     image.samples = t.integer("samples", image.samples, 1, 4096);
-    image.seed = uint64_t(t.integer("seed", 0, 0, std::numeric_limits<int>::max()));
+    // Every seed TOML can write: any integer >= 0.
+    image.seed = uint64_t(t.integer64("seed", 0, 0, std::numeric_limits<int64_t>::max()));
     t.finish();
 }
 
@@ -499,11 +501,8 @@ Scene parseScene(const std::string& text, const std::string& name,
 }
 
 std::string readSceneText(const std::string& path) {
-    std::error_code error;
-    if (!std::filesystem::is_regular_file(path, error))
-        throw std::runtime_error(
-            "cannot read scene file " + path +
-            (std::filesystem::exists(path, error) ? ": not a regular file" : ": no such file"));
+    if (const std::string why = util::whyNotARegularFile(path); !why.empty())
+        throw std::runtime_error("cannot read scene file " + path + ": " + why);
     std::ifstream in(path, std::ios::binary);
     if (!in) throw std::runtime_error("cannot read scene file " + path);
     std::stringstream text;

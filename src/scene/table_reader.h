@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -60,6 +61,10 @@ class TableReader {
         return v;
     }
     int integer(const std::string& key, int fallback, int64_t lo, int64_t hi) {
+        return int(integer64(key, fallback, lo, std::min<int64_t>(hi, INT32_MAX)));
+    }
+    // Any integer TOML holds (64-bit), within [lo, hi].
+    int64_t integer64(const std::string& key, int64_t fallback, int64_t lo, int64_t hi) {
         const toml::node* n = get(key);
         if (!n) return fallback;
         if (!n->is_integer()) fail(*n, key, "expected an integer");
@@ -68,7 +73,7 @@ class TableReader {
             fail(*n, key,
                  "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " +
                      std::to_string(v));
-        return int(v);
+        return v;
     }
     bool boolean(const std::string& key, bool fallback) {
         const toml::node* n = get(key);
