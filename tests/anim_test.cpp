@@ -1,11 +1,16 @@
 // tests/anim_test.cpp: frame selection, shards, output names, the shared manifest, the
 // background writer and contact sheets.
 #include <OpenImageIO/imagebuf.h>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 #include <fmt/format.h>
 
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <set>
 #include <thread>
 
@@ -122,6 +127,63 @@ TEST(Manifest, ConcurrentWritersLoseNoRecord) {
     updateManifest(path, info, {{5, "failed", "x", "other", "1/4", "h", utcNow(), 0, "disk full"}});
     EXPECT_EQ(readManifest(path).at(5).error, "disk full");
     EXPECT_EQ(readManifest(path).size(), 200u);
+}
+
+TEST(Manifest, ADamagedOneIsKeptBesideAndRebuiltWithAWarning) {
+    const std::string dir = ::testing::TempDir() + "/qjulia_manifest_damaged";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const std::string path = dir + "/shot.manifest.json";
+    { std::ofstream(path) << "{\"frames\": [ {\"frame\": 3,"; }  // cut off mid-write
+    std::string damage;
+    EXPECT_TRUE(readManifest(path, &damage).empty());
+    EXPECT_FALSE(damage.empty());
+    std::vector<std::string> notices;
+    updateManifest(path, {"scene.toml", "shot_####.exr", 8},
+                   {{1, "done", "x", "host", "0/1", "h", utcNow(), 0.5, ""}},
+                   [&](const std::string& message) { notices.push_back(message); });
+    ASSERT_EQ(notices.size(), 1u);
+    EXPECT_NE(notices[0].find("cannot be read"), std::string::npos) << notices[0];
+    EXPECT_NE(notices[0].find(".damaged-"), std::string::npos) << notices[0];
+    EXPECT_EQ(readManifest(path).size(), 1u);
+    int kept = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(dir))
+        if (entry.path().filename().string().find("shot.manifest.json.damaged-") == 0) {
+            ++kept;
+            std::ifstream in(entry.path());
+            std::stringstream text;
+            text << in.rdbuf();
+            EXPECT_EQ(text.str(), "{\"frames\": [ {\"frame\": 3,");
+        }
+    EXPECT_EQ(kept, 1);
+}
+
+TEST(Manifest, WaitingForAnotherRunsLockIsTold) {
+    const std::string dir = ::testing::TempDir() + "/qjulia_manifest_lock";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const std::string path = dir + "/shot.manifest.json";
+    const int held = ::open((path + ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+    ASSERT_GE(held, 0);
+    ASSERT_EQ(::flock(held, LOCK_EX), 0);
+    std::atomic<int> told{0};
+    std::atomic<bool> done{false};
+    std::thread writer([&] {
+        updateManifest(path, {"scene.toml", "shot_####.exr", 8},
+                       {{2, "done", "x", "host", "0/1", "h", utcNow(), 0.5, ""}},
+                       [&](const std::string& message) {
+                           if (message.find("waiting for") != std::string::npos) ++told;
+                       });
+        done = true;
+    });
+    for (int i = 0; i < 500 && told == 0; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    EXPECT_EQ(told.load(), 1);
+    EXPECT_FALSE(done.load()) << "the update did not wait for the lock";
+    ::close(held);  // releases it
+    writer.join();
+    EXPECT_TRUE(done.load());
+    EXPECT_EQ(readManifest(path).size(), 1u);
 }
 
 // ---- The background writer -------------------------------------------------------------------

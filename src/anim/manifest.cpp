@@ -7,6 +7,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <ctime>
@@ -24,11 +25,16 @@ namespace {
 
 using nlohmann::json;
 
-// Holds an exclusive flock on a file for its lifetime.
+// Holds an exclusive flock on a file for its lifetime. When another process holds it, `notice`
+// hears so once before the wait, which can be long on a busy farm.
 class FileLock {
   public:
-    explicit FileLock(const std::string& path) : fd_(::open(path.c_str(), O_RDWR | O_CREAT, 0644)) {
+    FileLock(const std::string& path, const ManifestNotice& notice)
+        : fd_(::open(path.c_str(), O_RDWR | O_CREAT, 0644)) {
         if (fd_ < 0) throw IoError(fmt::format("cannot open lock file {}", path));
+        if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) return;
+        if (errno == EWOULDBLOCK && notice)
+            notice(fmt::format("waiting for {}, which another run holds", path));
         while (::flock(fd_, LOCK_EX) != 0)
             if (errno != EINTR) throw IoError(fmt::format("cannot lock {}", path));
     }
@@ -73,7 +79,7 @@ std::string utcNow() {
     return text;
 }
 
-std::map<int, FrameRecord> readManifest(const std::string& path) {
+std::map<int, FrameRecord> readManifest(const std::string& path, std::string* damage) {
     std::map<int, FrameRecord> records;
     // No manifest yet is an empty one; anything but a file under its name is an error.
     if (const std::string why = util::whyNotARegularFile(path); why == "no such file")
@@ -88,16 +94,30 @@ std::map<int, FrameRecord> readManifest(const std::string& path) {
             FrameRecord r = fromJson(frame);
             records[r.item] = r;
         }
-    } catch (const json::exception&) {
+    } catch (const json::exception& e) {
         records.clear();  // a damaged log is rebuilt from the frames' files
+        if (damage) *damage = e.what();
     }
     return records;
 }
 
 void updateManifest(const std::string& path, const ManifestInfo& info,
-                    const std::vector<FrameRecord>& records) {
-    FileLock lock(path + ".lock");
-    std::map<int, FrameRecord> merged = readManifest(path);
+                    const std::vector<FrameRecord>& records, const ManifestNotice& notice) {
+    FileLock lock(path + ".lock", notice);
+    std::string damage;
+    std::map<int, FrameRecord> merged = readManifest(path, &damage);
+    if (!damage.empty()) {
+        // Kept beside the new one, for whoever wants to see what was in it.
+        std::string stamp = utcNow();
+        std::replace(stamp.begin(), stamp.end(), ':', '-');
+        const std::string kept = path + ".damaged-" + stamp;
+        std::error_code error;
+        std::filesystem::rename(path, kept, error);
+        if (notice)
+            notice(error ? fmt::format("{} cannot be read ({}), and is rebuilt", path, damage)
+                         : fmt::format("{} cannot be read ({}): kept as {}, and rebuilt", path,
+                                       damage, kept));
+    }
     for (const FrameRecord& r : records) merged[r.item] = r;
 
     json frames = json::array();

@@ -7,6 +7,7 @@
 // the ground truth (--resume and --status read them); the manifest is the farm's log.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -31,13 +32,19 @@ struct ManifestInfo {
     int count = 0;        // frames or variants in the sequence
 };
 
-// Merges `records` (replacing any earlier record of the same item). Throws qjulia::IoError-like
-// std::runtime_error when the directory cannot be written.
-void updateManifest(const std::string& path, const ManifestInfo& info,
-                    const std::vector<FrameRecord>& records);
+// Told what the user should know of an update: that it waits for another run's lock, or that a
+// damaged manifest was set aside.
+using ManifestNotice = std::function<void(const std::string&)>;
 
-// Every record, by item; empty when there is no manifest or it cannot be parsed.
-std::map<int, FrameRecord> readManifest(const std::string& path);
+// Merges `records` (replacing any earlier record of the same item). A manifest that cannot be
+// parsed is kept beside the new one as PATH.damaged-TIME. Throws IoError when the directory
+// cannot be written.
+void updateManifest(const std::string& path, const ManifestInfo& info,
+                    const std::vector<FrameRecord>& records, const ManifestNotice& notice = {});
+
+// Every record, by item; empty when there is no manifest, or when it cannot be parsed, and then
+// `damage` (when given) says why. Throws IoError when something other than a file has its name.
+std::map<int, FrameRecord> readManifest(const std::string& path, std::string* damage = nullptr);
 
 // "2026-12-12T10:22:43Z"
 std::string utcNow();

@@ -39,7 +39,12 @@ int reportStatus(const Plan& plan) {
                 break;
         }
     }
-    const std::map<int, anim::FrameRecord> log = anim::readManifest(plan.pattern->manifestPath());
+    std::string damage;
+    const std::map<int, anim::FrameRecord> log =
+        anim::readManifest(plan.pattern->manifestPath(), &damage);
+    if (!damage.empty())
+        say(stderr, "qjulia: warning: {} cannot be read ({}); the frames' files say the rest\n",
+            plan.pattern->manifestPath(), damage);
     std::vector<std::string> inFlight;
     for (int item : missing)
         if (auto it = log.find(item); it != log.end() && it->second.status == "queued")

@@ -73,6 +73,11 @@ class SequenceRun {
     }
 
   private:
+    // What the manifest's updates tell the user, as warnings on stderr.
+    anim::ManifestNotice notice() const {
+        return [](const std::string& message) { say(stderr, "qjulia: warning: {}\n", message); };
+    }
+
     std::string pathOf(int item) const {
         return plan_.pattern->pathFor(plan_.sequence.indices(item));
     }
@@ -113,7 +118,7 @@ class SequenceRun {
         for (const int item : toRender)
             queued.push_back(
                 {item, "queued", pathOf(item), host_, shard_, "", anim::utcNow(), 0, ""});
-        anim::updateManifest(manifest_, info_, queued);
+        anim::updateManifest(manifest_, info_, queued, notice());
         return toRender;
     }
 
@@ -208,7 +213,7 @@ class SequenceRun {
         const Clock::time_point step = Clock::now();
         const double stepCpu = threadCpuSeconds();
         try {
-            anim::updateManifest(manifest_, info_, unlogged_);
+            anim::updateManifest(manifest_, info_, unlogged_, notice());
         } catch (const std::runtime_error& e) {
             if (manifestError_.empty()) manifestError_ = e.what();
         }
