@@ -158,7 +158,7 @@ file(WRITE ${bad_dir}/invalid_utf8.toml "[output]\npath = \"out/${invalid_utf8}.
 # name | scene | extra args, comma-separated | exit code | stderr regex
 set(bad_cases
     "missing_file|${bad_dir}/no_such_scene.toml||2|no_such_scene.toml: no such file"
-    "a_directory|${bad_dir}/a_directory.toml||2|a_directory.toml: not a regular file"
+    "a_directory|${bad_dir}/a_directory.toml||2|a_directory.toml: a directory"
     "garbage_binary|${bad_dir}/garbage_binary.toml||2|garbage_binary.toml:1:[0-9]+: "
     "empty_file|${bad_dir}/empty.toml||2|empty.toml:1:1: the scene file is empty"
     "invalid_utf8|${bad_dir}/invalid_utf8.toml||2|invalid_utf8.toml:2:[0-9]+: .*utf-8"
