@@ -9,16 +9,22 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <string>
 #include <utility>
 
 namespace qjulia::cmd {
 
+// Formats, then writes with stdio, ignoring a failed write: nobody is reading any more, so
+// there is nothing to tell and nothing to stop for. (Not fmt::print: it reports a failed write
+// by throwing, or, where the copy of fmt that OpenImageIO bundles is the one linked, by
+// aborting.)
 template <typename... Args>
 void say(std::FILE* stream, fmt::format_string<Args...> format, Args&&... args) noexcept {
     try {
-        fmt::print(stream, format, std::forward<Args>(args)...);
+        const std::string text = fmt::format(format, std::forward<Args>(args)...);
+        (void)std::fwrite(text.data(), 1, text.size(), stream);
     } catch (...) {
-        // Nobody is reading any more: nothing to tell, and nothing to stop for.
+        // Out of memory for a message: drop it, as above.
     }
 }
 
