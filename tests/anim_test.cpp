@@ -2,16 +2,16 @@
 // background writer and contact sheets.
 #include <OpenImageIO/imagebuf.h>
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/file.h>
 #include <unistd.h>
-#include <fmt/format.h>
 
 #include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "src/anim/contact_sheet.h"

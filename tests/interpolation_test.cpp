@@ -146,8 +146,6 @@ TYPED_TEST(InterpolationTest, SplinePassesThroughKeysSmoothly) {
     EXPECT_EQ(single.evaluate(-1), Quaternion<T>::i());
 }
 
-
-
 // ---- Uneven key times, the antipode ----------------------------------------------------------
 
 // The angular velocity at time t, in rad per unit time and in the world frame, from one side of

@@ -230,8 +230,6 @@ TYPED_TEST(QuaternionTest, NoNanForFiniteInputs) {
             }
 }
 
-
-
 TYPED_TEST(QuaternionTest, NormalizeIsUnitFromSubnormalToHuge) {
     using T = TypeParam;
     const T tiny = std::numeric_limits<T>::denorm_min(), huge = std::numeric_limits<T>::max();

@@ -231,8 +231,6 @@ TYPED_TEST(RotationTest, PlaneRotationsOfR4) {
     EXPECT_FALSE(parsePlane4("xx", plane));
 }
 
-
-
 // ---- Euler angles near the lock ----------------------------------------------------------------
 
 TYPED_TEST(RotationTest, EulerRebuildsTheRotationAsWellJustInsideTheLockBandAsOutside) {

@@ -2,9 +2,8 @@
 // qjulia's.
 #pragma once
 
-#include <qjulia/error.h>
-
 #include <embree3/rtcore.h>
+#include <qjulia/error.h>
 
 #include <stdexcept>
 #include <string>

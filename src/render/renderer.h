@@ -6,7 +6,6 @@
 #pragma once
 
 #include <qjulia/error.h>
-
 #include <qjulia/kernels.h>
 #include <qjulia/scene.h>
 

@@ -7,7 +7,6 @@
 #pragma once
 
 #include <qjulia/error.h>
-
 #include <qjulia/scene.h>
 
 #include <array>

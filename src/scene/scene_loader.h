@@ -5,7 +5,6 @@
 #pragma once
 
 #include <qjulia/error.h>
-
 #include <qjulia/scene.h>
 
 #include <stdexcept>

@@ -161,13 +161,10 @@ void readTrack(TableReader& t, const std::string& file, Sequence& sequence) {
                    fmt::format("'{}' already has a track (line {})", track.key, other.where.line));
 
     const bool orientation = isOrientationKey(track.key);
-    const int defaultMode =
-        int(orientation ? Interpolation::Slerp : Interpolation::Linear);
-    track.mode =
-        Interpolation(t.choice("interpolation", defaultMode, interpolationNames()));
+    const int defaultMode = int(orientation ? Interpolation::Slerp : Interpolation::Linear);
+    track.mode = Interpolation(t.choice("interpolation", defaultMode, interpolationNames()));
     if (const toml::node* n = t.node("interpolation")) {
-        if (orientation && track.mode != Interpolation::Slerp &&
-            track.mode != Interpolation::Step)
+        if (orientation && track.mode != Interpolation::Slerp && track.mode != Interpolation::Step)
             t.fail(*n, "interpolation",
                    "'" + track.key + "' is an orientation: use slerp (squad over 3+ keys) or step");
         if (!orientation && track.mode == Interpolation::Slerp)

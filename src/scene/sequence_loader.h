@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "src/scene/track.h"
 #include "src/scene/scene_loader.h"
+#include "src/scene/track.h"
 
 namespace qjulia::scene {
 
