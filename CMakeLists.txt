@@ -29,6 +29,7 @@ option(QJULIA_BENCH "Build qjulia-bench (needs Google Benchmark)" ${BUILD_TESTIN
 find_package(embree 3 REQUIRED)
 find_package(OpenImageIO REQUIRED)
 find_package(OpenEXR REQUIRED)
+find_package(PNG REQUIRED)
 find_package(TBB REQUIRED)
 find_package(hwy REQUIRED)
 find_package(tomlplusplus REQUIRED)

@@ -16,7 +16,7 @@ packages=(
     libembree-dev
     # Debian's OpenImageIO CMake package names its command-line tools as imported targets, and
     # find_package fails when they are missing: openimageio-tools is a build dependency.
-    libopenimageio-dev openimageio-tools libopenexr-dev
+    libopenimageio-dev openimageio-tools libopenexr-dev libpng-dev
     libtbb-dev
     libhwy-dev
     libtomlplusplus-dev

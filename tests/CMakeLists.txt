@@ -22,7 +22,7 @@ add_executable(qjulia_tests
     embree_test.cpp
     lighting_test.cpp)
 target_include_directories(qjulia_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(qjulia_tests PRIVATE qjulia_cmd qjulia_math GTest::gtest_main
+target_link_libraries(qjulia_tests PRIVATE qjulia_cmd qjulia_math GTest::gtest_main OpenImageIO::OpenImageIO
                                            hwy::hwy TBB::tbb fmt::fmt)
 target_compile_definitions(qjulia_tests PRIVATE QJULIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ${QJULIA_HWY_DEFINITIONS})
 gtest_discover_tests(qjulia_tests DISCOVERY_TIMEOUT 60)
@@ -218,6 +218,13 @@ add_test(NAME cli.hardening
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hardening_cli_test.sh $<TARGET_FILE:qjulia>
                  ${CMAKE_CURRENT_BINARY_DIR}/hardening)
 set_tests_properties(cli.hardening PROPERTIES TIMEOUT 900 PASS_REGULAR_EXPRESSION "hardening: all passed")
+
+# ---- Formats and the libraries they load -----------------------------------------------------
+add_test(NAME cli.formats_and_the_openimageio_module
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/formats_cli_test.sh $<TARGET_FILE:qjulia>
+                 ${CMAKE_CURRENT_BINARY_DIR}/formats)
+set_tests_properties(cli.formats_and_the_openimageio_module PROPERTIES TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "formats: all passed")
 
 # ---- The house: rooms, install, package ------------------------------------------------------
 # The room check rejects an include of a room above (here io including render).

@@ -14,7 +14,8 @@ trap 'rm -rf "$work"' EXIT
 cmake --install "$build" --prefix "$work/prefix" >"$work/install.log"
 for file in bin/qjulia include/qjulia/quaternion.h include/qjulia/kernels.h \
             lib/cmake/qjulia/qjuliaConfig.cmake share/man/man1/qjulia.1 \
-            share/qjulia/scenes/default.toml share/doc/qjulia/LICENSE; do
+            share/qjulia/scenes/default.toml share/doc/qjulia/LICENSE \
+            lib/qjulia/libqjulia_oiio.so; do
     if [ ! -e "$work/prefix/$file" ]; then
         echo "install_test: $file is not installed" >&2
         exit 1
@@ -24,6 +25,10 @@ done
 "$work/prefix/bin/qjulia" render "$work/prefix/share/qjulia/scenes/default.toml" \
     -o "$work/default.png" --width 32 --height 18 -q >/dev/null
 [ -s "$work/default.png" ] || { echo "install_test: the installed qjulia rendered nothing" >&2; exit 1; }
+# A JPEG goes through the OpenImageIO module, which the installed binary finds in lib/qjulia.
+"$work/prefix/bin/qjulia" render "$work/prefix/share/qjulia/scenes/default.toml" \
+    -o "$work/default.jpg" --width 32 --height 18 -q >/dev/null
+[ -s "$work/default.jpg" ] || { echo "install_test: the installed qjulia wrote no JPEG" >&2; exit 1; }
 
 flags=()
 [ -z "$sanitize" ] || flags=(-DCMAKE_CXX_FLAGS="-fsanitize=$sanitize"

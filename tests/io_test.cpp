@@ -1,6 +1,6 @@
-// tests/io_test.cpp: images written through OpenImageIO: EXR channels, metadata and data windows
-// read back, previews, atomic writes that leave nothing behind on failure, and RGBA halves that
-// every SIMD target rounds as Imath does.
+// tests/io_test.cpp: images written by qjulia and read back by OpenImageIO: EXR channels,
+// metadata, data windows and compressions, previews, atomic writes that leave nothing behind on
+// failure, RGBA halves that every SIMD target rounds as Imath does, and the stamps --resume reads.
 #include <Imath/half.h>
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
@@ -13,7 +13,9 @@
 #include <random>
 
 #include "src/io/half_pack.h"
+#include "src/io/image_reader.h"
 #include "src/io/image_writer.h"
+#include "src/io/srgb.h"
 
 namespace qjulia::io {
 namespace {
@@ -271,6 +273,94 @@ TEST(ImageWriter, RgbaIsStoredAsImathHalves) {
             EXPECT_EQ(depth, fb.depth);
         }
     }
+}
+
+// Every compression qjulia offers writes a file that reads back: exactly for the lossless ones,
+// and for DWA with every AOV exact and only the colour approximate.
+TEST(ImageWriter, EveryCompressionReadsBack) {
+    util::Framebuffer fb = smallFramebuffer(37, 40);  // more rows than a DWAA block
+    std::mt19937 random(11);
+    for (float& value : fb.rgba) value = std::uniform_real_distribution<float>(0, 1)(random);
+    for (float& value : fb.normal) value = std::uniform_real_distribution<float>(-1, 1)(random);
+    WriteRequest r;
+    r.framebuffer = &fb;
+    r.fullWidth = 37;
+    r.fullHeight = 40;
+    r.aovs = {"N"};
+    for (const char* compression :
+         {"none", "rle", "zips", "zip", "zip:1", "zip:9", "piz", "dwaa", "dwab"}) {
+        r.compression = compression;
+        const std::string path = scratch("compression.exr").string();
+        writeImage(path, r);
+        auto in = OIIO::ImageInput::open(path);
+        ASSERT_TRUE(in) << compression << ": " << OIIO::geterror();
+        const OIIO::ImageSpec& spec = in->spec();
+        std::string stored = spec.get_string_attribute("compression");
+        EXPECT_EQ(stored.substr(0, 3), std::string(compression).substr(0, 3)) << compression;
+        std::vector<float> pixels(std::size_t(37) * 40 * spec.nchannels);
+        ASSERT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()));
+        const bool lossy = stored.rfind("dwa", 0) == 0;
+        const int nx = spec.channelindex("N.X"), red = spec.channelindex("R");
+        double colourError = 0;
+        for (std::size_t p = 0; p < std::size_t(37) * 40; ++p) {
+            ASSERT_EQ(pixels[p * spec.nchannels + nx], fb.normal[3 * p]) << compression;
+            const float expected = float(Imath::half(fb.rgba[4 * p]));
+            colourError = std::max(colourError,
+                                   double(std::abs(pixels[p * spec.nchannels + red] - expected)));
+            if (!lossy) ASSERT_EQ(pixels[p * spec.nchannels + red], expected) << compression;
+        }
+        EXPECT_LT(colourError, lossy ? 0.5 : 1e-9) << compression;
+    }
+}
+
+// What --resume and --status read: each format's qjulia stamp, and a cut file as incomplete.
+TEST(ImageReader, StampsOfEveryFormatAndCutFiles) {
+    const util::Framebuffer fb = smallFramebuffer(64, 48);
+    WriteRequest r;
+    r.framebuffer = &fb;
+    r.fullWidth = 64;
+    r.fullHeight = 48;
+    r.aovs = {"Z"};
+    r.metadata = {"0.1.0", "00ff00ff00ff00ff", "[image]\n", "AVX2", 0.5, 7, "frame 7"};
+    const std::filesystem::path dir = emptyFolder("stamps");
+    for (const char* name : {"f.exr", "f.png", "f.tif", "f.jpg"}) {
+        const std::string path = (dir / name).string();
+        writeImage(path, r);
+        const ImageStamp stamp = inspectImage(path);
+        EXPECT_TRUE(stamp.complete) << name << ": " << stamp.problem;
+        EXPECT_EQ(stamp.sceneHash, "00ff00ff00ff00ff") << name;
+        EXPECT_EQ(stamp.frame, 7) << name;
+        // The first half of the file: opens, or not, but never reads back whole.
+        const auto size = std::filesystem::file_size(path);
+        std::filesystem::resize_file(path, size / 2);
+        const ImageStamp cut = inspectImage(path);
+        EXPECT_FALSE(cut.complete) << name;
+        EXPECT_FALSE(cut.problem.empty()) << name;
+    }
+    const ImageStamp missing = inspectImage((dir / "missing.png").string());
+    EXPECT_FALSE(missing.complete);
+    EXPECT_NE(missing.problem.find("missing.png"), std::string::npos) << missing.problem;
+}
+
+// The 8-bit table gives exactly the byte of the formula it replaced, at and around every step.
+TEST(SrgbBytes, EqualsTheRoundedCurveEverywhere) {
+    const SrgbBytes& table = srgbBytes();
+    auto direct = [](float c) { return uint8_t(std::lround(toSrgb(c) * 255)); };
+    std::mt19937 random(3);
+    for (int i = 0; i < 200000; ++i) {
+        const float c = std::uniform_real_distribution<float>(-0.5f, 1.5f)(random);
+        ASSERT_EQ(table(c), direct(c)) << c;
+        const float small = std::ldexp(c, -int(random() % 20));
+        ASSERT_EQ(table(small), direct(small)) << small;
+    }
+    for (int k = 0; k <= 1024; ++k) {
+        const float at = float(k) / 1024;
+        for (float c : {at, std::nextafter(at, 0.0f), std::nextafter(at, 2.0f)})
+            ASSERT_EQ(table(c), direct(c)) << c;
+    }
+    EXPECT_EQ(table(std::numeric_limits<float>::quiet_NaN()), 0);
+    EXPECT_EQ(table(std::numeric_limits<float>::infinity()), 255);
+    EXPECT_EQ(table(-std::numeric_limits<float>::infinity()), 0);
 }
 
 }  // namespace

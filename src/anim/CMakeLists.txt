@@ -3,4 +3,4 @@
 qjulia_add_room(anim
     SOURCES frames.cpp manifest.cpp contact_sheet.cpp
     ROOMS util io
-    PRIVATE OpenImageIO::OpenImageIO fmt::fmt nlohmann_json::nlohmann_json)
+    PRIVATE fmt::fmt nlohmann_json::nlohmann_json)

@@ -4,16 +4,15 @@
 #include <string>
 #include <vector>
 
+#include "src/io/oiio_module.h"
+
 namespace qjulia::anim {
 
-struct SheetCell {
-    std::string image;  // a finished frame or variant
-    std::string label;  // written under it
-};
+using io::SheetCell;
 
 // Lays `cells` out in rows of `columns`, each image tone-mapped to sRGB with `exposure` and
-// labelled, and writes the sheet atomically to `path` (any format OpenImageIO writes; the
-// extension picks it). Throws std::runtime_error naming the image or the sheet on failure.
+// labelled, and writes the sheet atomically to `path` (PNG, JPEG or TIFF; the extension picks
+// it), through the OpenImageIO module. Throws IoError naming the image or the sheet on failure.
 void writeContactSheet(const std::string& path, const std::vector<SheetCell>& cells, int columns,
                        double exposure = 1);
 

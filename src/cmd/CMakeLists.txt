@@ -4,8 +4,9 @@ qjulia_add_room(cmd
     SOURCES info.cpp render.cpp animate.cpp animate_plan.cpp animate_run.cpp signals.cpp
             memory.cpp
     ROOMS util kernels scene embree render io anim
-    PRIVATE CLI11::CLI11 fmt::fmt hwy::hwy OpenImageIO::OpenImageIO)
-target_compile_definitions(qjulia_cmd PRIVATE QJULIA_VERSION="${PROJECT_VERSION}")
+    PRIVATE CLI11::CLI11 fmt::fmt hwy::hwy OpenEXR::OpenEXRConfig)
+target_compile_definitions(qjulia_cmd PRIVATE QJULIA_VERSION="${PROJECT_VERSION}"
+                                              QJULIA_OIIO_VERSION="${OpenImageIO_VERSION}")
 add_executable(qjulia main.cpp)
 target_compile_definitions(qjulia PRIVATE QJULIA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(qjulia PRIVATE qjulia_cmd CLI11::CLI11 fmt::fmt)

@@ -1,15 +1,17 @@
 // src/cmd/info.cpp: `qjulia info`: what this build and this machine offer.
-#include <OpenImageIO/imageio.h>
-#include <OpenImageIO/oiioversion.h>
+#include <OpenEXR/OpenEXRConfig.h>
 #include <fmt/format.h>
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/version.h>
 #include <qjulia/kernels.h>
 
+#include <filesystem>
+
 #include "hwy/highway.h"
 #include "src/cmd/commands.h"
 #include "src/cmd/console.h"
 #include "src/embree/device.h"
+#include "src/io/oiio_module.h"
 
 namespace qjulia::cmd {
 
@@ -41,8 +43,13 @@ int runInfo() {
     } catch (const qjulia::EmbreeError& e) {
         say(stdout, "Embree: unavailable ({})\n", e.what());
     }
-    const int oiio = OIIO::openimageio_version();
-    say(stdout, "OpenImageIO {}.{}.{}\n", oiio / 10000, oiio / 100 % 100, oiio % 100);
+    // Without loading it: loading OpenImageIO is most of a second (src/io/oiio_module.h).
+    const std::string module = io::oiioModulePath();
+    std::error_code error;
+    say(stdout, "OpenImageIO {} for PNG, JPEG and TIFF, loaded when first used: {} ({})\n",
+        QJULIA_OIIO_VERSION, module,
+        std::filesystem::is_regular_file(module, error) ? "present" : "missing");
+    say(stdout, "OpenEXR {} for EXR\n", OPENEXR_VERSION_STRING);
     say(stdout, "oneTBB {} (interface {}), {} hardware threads\n", TBB_runtime_version(),
         TBB_runtime_interface_version(), tbb::info::default_concurrency());
     return kOk;

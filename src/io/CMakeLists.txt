@@ -1,10 +1,23 @@
-# io: frame buffers to image files (EXR with AOVs, PNG, JPEG, TIFF), streamed and atomic, and
-# images read back.
+# io: frame buffers to image files (EXR with AOVs through OpenEXR, PNG through libpng, JPEG and
+# TIFF through the OpenImageIO module), streamed and atomic, and images read back.
 qjulia_add_room(io
-    SOURCES image_writer.cpp half_pack.cpp image_reader.cpp
+    SOURCES image_format.cpp image_writer.cpp exr_file.cpp half_pack.cpp image_reader.cpp srgb.cpp
+            oiio_module.cpp png_file.cpp
     ROOMS util
-    PUBLIC OpenImageIO::OpenImageIO
-    PRIVATE hwy::hwy fmt::fmt)
+    PRIVATE OpenEXR::OpenEXR PNG::PNG hwy::hwy fmt::fmt ${CMAKE_DL_LIBS})
 # The float-to-half conversion is Highway, with the kernels' target list.
 set_source_files_properties(half_pack.cpp PROPERTIES
     COMPILE_OPTIONS "-ffp-contract=off" COMPILE_DEFINITIONS "${QJULIA_HWY_DEFINITIONS}")
+
+# The OpenImageIO module (oiio_module.h): loaded with dlopen by the first command that needs it,
+# found beside the executable in the build folder and in lib/qjulia when installed.
+include(GNUInstallDirs)
+file(RELATIVE_PATH QJULIA_OIIO_MODULE_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_LIBDIR}/qjulia)
+set_property(SOURCE oiio_module.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             QJULIA_OIIO_MODULE_FROM_BIN="${QJULIA_OIIO_MODULE_FROM_BIN}")
+add_library(qjulia_oiio MODULE oiio/module.cpp oiio/eight_bit_writer.cpp oiio/contact_sheet.cpp)
+target_include_directories(qjulia_oiio PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(qjulia_oiio PRIVATE qjulia_math OpenImageIO::OpenImageIO)
+set_target_properties(qjulia_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+add_dependencies(qjulia_io qjulia_oiio)

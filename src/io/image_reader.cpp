@@ -1,29 +1,30 @@
 // src/io/image_reader.cpp
 #include "src/io/image_reader.h"
 
-#include <OpenImageIO/imageio.h>
+#include <qjulia/error.h>
 
-#include <vector>
+#include <stdexcept>
+
+#include "src/io/exr_file.h"
+#include "src/io/image_format.h"
+#include "src/io/oiio_module.h"
+#include "src/io/png_file.h"
 
 namespace qjulia::io {
 
 ImageStamp inspectImage(const std::string& path) {
-    ImageStamp stamp;
-    std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path);
-    if (!in) {
-        stamp.problem = OIIO::geterror();
+    try {
+        // EXR and PNG through their own libraries: a farm resuming a sequence of either never
+        // loads OpenImageIO.
+        const ImageFormat format = formatForPath(path);
+        if (format == ImageFormat::Exr) return inspectExr(path);
+        if (format == ImageFormat::Png) return inspectPng(path);
+        return oiioModule().inspect(path);
+    } catch (const std::exception& e) {
+        ImageStamp stamp;
+        stamp.problem = e.what();
         return stamp;
     }
-    const OIIO::ImageSpec& spec = in->spec();
-    stamp.sceneHash = spec.get_string_attribute("qjulia:sceneHash");
-    stamp.frame = spec.get_int_attribute("qjulia:frame", -1);
-    std::vector<float> pixels(std::size_t(spec.width) * spec.height * spec.nchannels);
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data())) {
-        stamp.problem = in->geterror();
-        return stamp;
-    }
-    stamp.complete = true;
-    return stamp;
 }
 
 }  // namespace qjulia::io

@@ -12,7 +12,8 @@ struct ImageStamp {
     int frame = -1;         // qjulia:frame, or -1
 };
 
-// Opens `path` with OpenImageIO and reads all of its pixels (a truncated EXR fails here).
+// Opens `path` and reads all of its pixels (a truncated file fails here): EXR through OpenEXR,
+// PNG through libpng, JPEG and TIFF through the OpenImageIO module.
 ImageStamp inspectImage(const std::string& path);
 
 }  // namespace qjulia::io

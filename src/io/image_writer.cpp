@@ -1,98 +1,22 @@
 // src/io/image_writer.cpp
 #include "src/io/image_writer.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 
-#include "src/io/half_pack.h"
+#include "src/io/exr_file.h"
+#include "src/io/oiio_module.h"
+#include "src/io/png_file.h"
+#include "src/io/srgb.h"
 #include "src/util/atomic_file.h"
 
 namespace qjulia::io {
-
-namespace {
-
-std::string lowerExtension(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return std::tolower(c); });
-    return ext;
-}
-
-// Narkowicz's fit of the ACES filmic curve: highlights roll off instead of clipping.
-float filmic(float x) {
-    x = std::max(x, 0.0f);
-    return std::clamp((x * (2.51f * x + 0.03f)) / (x * (2.43f * x + 0.59f) + 0.14f), 0.0f, 1.0f);
-}
-
-float toSrgb(float linear) {
-    const float c = std::clamp(linear, 0.0f, 1.0f);
-    return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1 / 2.4f) - 0.055f;
-}
-
-void stampSequence(OIIO::ImageSpec& spec, const ImageMetadata& metadata) {
-    if (metadata.frame < 0) return;
-    spec.attribute("qjulia:frame", metadata.frame);
-    if (!metadata.label.empty()) spec.attribute("qjulia:label", metadata.label);
-}
-
-// EXR channels: RGBA, then each requested AOV under its conventional names, with the band
-// buffer each comes from.
-struct Channels {
-    std::vector<std::string> names{"R", "G", "B", "A"};
-    std::vector<std::pair<util::PixelBuffer util::Framebuffer::*, int>> aovs;
-};
-
-Channels exrChannels(const std::vector<std::string>& aovs) {
-    using FB = util::Framebuffer;
-    Channels c;
-    for (const std::string& aov : aovs) {
-        if (aov == "Z") c.names.push_back("Z"), c.aovs.push_back({&FB::depth, 1});
-        if (aov == "N") {
-            for (const char* n : {"N.X", "N.Y", "N.Z"}) c.names.push_back(n);
-            c.aovs.push_back({&FB::normal, 3});
-        }
-        if (aov == "P") {
-            for (const char* n : {"P.X", "P.Y", "P.Z"}) c.names.push_back(n);
-            c.aovs.push_back({&FB::position, 3});
-        }
-        if (aov == "id") c.names.push_back("id"), c.aovs.push_back({&FB::id, 1});
-        if (aov == "iterations")
-            c.names.push_back("iterations"), c.aovs.push_back({&FB::iterations, 1});
-        if (aov == "steps") c.names.push_back("steps"), c.aovs.push_back({&FB::steps, 1});
-        if (aov == "albedo") {
-            for (const char* n : {"albedo.R", "albedo.G", "albedo.B"}) c.names.push_back(n);
-            c.aovs.push_back({&FB::albedo, 3});
-        }
-        if (aov == "shadow") c.names.push_back("shadow"), c.aovs.push_back({&FB::shadow, 1});
-        if (aov == "ao") c.names.push_back("ao"), c.aovs.push_back({&FB::ao, 1});
-    }
-    return c;
-}
-
-}  // namespace
-
-// ---- Names -----------------------------------------------------------------------------------
-
-ImageFormat formatForPath(const std::string& path) {
-    const std::string ext = lowerExtension(path);
-    if (ext == ".exr") return ImageFormat::Exr;
-    if (ext == ".png") return ImageFormat::Png;
-    if (ext == ".jpg" || ext == ".jpeg") return ImageFormat::Jpeg;
-    if (ext == ".tif" || ext == ".tiff") return ImageFormat::Tiff;
-    throw std::invalid_argument(
-        fmt::format("output {}: unknown extension '{}'; use .exr, .png, .jpg, .jpeg, .tif or .tiff",
-                    path, ext));
-}
 
 std::string hashText(const std::string& text) {
     uint64_t h = 0xcbf29ce484222325ULL;
@@ -100,34 +24,26 @@ std::string hashText(const std::string& text) {
     return fmt::format("{:016x}", h);
 }
 
-void checkImageSize(const std::string& path, int width, int height) {
-    constexpr int kJpegLimit = 65500;
-    if (formatForPath(path) == ImageFormat::Jpeg && (width > kJpegLimit || height > kJpegLimit))
-        throw UsageError(fmt::format(
-            "{}: a JPEG is at most {} pixels wide and high, and this image is {}x{}; write .png, "
-            ".tif or .exr instead",
-            path, kJpegLimit, width, height));
-}
-
-void encodeOnWritingThread() { OIIO::attribute("exr_threads", -1); }
-
 // ---- Streaming -------------------------------------------------------------------------------
 
 struct ImageStream::State {
-    // The temporary file, through a stdio buffer of our own size. OpenEXR writes each line block
-    // on its own (a scanline when uncompressed): through OpenImageIO's 4 KiB stdio buffer that
-    // is hundreds of write calls per frame, and system calls are dear on a VM.
+    // The temporary file, through a stdio buffer of our own size: the encoders write each line
+    // block on its own (a scanline when uncompressed), and through a 4 KiB stdio buffer that is
+    // hundreds of write calls per frame, and system calls are dear on a VM. Every write to it is
+    // checked at close(): PNG's encoder reports no error when the disk fills.
     static constexpr std::size_t kFileBufferBytes = std::size_t(1) << 20;
     FILE* file = nullptr;
     std::unique_ptr<char[]> fileBuffer;  // not zeroed: a small file touches few of its pages
     // A JPEG is encoded into memory and copied to the file at commit(): libjpeg ends the
     // process when a write fails (its default error handler calls exit), so it never writes.
     std::vector<unsigned char> encoded;
-    std::unique_ptr<OIIO::Filesystem::IOProxy> proxy;  // after `encoded`, which it may point to
-    std::unique_ptr<OIIO::ImageOutput> out;
-    Channels channels;
-    std::vector<uint16_t> halves;       // one band's RGBA, as half floats
-    std::vector<unsigned char> packed;  // one band in the file's channel formats, with AOVs
+    std::unique_ptr<ExrWriter> exr;
+    std::unique_ptr<PngWriter> png;
+    std::unique_ptr<EightBitWriter> eightBit;  // JPEG and TIFF; after `encoded`, its output
+    int channels = 4;                          // of the 8-bit image
+    // One band of the 8-bit image; not zeroed first (a vector's resize would be).
+    std::unique_ptr<unsigned char[]> bytes;
+    std::size_t bytesSize = 0;
 
     ~State() { close(); }  // the FILE before the buffer it writes through
 
@@ -135,8 +51,9 @@ struct ImageStream::State {
     // A failed flush inside a seek (OpenEXR seeks back to write its offset table) only sets the
     // stream's error flag, which fclose does not report: hence ferror first.
     bool close() {
-        out.reset();
-        proxy.reset();
+        exr.reset();
+        png.reset();
+        eightBit.reset();
         if (!file) return true;
         int error = 0;
         if (std::fflush(file) != 0)
@@ -168,70 +85,47 @@ ImageStream::ImageStream(const std::string& path, const WriteRequest& request, i
             fmt::format("cannot write {}: directory {} does not exist", path, directory.string()));
     if (std::filesystem::is_directory(target, error))
         throw IoError(fmt::format("cannot write {}: it is a directory", path));
+    // Before the temporary file: a missing module is an error with nothing to clean up.
+    const bool throughOiio = format_ == ImageFormat::Jpeg || format_ == ImageFormat::Tiff;
+    const OiioModule* oiio = throughOiio ? &oiioModule() : nullptr;
 
     file_ = std::make_unique<util::AtomicFile>(path);
     const std::string& temporary = file_->temporaryPath();
-    state_->out = OIIO::ImageOutput::create(temporary);
-    if (!state_->out) throw IoError(fmt::format("cannot write {}: {}", path, OIIO::geterror()));
-    // Through a FILE of our own, whose every write commit() checks: OpenImageIO's PNG writer
-    // reports no error when the disk fills, and its file would be renamed over the user's. Not
-    // TIFF: libtiff reads back what it wrote, which a write-only stream cannot give; its own
-    // errors reach close().
-    if (format_ != ImageFormat::Tiff && state_->out->supports("ioproxy")) {
+    // TIFF is written by libtiff itself, by name (see EightBitImageSpec).
+    if (format_ != ImageFormat::Tiff) {
         state_->file = std::fopen(temporary.c_str(), "wb");
         if (!state_->file)
             throw IoError(fmt::format("cannot write {}: {}", path, std::strerror(errno)));
         state_->fileBuffer.reset(new char[State::kFileBufferBytes]);
         std::setvbuf(state_->file, state_->fileBuffer.get(), _IOFBF, State::kFileBufferBytes);
-        if (format_ == ImageFormat::Jpeg)
-            state_->proxy = std::make_unique<OIIO::Filesystem::IOVecOutput>(state_->encoded);
-        else
-            state_->proxy = std::make_unique<OIIO::Filesystem::IOFile>(
-                state_->file, OIIO::Filesystem::IOProxy::Write);
-        state_->out->set_ioproxy(state_->proxy.get());
     }
-
-    OIIO::ImageSpec spec;
-    if (format_ == ImageFormat::Exr) {
-        state_->channels = exrChannels(request.aovs);
-        const std::vector<std::string>& names = state_->channels.names;
-        const int channels = int(names.size());
-        spec = OIIO::ImageSpec(width, height, channels, OIIO::TypeDesc::FLOAT);
-        spec.x = request.originX;
-        spec.y = request.originY;
-        spec.full_x = 0;
-        spec.full_y = 0;
-        spec.full_width = request.fullWidth;
-        spec.full_height = request.fullHeight;
-        spec.channelnames = names;
-        spec.alpha_channel = 3;
-        const auto z = std::find(names.begin(), names.end(), "Z");
-        spec.z_channel = z != names.end() ? int(z - names.begin()) : -1;
-        spec.channelformats.assign(channels, OIIO::TypeDesc::FLOAT);
-        for (int a = 0; a < 4; ++a) spec.channelformats[a] = OIIO::TypeDesc::HALF;
-        spec.attribute("compression", request.compression);
-        spec.attribute("Software", "qjulia " + request.metadata.version);
-        spec.attribute("qjulia:version", request.metadata.version);
-        spec.attribute("qjulia:sceneHash", request.metadata.sceneHash);
-        spec.attribute("qjulia:scene", request.metadata.sceneText);
-        spec.attribute("qjulia:kernel", request.metadata.kernel);
-        if (request.metadata.renderSeconds >= 0)  // streamed images start before it is known
-            spec.attribute("qjulia:renderSeconds", float(request.metadata.renderSeconds));
-        stampSequence(spec, request.metadata);
-    } else {
-        const int channels = format_ == ImageFormat::Jpeg ? 3 : 4;
-        spec = OIIO::ImageSpec(width, height, channels, OIIO::TypeDesc::UINT8);
-        spec.attribute("Software", "qjulia " + request.metadata.version);
-        spec.attribute("oiio:ColorSpace", "sRGB");
-        // PNG and TIFF keep string metadata too, so --resume can check them.
-        spec.attribute("qjulia:sceneHash", request.metadata.sceneHash);
-        stampSequence(spec, request.metadata);
-        if (format_ == ImageFormat::Jpeg) spec.attribute("CompressionQuality", 92);
-    }
-    if (!state_->out->open(temporary, spec)) {
-        const std::string why = state_->out->geterror();
+    try {
+        if (format_ == ImageFormat::Exr) {
+            state_->exr = std::make_unique<ExrWriter>(state_->file, path, request, width, height);
+            return;
+        }
+        EightBitImageSpec spec;
+        spec.format = format_;
+        spec.width = width;
+        spec.height = height;
+        spec.channels = state_->channels = format_ == ImageFormat::Jpeg ? 3 : 4;
+        spec.temporaryPath = temporary;
+        spec.file = state_->file;
+        spec.memory = format_ == ImageFormat::Jpeg ? &state_->encoded : nullptr;
+        spec.software = "qjulia " + request.metadata.version;
+        spec.sceneHash = request.metadata.sceneHash;
+        spec.frame = request.metadata.frame;
+        spec.label = request.metadata.label;
+        if (format_ == ImageFormat::Png) {
+            state_->png = std::make_unique<PngWriter>(path, spec);
+            return;
+        }
+        std::string why;
+        state_->eightBit = oiio->openEightBit(spec, &why);
+        if (!state_->eightBit) throw IoError(fmt::format("cannot write {}: {}", path, why));
+    } catch (...) {
         abandon();
-        throw IoError(fmt::format("cannot write {}: {}", path, why));
+        throw;
     }
 }
 
@@ -245,55 +139,37 @@ void ImageStream::abandon() {
 }
 
 void ImageStream::write(const util::Framebuffer& band, int y) {
+    if (state_->exr) return state_->exr->write(band, y);
     const std::size_t pixels = std::size_t(band.width) * band.height;
-    const int y0 = state_->out->spec().y + y;
-    bool ok;
-    if (format_ == ImageFormat::Exr) {
-        // Packed in the file's own channel formats (half RGBA, then float AOVs): OpenImageIO's
-        // generic float-to-half conversion cost more than the ZIP compression.
-        const Channels& c = state_->channels;
-        state_->halves.resize(4 * pixels);
-        floatsToHalves(band.rgba.data(), 4 * pixels, state_->halves.data());
-        const void* pixelData = state_->halves.data();
-        if (!c.aovs.empty()) {
-            const std::size_t pixelBytes =
-                4 * sizeof(uint16_t) + (c.names.size() - 4) * sizeof(float);
-            state_->packed.resize(pixels * pixelBytes);
-            for (std::size_t p = 0; p < pixels; ++p) {
-                unsigned char* pixel = state_->packed.data() + p * pixelBytes;
-                std::memcpy(pixel, &state_->halves[4 * p], 4 * sizeof(uint16_t));
-                unsigned char* aov = pixel + 4 * sizeof(uint16_t);
-                for (const auto& [buffer, width] : c.aovs) {
-                    std::memcpy(aov, (band.*buffer).data() + p * width, width * sizeof(float));
-                    aov += width * sizeof(float);
-                }
-            }
-            pixelData = state_->packed.data();
-        }
-        ok = state_->out->write_scanlines(y0, y0 + band.height, 0, OIIO::TypeDesc::UNKNOWN,
-                                          pixelData);
-    } else {
-        const int channels = format_ == ImageFormat::Jpeg ? 3 : 4;
-        state_->packed.resize(pixels * channels);
-        unsigned char* bytes = state_->packed.data();
-        for (std::size_t p = 0; p < pixels; ++p) {
-            for (int a = 0; a < 3; ++a) {
-                const float exposed = band.rgba[4 * p + a] * float(exposure_);
-                const float v = toSrgb(filmic_ ? filmic(exposed) : exposed);
-                bytes[p * channels + a] = static_cast<unsigned char>(std::lround(v * 255));
-            }
-            if (channels == 4)
-                bytes[p * channels + 3] = static_cast<unsigned char>(
-                    std::lround(std::clamp(band.rgba[4 * p + 3], 0.f, 1.f) * 255));
-        }
-        ok = state_->out->write_scanlines(y0, y0 + band.height, 0, OIIO::TypeDesc::UINT8, bytes);
+    const int channels = state_->channels;
+    if (state_->bytesSize < pixels * channels) {
+        state_->bytes.reset(new unsigned char[pixels * channels]);
+        state_->bytesSize = pixels * channels;
     }
-    if (!ok) throw IoError(fmt::format("cannot write {}: {}", path_, state_->out->geterror()));
+    unsigned char* bytes = state_->bytes.get();
+    const SrgbBytes& srgb = srgbBytes();
+    for (std::size_t p = 0; p < pixels; ++p) {
+        for (int a = 0; a < 3; ++a) {
+            const float exposed = band.rgba[4 * p + a] * float(exposure_);
+            bytes[p * channels + a] = srgb(filmic_ ? filmic(exposed) : exposed);
+        }
+        if (channels == 4)
+            bytes[p * channels + 3] = static_cast<unsigned char>(
+                std::lround(std::clamp(band.rgba[4 * p + 3], 0.f, 1.f) * 255));
+    }
+    if (state_->png) return state_->png->writeRows(band.height, bytes);
+    if (!state_->eightBit->writeRows(y, band.height, bytes))
+        throw IoError(fmt::format("cannot write {}: {}", path_, state_->eightBit->error()));
 }
 
 void ImageStream::commit() {
-    if (!state_->out->close())
-        throw IoError(fmt::format("cannot write {}: {}", path_, state_->out->geterror()));
+    if (state_->exr) {
+        state_->exr->finish();
+    } else if (state_->png) {
+        state_->png->finish();
+    } else if (!state_->eightBit->close()) {
+        throw IoError(fmt::format("cannot write {}: {}", path_, state_->eightBit->error()));
+    }
     // The encoded JPEG, into the file; close() below reports a failed write.
     if (!state_->encoded.empty() && state_->file)
         (void)std::fwrite(state_->encoded.data(), 1, state_->encoded.size(), state_->file);

@@ -1,9 +1,11 @@
-// src/io/image_writer.h: framebuffers to files, through OpenImageIO, atomically.
+// src/io/image_writer.h: framebuffers to image files, streamed in bands, atomically.
 //
-// The extension picks the format: .exr writes half RGBA plus the requested AOVs as float,
-// ZIP-compressed, with metadata; .png, .jpg/.jpeg and .tif/.tiff write 8-bit sRGB from the
-// exposed, clamped RGBA. Every file is written to a temporary name in the same directory and
-// renamed into place when complete, so the final name never holds a partial image.
+// The extension picks the format: .exr writes half RGBA plus the requested AOVs as float, with
+// metadata, through OpenEXR (src/io/exr_file.h); .png, .jpg/.jpeg and .tif/.tiff write 8-bit sRGB
+// from the exposed, clamped RGBA, PNG through libpng (src/io/png_file.h), JPEG and TIFF through
+// the OpenImageIO module (src/io/oiio_module.h), loaded the first time one is written. Every file
+// is written to a temporary name in the same directory and renamed into place when complete, so the
+// final name never holds a partial image.
 #pragma once
 
 #include <qjulia/error.h>
@@ -13,19 +15,11 @@
 #include <string>
 #include <vector>
 
+#include "src/io/image_format.h"
 #include "src/util/atomic_file.h"
 #include "src/util/framebuffer.h"
 
 namespace qjulia::io {
-
-enum class ImageFormat { Exr, Png, Jpeg, Tiff };
-
-// Throws std::invalid_argument naming the supported extensions for anything else.
-ImageFormat formatForPath(const std::string& path);
-
-// Throws UsageError (bad input) when a width x height image cannot be written in the format
-// `path` asks for: JPEG stops at 65500 pixels a side (libjpeg's limit).
-void checkImageSize(const std::string& path, int width, int height);
 
 struct ImageMetadata {
     std::string version, sceneHash, sceneText, kernel;

@@ -351,7 +351,8 @@ void readOutput(TableReader& t, OutputDesc& o) {
     if (o.path.empty()) t.failTable("output.path must not be empty");
     static const std::vector<std::string> compressions{"zip",   "zip:1", "zip:2", "zip:3", "zip:4",
                                                        "zip:5", "zip:6", "zip:7", "zip:8", "zip:9",
-                                                       "zips",  "piz",   "rle",   "none"};
+                                                       "zips",  "piz",   "rle",   "none",
+                                                       "dwaa",  "dwab"};
     o.compression = compressions[t.choice("compression", 0, compressions)];
     if (const toml::node* n = t.get("aovs")) {
         const toml::array* a = n->as_array();

@@ -1,0 +1,293 @@
+// src/io/exr_file.cpp
+#include "src/io/exr_file.h"
+
+#include <OpenEXR/Iex.h>
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFloatAttribute.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfIO.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfIntAttribute.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStringAttribute.h>
+#include <OpenEXR/ImfThreading.h>
+#include <fmt/format.h>
+#include <qjulia/error.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "src/io/half_pack.h"
+
+namespace qjulia::io {
+
+namespace {
+
+std::atomic<bool> encodeOnCaller{false};
+
+// What OpenEXR's line buffers may hold at once, raw and compressed together. A still at 1080p
+// with every AOV fits a pair per core many times over; a poster 65535 pixels wide gets fewer
+// threads rather than hundreds of megabytes of blocks.
+constexpr std::size_t kLineBufferBudget = std::size_t(64) << 20;
+
+struct CompressionChoice {
+    Imf::Compression method = Imf::ZIP_COMPRESSION;
+    int zipLevel = 4;
+};
+
+CompressionChoice compressionFor(const std::string& name) {
+    CompressionChoice c;
+    if (name == "none")
+        c.method = Imf::NO_COMPRESSION;
+    else if (name == "rle")
+        c.method = Imf::RLE_COMPRESSION;
+    else if (name == "zips")
+        c.method = Imf::ZIPS_COMPRESSION;
+    else if (name == "piz")
+        c.method = Imf::PIZ_COMPRESSION;
+    else if (name == "dwaa")
+        c.method = Imf::DWAA_COMPRESSION;
+    else if (name == "dwab")
+        c.method = Imf::DWAB_COMPRESSION;
+    else if (name.rfind("zip:", 0) == 0 && name.size() == 5 && name[4] >= '1' && name[4] <= '9')
+        c.zipLevel = name[4] - '0';
+    else if (name != "zip")
+        throw IoError(fmt::format("unknown EXR compression '{}'", name));
+    return c;
+}
+
+// Scan lines per block, as OpenEXR's compressors group them.
+int linesPerBlock(Imf::Compression method) {
+    switch (method) {
+        case Imf::ZIP_COMPRESSION:
+            return 16;
+        case Imf::PIZ_COMPRESSION:
+            return 32;
+        case Imf::DWAA_COMPRESSION:
+            return 32;
+        case Imf::DWAB_COMPRESSION:
+            return 256;
+        default:
+            return 1;
+    }
+}
+
+// EXR channels: RGBA, then each requested AOV under its conventional names, with the band
+// buffer each comes from and its place in that buffer's pixels.
+struct AovChannel {
+    std::string name;
+    util::PixelBuffer util::Framebuffer::*buffer;
+    int stride, offset;  // floats per pixel, and this channel's index among them
+};
+
+std::vector<AovChannel> aovChannels(const std::vector<std::string>& aovs) {
+    using FB = util::Framebuffer;
+    std::vector<AovChannel> c;
+    auto add3 = [&](const char* prefix, util::PixelBuffer FB::*buffer, const char* const* names) {
+        for (int i = 0; i < 3; ++i) c.push_back({std::string(prefix) + names[i], buffer, 3, i});
+    };
+    static const char* const xyz[] = {".X", ".Y", ".Z"};
+    static const char* const rgb[] = {".R", ".G", ".B"};
+    for (const std::string& aov : aovs) {
+        if (aov == "Z") c.push_back({"Z", &FB::depth, 1, 0});
+        if (aov == "N") add3("N", &FB::normal, xyz);
+        if (aov == "P") add3("P", &FB::position, xyz);
+        if (aov == "id") c.push_back({"id", &FB::id, 1, 0});
+        if (aov == "iterations") c.push_back({"iterations", &FB::iterations, 1, 0});
+        if (aov == "steps") c.push_back({"steps", &FB::steps, 1, 0});
+        if (aov == "albedo") add3("albedo", &FB::albedo, rgb);
+        if (aov == "shadow") c.push_back({"shadow", &FB::shadow, 1, 0});
+        if (aov == "ao") c.push_back({"ao", &FB::ao, 1, 0});
+    }
+    return c;
+}
+
+std::size_t fileBytesPerPixel(const std::vector<std::string>& aovs) {
+    return 4 * sizeof(uint16_t) + aovChannels(aovs).size() * sizeof(float);
+}
+
+// OpenEXR's threads for a crop this wide: one per core, fewer when the line buffers (two per
+// thread, each a block raw plus the compressor's two working copies) would pass the budget, and
+// none (compressing on the caller) when asked to.
+int exrThreads(int width, const std::vector<std::string>& aovs, Imf::Compression method) {
+    if (encodeOnCaller.load()) return 0;
+    const std::size_t block =
+        std::size_t(linesPerBlock(method)) * std::size_t(width) * fileBytesPerPixel(aovs);
+    const std::size_t fit = kLineBufferBudget / std::max<std::size_t>(1, 2 * 3 * block);
+    const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
+    return int(std::min(fit, cores));
+}
+
+// The caller's FILE as an OpenEXR stream. A failed write or seek throws (OpenEXR passes it up
+// through writePixels) and is remembered: OutputFile's destructor writes the offset table and
+// swallows what that throws, so finish() asks.
+class StdioOutput final : public Imf::OStream {
+  public:
+    StdioOutput(std::FILE* file, const std::string& name)
+        : Imf::OStream(name.c_str()), file_(file) {}
+    void write(const char c[], int n) override {
+        if (std::fwrite(c, 1, std::size_t(n), file_) != std::size_t(n)) fail();
+    }
+    uint64_t tellp() override {
+        const off_t at = ::ftello(file_);
+        if (at < 0) fail();
+        return uint64_t(at);
+    }
+    void seekp(uint64_t pos) override {
+        if (::fseeko(file_, off_t(pos), SEEK_SET) != 0) fail();
+    }
+    int error() const { return error_; }
+
+  private:
+    [[noreturn]] void fail() {
+        error_ = errno ? errno : EIO;
+        throw Iex::IoExc(std::strerror(error_));
+    }
+    std::FILE* file_;
+    int error_ = 0;
+};
+
+}  // namespace
+
+void encodeOnWritingThread() { encodeOnCaller.store(true); }
+
+struct ExrWriter::State {
+    std::string name;
+    std::unique_ptr<StdioOutput> stream;
+    std::unique_ptr<Imf::OutputFile> out;
+    std::vector<AovChannel> aovs;
+    // One band's RGBA. Not a vector: zeroing it first cost more than converting into it.
+    std::unique_ptr<uint16_t[]> halves;
+    std::size_t halvesSize = 0;
+    Imath::Box2i dataWindow;
+};
+
+ExrWriter::ExrWriter(std::FILE* file, const std::string& name, const WriteRequest& request,
+                     int width, int height)
+    : state_(std::make_unique<State>()) {
+    State& s = *state_;
+    s.name = name;
+    s.aovs = aovChannels(request.aovs);
+    const CompressionChoice compression = compressionFor(request.compression);
+    s.dataWindow = Imath::Box2i({request.originX, request.originY},
+                                {request.originX + width - 1, request.originY + height - 1});
+    Imf::Header header(Imath::Box2i({0, 0}, {request.fullWidth - 1, request.fullHeight - 1}),
+                       s.dataWindow);
+    header.compression() = compression.method;
+    header.zipCompressionLevel() = compression.zipLevel;
+    for (const char* c : {"R", "G", "B", "A"}) header.channels().insert(c, Imf::Channel(Imf::HALF));
+    for (const AovChannel& c : s.aovs) header.channels().insert(c.name, Imf::Channel(Imf::FLOAT));
+    const ImageMetadata& m = request.metadata;
+    header.insert("software", Imf::StringAttribute("qjulia " + m.version));
+    header.insert("qjulia:version", Imf::StringAttribute(m.version));
+    header.insert("qjulia:sceneHash", Imf::StringAttribute(m.sceneHash));
+    header.insert("qjulia:scene", Imf::StringAttribute(m.sceneText));
+    header.insert("qjulia:kernel", Imf::StringAttribute(m.kernel));
+    if (m.renderSeconds >= 0)  // streamed images start before it is known
+        header.insert("qjulia:renderSeconds", Imf::FloatAttribute(float(m.renderSeconds)));
+    if (m.frame >= 0) header.insert("qjulia:frame", Imf::IntAttribute(m.frame));
+    if (!m.label.empty()) header.insert("qjulia:label", Imf::StringAttribute(m.label));
+
+    const int threads = exrThreads(width, request.aovs, compression.method);
+    if (threads > 0) {
+        static std::once_flag pool;
+        std::call_once(pool, [] {
+            Imf::setGlobalThreadCount(int(std::max(1u, std::thread::hardware_concurrency())));
+        });
+    }
+    s.stream = std::make_unique<StdioOutput>(file, name);
+    try {
+        s.out = std::make_unique<Imf::OutputFile>(*s.stream, header, threads);
+    } catch (const std::exception& e) {
+        throw IoError(fmt::format("cannot write {}: {}", name, e.what()));
+    }
+}
+
+ExrWriter::~ExrWriter() = default;
+
+void ExrWriter::write(const util::Framebuffer& band, int y) {
+    State& s = *state_;
+    const std::size_t pixels = std::size_t(band.width) * band.height;
+    if (s.halvesSize < 4 * pixels) {
+        s.halves.reset(new uint16_t[4 * pixels]);
+        s.halvesSize = 4 * pixels;
+    }
+    floatsToHalves(band.rgba.data(), 4 * pixels, s.halves.get());
+    // The band's rows as OpenEXR addresses them: data-window coordinates.
+    const Imath::V2i origin(s.dataWindow.min.x, s.dataWindow.min.y + y);
+    Imf::FrameBuffer frame;
+    const char* rgba[] = {"R", "G", "B", "A"};
+    for (int c = 0; c < 4; ++c)
+        frame.insert(rgba[c], Imf::Slice::Make(Imf::HALF, s.halves.get() + c, origin, band.width,
+                                               band.height, 4 * sizeof(uint16_t)));
+    for (const AovChannel& c : s.aovs)
+        frame.insert(c.name, Imf::Slice::Make(Imf::FLOAT, (band.*c.buffer).data() + c.offset,
+                                              origin, band.width, band.height,
+                                              std::size_t(c.stride) * sizeof(float)));
+    try {
+        s.out->setFrameBuffer(frame);
+        s.out->writePixels(band.height);
+    } catch (const std::exception& e) {
+        throw IoError(fmt::format("cannot write {}: {}", s.name, e.what()));
+    }
+}
+
+void ExrWriter::finish() {
+    state_->out.reset();  // writes the offset table
+    if (const int error = state_->stream->error())
+        throw IoError(fmt::format("cannot write {}: {}", state_->name, std::strerror(error)));
+}
+
+std::size_t exrWriterBytes(int width, int bandRows, const std::vector<std::string>& aovs,
+                           const std::string& compression) {
+    const Imf::Compression method = compressionFor(compression).method;
+    const std::size_t block =
+        std::size_t(linesPerBlock(method)) * std::size_t(width) * fileBytesPerPixel(aovs);
+    const int threads = exrThreads(width, aovs, method);
+    const std::size_t lineBuffers = std::max(1, 2 * threads);
+    return std::size_t(bandRows) * std::size_t(width) * 4 * sizeof(uint16_t) +
+           lineBuffers * 3 * block;
+}
+
+ImageStamp inspectExr(const std::string& path) {
+    ImageStamp stamp;
+    try {
+        Imf::InputFile in(path.c_str());
+        const Imf::Header& header = in.header();
+        if (auto* hash = header.findTypedAttribute<Imf::StringAttribute>("qjulia:sceneHash"))
+            stamp.sceneHash = hash->value();
+        if (auto* frame = header.findTypedAttribute<Imf::IntAttribute>("qjulia:frame"))
+            stamp.frame = frame->value();
+        // Every line block read back, a few rows at a time into one channel: a truncated or
+        // damaged file fails here.
+        const Imath::Box2i window = header.dataWindow();
+        const int width = window.max.x - window.min.x + 1;
+        if (header.channels().begin() == header.channels().end()) {
+            stamp.complete = true;  // nothing to read
+            return stamp;
+        }
+        const char* channel = header.channels().begin().name();
+        constexpr int kRows = 64;
+        std::vector<float> rows(std::size_t(width) * kRows);
+        for (int y = window.min.y; y <= window.max.y; y += kRows) {
+            const int count = std::min(kRows, window.max.y - y + 1);
+            Imf::FrameBuffer frame;
+            frame.insert(channel, Imf::Slice::Make(Imf::FLOAT, rows.data(), {window.min.x, y},
+                                                   width, count, sizeof(float)));
+            in.setFrameBuffer(frame);
+            in.readPixels(y, y + count - 1);
+        }
+        stamp.complete = true;
+    } catch (const std::exception& e) {
+        stamp.problem = e.what();
+    }
+    return stamp;
+}
+
+}  // namespace qjulia::io

@@ -1,0 +1,48 @@
+// src/io/exr_file.h: EXR files written and read through OpenEXR itself.
+//
+// OpenEXR is the format's own library: it compresses line blocks on its thread pool, and it is
+// a handful of shared libraries where OpenImageIO is hundreds (src/io/oiio_module.h). RGBA is
+// stored as half, every AOV as float, straight from the band's buffers, with the qjulia:*
+// attributes and the data window of a crop inside the full image's display window.
+#pragma once
+
+#include <cstddef>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "src/io/image_reader.h"
+#include "src/io/image_writer.h"
+
+namespace qjulia::io {
+
+// One EXR, written band by band through `file` (the caller's, which it neither closes nor
+// flushes). Throws IoError naming `name` when OpenEXR or a write fails.
+class ExrWriter {
+  public:
+    ExrWriter(std::FILE* file, const std::string& name, const WriteRequest& request, int width,
+              int height);
+    ~ExrWriter();
+    ExrWriter(const ExrWriter&) = delete;
+    ExrWriter& operator=(const ExrWriter&) = delete;
+
+    // Rows [y, y + band.height) of the crop, in order from the top.
+    void write(const util::Framebuffer& band, int y);
+    // Writes the line offset table. The file is whole once `file` is flushed without error.
+    void finish();
+
+  private:
+    struct State;
+    std::unique_ptr<State> state_;
+};
+
+// The bytes an EXR writer holds at once for a width-pixel crop with `aovs`, beside the band's
+// own buffers: the half RGBA of a band of `bandRows`, and OpenEXR's line buffers (each a block
+// of scan lines, raw and compressed, one pair per thread and then some).
+std::size_t exrWriterBytes(int width, int bandRows, const std::vector<std::string>& aovs,
+                           const std::string& compression);
+
+// Whether `path` opens as an EXR and every line block reads back, with its qjulia attributes.
+ImageStamp inspectExr(const std::string& path);
+
+}  // namespace qjulia::io
