@@ -78,11 +78,12 @@ if(QJULIA_FUZZ)
 endif()
 
 # ---- Tests and benchmarks --------------------------------------------------------------------
-if(BUILD_TESTING)
-    add_subdirectory(tests)
-endif()
+# Benchmarks first: a test checks qjulia-bench's flags when it is built.
 if(QJULIA_BENCH)
     add_subdirectory(bench)
+endif()
+if(BUILD_TESTING)
+    add_subdirectory(tests)
 endif()
 
 # ---- Install and package ---------------------------------------------------------------------

@@ -2,6 +2,7 @@
 #   make render    install what a render needs, build Release, render scenes/default.toml to out/
 #   make test      install the test extras too, build, run every test through ctest
 #   make bench     build Release and run qjulia-bench (BENCH_ARGS=... for its flags)
+#   make bench-report  the kernel cases as a picture, out/bench-report.png
 #   make package   build the .deb (CPack) into build/<preset>/
 #   make fuzz      build the libFuzzer targets with clang and run each FUZZ_SECONDS (default 60)
 PRESET ?= release
@@ -9,6 +10,7 @@ JOBS   ?= $(shell nproc 2>/dev/null || echo 2)
 BUILD  := build/$(PRESET)
 
 .PHONY: all deps deps-test configure configure-render build build-render render test bench \
+        bench-report \
         package info golden contact-sheet clean format fuzz
 
 all: build
@@ -43,6 +45,15 @@ test: build
 
 bench: build
 	$(BUILD)/qjulia-bench $(BENCH_ARGS)
+
+# The kernel cases (one thread, BENCH_ARGS for more flags) drawn as out/bench-report.png, with
+# Debian's python3 (where python3-matplotlib installs).
+bench-report: build
+	bash scripts/install-deps.sh --bench
+	mkdir -p out
+	$(BUILD)/qjulia-bench --benchmark_filter='^julia/.*threads:1$$' --benchmark_format=json \
+	    $(BENCH_ARGS) > out/bench-report.json
+	/usr/bin/python3 scripts/bench-report.py out/bench-report.json out/bench-report.png
 
 package: build
 	cd $(BUILD) && cpack

@@ -4,6 +4,8 @@
 //   qjulia-bench                          every case, default sizes
 //   qjulia-bench --benchmark_filter=julia/quadratic/f32
 //   qjulia-bench --qjulia_grid=96         a denser point grid (the big cases)
+//   qjulia-bench --benchmark_format=json  any of Google Benchmark's flags; the summary goes to
+//                                         stderr, so stdout is the format asked for
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>

@@ -3,14 +3,22 @@
 
 #include <benchmark/benchmark.h>
 
+#include <memory>
 #include <vector>
 
 namespace qjulia::bench {
 
-// The console output, plus the kernel cases' rates kept for the closing summary.
-class SummaryReporter : public benchmark::ConsoleReporter {
+// Google Benchmark's own display reporter (console, json or csv, as --benchmark_format says),
+// with the kernel cases' figures kept on the way for printKernelSummary.
+class SummaryReporter : public benchmark::BenchmarkReporter {
   public:
+    SummaryReporter();
+    bool ReportContext(const Context& context) override { return display_->ReportContext(context); }
     void ReportRuns(const std::vector<Run>& runs) override;
+    void Finalize() override { display_->Finalize(); }
+
+  private:
+    std::unique_ptr<benchmark::BenchmarkReporter> display_;
 };
 
 // Side of the point grid the kernel cases fill the bounding sphere with (default 64).
@@ -21,7 +29,8 @@ void registerKernelBenchmarks();
 void registerNormalBenchmarks();
 void registerRenderBenchmarks();
 void registerWriteBenchmarks();
-// After the run: Giter/s, useful-lane fraction and speed-up over scalar for each kernel case.
+// After the run, on stderr (stdout is the reporter's: json stays json): Giter/s, useful-lane
+// fraction and speed-up over scalar for each kernel case.
 void printKernelSummary();
 
 }  // namespace qjulia::bench

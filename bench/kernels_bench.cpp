@@ -146,6 +146,8 @@ void registerKernelBenchmarks() {
     registerPrecision<double>("f64");
 }
 
+SummaryReporter::SummaryReporter() : display_(benchmark::CreateDefaultDisplayReporter()) {}
+
 void SummaryReporter::ReportRuns(const std::vector<Run>& runs) {
     for (const Run& run : runs) {
         const std::string name = run.run_name.function_name;
@@ -161,13 +163,13 @@ void SummaryReporter::ReportRuns(const std::vector<Run>& runs) {
         results[key] = {rate->second.value,
                         fraction == run.counters.end() ? 0.0 : fraction->second.value};
     }
-    ConsoleReporter::ReportRuns(runs);
+    display_->ReportRuns(runs);
 }
 
 void printKernelSummary() {
     if (results.empty()) return;
-    fmt::print("\nqjulia-bench kernel summary (grid {}^3, useful lane-iterations):\n", gridSize);
-    fmt::print("{:<46} {:>10} {:>8} {:>10}\n", "case", "Giter/s", "useful", "vs scalar");
+    fmt::print(stderr, "\nqjulia-bench kernel summary (grid {}^3, useful lane-iterations):\n", gridSize);
+    fmt::print(stderr, "{:<46} {:>10} {:>8} {:>10}\n", "case", "Giter/s", "useful", "vs scalar");
     for (const auto& [key, m] : results) {
         // The scalar case of the same formula, precision and thread count.
         std::string scalarKey = key;
@@ -180,7 +182,7 @@ void printKernelSummary() {
         const std::string speedup = scalar != results.end() && scalar->second.rate > 0
                                         ? fmt::format("{:.1f}x", m.rate / scalar->second.rate)
                                         : "-";
-        fmt::print("{:<46} {:>10.3f} {:>8.3f} {:>10}\n", key, m.rate * 1e-9, m.usefulFraction,
+        fmt::print(stderr, "{:<46} {:>10.3f} {:>8.3f} {:>10}\n", key, m.rate * 1e-9, m.usefulFraction,
                    speedup);
     }
 }

@@ -4,6 +4,7 @@
 #   scripts/install-deps.sh          what the build and a render need (make render)
 #   scripts/install-deps.sh --test   that, and the extras of the tests, the benchmarks, the farm
 #                                    test and fuzzing (make test, make package, CI)
+#   scripts/install-deps.sh --bench  that, and matplotlib for make bench-report
 #
 # Idempotent: when every package is already installed it runs no apt-get at all and returns in
 # well under a second. Runs as root, or through sudo when not root.
@@ -29,7 +30,7 @@ packages=(
 
 case "${1:-}" in
     "") ;;
-    --test)
+    --test | --bench)
         packages+=(
             # Tests and benchmarks (BUILD_TESTING)
             libgtest-dev libgmock-dev
@@ -37,14 +38,18 @@ case "${1:-}" in
             # The Slurm integration test runs a private cluster; scripts/encode-video.sh
             slurm-wlm munge
             ffmpeg
+            # Test scripts: JSON checks (python3), peak memory (GNU time)
+            python3 time
             # Fuzzing (scripts/fuzz.sh): clang with libFuzzer's runtime
             clang libclang-rt-14-dev
             # make package: dpkg-shlibdeps works out the .deb's dependencies
             dpkg-dev
         )
+        # make bench-report draws with Debian's matplotlib
+        [ "$1" = --bench ] && packages+=(python3-matplotlib)
         ;;
     *)
-        echo "usage: scripts/install-deps.sh [--test]" >&2
+        echo "usage: scripts/install-deps.sh [--test | --bench]" >&2
         exit 2
         ;;
 esac

@@ -219,12 +219,32 @@ add_test(NAME cli.hardening
                  ${CMAKE_CURRENT_BINARY_DIR}/hardening)
 set_tests_properties(cli.hardening PROPERTIES TIMEOUT 900 PASS_REGULAR_EXPRESSION "hardening: all passed")
 
+# ---- --memory-limit against measured peak RSS --------------------------------------------------
+# Not under a sanitizer, whose shadow memory and quarantine are no part of what a user's render
+# takes.
+if(NOT QJULIA_SANITIZE)
+    add_test(NAME cli.memory_limit_bounds_peak_rss
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/memory_cli_test.sh $<TARGET_FILE:qjulia>
+                     ${CMAKE_CURRENT_BINARY_DIR}/memory)
+    set_tests_properties(cli.memory_limit_bounds_peak_rss PROPERTIES TIMEOUT 600
+                         PASS_REGULAR_EXPRESSION "memory: all passed")
+endif()
+
 # ---- Formats and the libraries they load -----------------------------------------------------
 add_test(NAME cli.formats_and_the_openimageio_module
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/formats_cli_test.sh $<TARGET_FILE:qjulia>
                  ${CMAKE_CURRENT_BINARY_DIR}/formats)
 set_tests_properties(cli.formats_and_the_openimageio_module PROPERTIES TIMEOUT 300
                      PASS_REGULAR_EXPRESSION "formats: all passed")
+
+# ---- qjulia-bench honours Google Benchmark's flags ----------------------------------------------
+if(TARGET qjulia-bench)
+    add_test(NAME bench.honours_google_benchmark_flags
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_flags_test.sh $<TARGET_FILE:qjulia-bench>
+                     ${CMAKE_CURRENT_BINARY_DIR}/bench_flags)
+    set_tests_properties(bench.honours_google_benchmark_flags PROPERTIES TIMEOUT 120
+                         PASS_REGULAR_EXPRESSION "bench flags: all passed")
+endif()
 
 # ---- The house: rooms, install, package ------------------------------------------------------
 # The room check rejects an include of a room above (here io including render).

@@ -2,6 +2,7 @@
 #include "src/cmd/animate_plan.h"
 
 #include <fmt/format.h>
+#include <oneapi/tbb/global_control.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -71,16 +72,20 @@ Plan makePlan(const AnimateArgs& args) {
     // rendering plus two waiting for the writer), before any work.
     const std::size_t limit =
         args.memoryLimit.empty() ? defaultMemoryLimit() : parseByteSize(args.memoryLimit);
+    const int threads =
+        args.threads > 0
+            ? args.threads
+            : int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
     for (int item : plan.items) {
         const Scene scene = scene::sceneFor(plan.sequence, item);
         (void)prepareFractal(scene.fractal.params);
         io::checkImageSize(plan.pattern->pattern(), scene.image.width, scene.image.height);
-        const double planned = 3.0 * scene.image.width * scene.image.height *
-                                   render::bytesPerPixel(scene, render::RenderOptions{}) +
-                               64.0 * (1 << 20);
+        const double planned = plannedBytes(
+            scene, render::RenderOptions{}, scene.image.width, scene.image.height,
+            scene.image.height, 3, {plan.pattern->pattern()}, threads);
         if (planned > double(limit))
             throw qjulia::UsageError(fmt::format(
-                "frame {} ({}x{}) needs about {} of buffers, over the memory limit of {}; raise "
+                "frame {} ({}x{}) needs about {} of memory, over the memory limit of {}; raise "
                 "--memory-limit or render it as a still, which streams",
                 item, scene.image.width, scene.image.height, formatBytes(planned),
                 formatBytes(double(limit))));

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "src/io/image_writer.h"
+
 namespace qjulia::cmd {
 
 std::size_t parseByteSize(const std::string& text) {
@@ -46,6 +48,32 @@ std::size_t defaultMemoryLimit() {
     const long pages = ::sysconf(_SC_PHYS_PAGES), pageSize = ::sysconf(_SC_PAGESIZE);
     if (pages <= 0 || pageSize <= 0) return std::size_t(8) << 30;
     return std::size_t(double(pages) * double(pageSize) * 0.75);
+}
+
+double plannedBytes(const Scene& scene, const render::RenderOptions& options, int width, int height,
+                    int bandRows, int bandsHeld, const std::vector<std::string>& outputs,
+                    int threads) {
+    // Measured (docs/reliability.md): a 64x48 render peaks at 12-19 MiB, all of it the binary,
+    // its libraries, oneTBB's and Embree's arenas; a thread's stack and tile scratch are well
+    // under 2 MiB; Embree's BVH and our copy of a mesh take about 150 bytes a triangle.
+    constexpr double kProcessBytes = 24.0 * (1 << 20), kThreadBytes = 2.0 * (1 << 20);
+    constexpr double kTriangleBytes = 160, kVertexBytes = 12;
+    double bytes = kProcessBytes + double(threads) * kThreadBytes;
+    bytes += double(bandsHeld) * double(bandRows) * width * render::bytesPerPixel(scene, options);
+    for (const ObjectDesc& object : scene.objects)
+        if (object.mesh)
+            bytes += double(object.mesh->triangles.size()) * kTriangleBytes +
+                     double(object.mesh->positions.size()) * kVertexBytes;
+    io::WriteRequest request;
+    request.aovs = scene.output.aovs;
+    request.compression = scene.output.compression;
+    bool module = false;
+    for (const std::string& path : outputs) {
+        bytes += double(io::streamBytes(path, request, width, height, bandRows));
+        module = module || io::usesOiioModule(path);
+    }
+    if (module) bytes += double(io::kOiioModuleBytes);
+    return bytes;
 }
 
 std::string formatBytes(double bytes) {

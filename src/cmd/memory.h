@@ -1,8 +1,13 @@
 // src/cmd/memory.h: --memory-limit: refuse, up front, a render whose buffers would not fit.
 #pragma once
 
+#include <qjulia/scene.h>
+
 #include <cstddef>
 #include <string>
+#include <vector>
+
+#include "src/render/renderer.h"
 
 namespace qjulia::cmd {
 
@@ -15,5 +20,15 @@ std::size_t defaultMemoryLimit();
 
 // "1.2 GiB"
 std::string formatBytes(double bytes);
+
+// What a render of `scene` holds at its peak, for --memory-limit: the process itself, `bandsHeld`
+// bands of `bandRows` x width pixels (a still renders one at a time; animate holds the frame it
+// renders and those waiting for its writer), per-thread scratch, the meshes and their Embree
+// BVHs, and each output's stream (io::streamBytes), with the OpenImageIO module's libraries
+// once where an output needs them. cli.memory_limit_bounds_peak_rss checks it against the
+// measured peak of real renders.
+double plannedBytes(const Scene& scene, const render::RenderOptions& options, int width, int height,
+                    int bandRows, int bandsHeld, const std::vector<std::string>& outputs,
+                    int threads);
 
 }  // namespace qjulia::cmd

@@ -96,16 +96,19 @@ int readRender(const RenderArgs& args, Scene& scene, render::RenderOptions& opti
     });
 }
 
-// What a render of width x height pixels (the crop) holds at once: a band's buffers and its
-// packed copy per output file, plus per-thread tile scratch. Refused up front, with exit code 2,
-// when over the limit.
+// What a render of width x height pixels (the crop) holds at once (plannedBytes), refused up
+// front, with exit code 2, when over the limit.
 int checkMemory(const RenderArgs& args, const Scene& scene, const render::RenderOptions& options,
                 int width, int height) {
     const int rows = render::bandRows(scene, options, width, height);
-    const std::size_t outputs = args.preview.empty() ? 1 : 2;
+    std::vector<std::string> outputs{scene.output.path};
+    if (!args.preview.empty()) outputs.push_back(args.preview);
+    const int threads =
+        args.threads > 0
+            ? args.threads
+            : int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
     const double planned =
-        double(rows) * width * render::bytesPerPixel(scene, options) * double(1 + outputs) +
-        64.0 * (1 << 20);
+        plannedBytes(scene, options, width, height, rows, 1, outputs, threads);
     std::size_t limit = 0;
     try {
         limit = args.memoryLimit.empty() ? defaultMemoryLimit() : parseByteSize(args.memoryLimit);
@@ -115,8 +118,9 @@ int checkMemory(const RenderArgs& args, const Scene& scene, const render::Render
     }
     if (planned <= double(limit)) return kOk;
     say(stderr,
-        "qjulia: error: this render needs about {} of buffers ({}x{} in bands of {} "
-        "rows), over the memory limit of {}; raise --memory-limit or lower the size\n",
+        "qjulia: error: this render needs about {} of memory ({}x{} in bands of {} rows, "
+        "with its files' encoders), over the memory limit of {}; raise --memory-limit or "
+        "lower the size\n",
         formatBytes(planned), width, height, rows, formatBytes(double(limit)));
     return kBadInput;
 }

@@ -26,12 +26,18 @@ std::string hashText(const std::string& text) {
 
 // ---- Streaming -------------------------------------------------------------------------------
 
+namespace {
+
+// The temporary file goes through a stdio buffer of our own size: the encoders write each line
+// block on its own (a scanline when uncompressed), and through a 4 KiB stdio buffer that is
+// hundreds of write calls per frame, and system calls are dear on a VM.
+constexpr std::size_t kFileBufferBytes = std::size_t(1) << 20;
+
+}  // namespace
+
 struct ImageStream::State {
-    // The temporary file, through a stdio buffer of our own size: the encoders write each line
-    // block on its own (a scanline when uncompressed), and through a 4 KiB stdio buffer that is
-    // hundreds of write calls per frame, and system calls are dear on a VM. Every write to it is
-    // checked at close(): PNG's encoder reports no error when the disk fills.
-    static constexpr std::size_t kFileBufferBytes = std::size_t(1) << 20;
+    // The temporary file. Every write to it is checked at close(): PNG's encoder reports no
+    // error when the disk fills.
     FILE* file = nullptr;
     std::unique_ptr<char[]> fileBuffer;  // not zeroed: a small file touches few of its pages
     // A JPEG is encoded into memory and copied to the file at commit(): libjpeg ends the
@@ -96,8 +102,8 @@ ImageStream::ImageStream(const std::string& path, const WriteRequest& request, i
         state_->file = std::fopen(temporary.c_str(), "wb");
         if (!state_->file)
             throw IoError(fmt::format("cannot write {}: {}", path, std::strerror(errno)));
-        state_->fileBuffer.reset(new char[State::kFileBufferBytes]);
-        std::setvbuf(state_->file, state_->fileBuffer.get(), _IOFBF, State::kFileBufferBytes);
+        state_->fileBuffer.reset(new char[kFileBufferBytes]);
+        std::setvbuf(state_->file, state_->fileBuffer.get(), _IOFBF, kFileBufferBytes);
     }
     try {
         if (format_ == ImageFormat::Exr) {
@@ -177,6 +183,27 @@ void ImageStream::commit() {
         throw IoError(fmt::format("cannot write {}: {}", path_, std::strerror(errno)));
     file_->commit();
     committed_ = true;
+}
+
+std::size_t streamBytes(const std::string& path, const WriteRequest& request, int width, int height,
+                        int bandRows) {
+    const std::size_t band = std::size_t(width) * std::size_t(bandRows);
+    switch (formatForPath(path)) {
+        case ImageFormat::Exr:
+            return kFileBufferBytes +
+                   exrWriterBytes(width, bandRows, request.aovs, request.compression);
+        case ImageFormat::Png: return kFileBufferBytes + 4 * band;
+        // The encoded image, at most about a byte a pixel at quality 92.
+        case ImageFormat::Jpeg:
+            return kFileBufferBytes + 3 * band + std::size_t(width) * std::size_t(height);
+        case ImageFormat::Tiff: return 4 * band + (std::size_t(4) << 20);  // libtiff's strips
+    }
+    return 0;
+}
+
+bool usesOiioModule(const std::string& path) {
+    const ImageFormat format = formatForPath(path);
+    return format == ImageFormat::Jpeg || format == ImageFormat::Tiff;
 }
 
 void writeImage(const std::string& path, const WriteRequest& request) {

@@ -39,6 +39,18 @@ struct WriteRequest {
     ImageMetadata metadata;
 };
 
+// What an ImageStream for `path` holds at its peak beside the bands it is given (width x height
+// in bands of `bandRows`): its file buffer, the band in the file's own form, the encoder's
+// buffers (OpenEXR's line blocks; the whole JPEG, which is encoded in memory). For
+// --memory-limit; the figures behind it are measured, docs/reliability.md.
+std::size_t streamBytes(const std::string& path, const WriteRequest& request, int width, int height,
+                        int bandRows);
+
+// Whether writing `path` loads the OpenImageIO module (JPEG and TIFF), whose libraries take
+// kOiioModuleBytes of resident memory once per process.
+bool usesOiioModule(const std::string& path);
+constexpr std::size_t kOiioModuleBytes = std::size_t(136) << 20;
+
 // The whole framebuffer, at once.
 void writeImage(const std::string& path, const WriteRequest& request);
 
