@@ -5,6 +5,7 @@
 #     complete and the exit code 0;
 #   - a FIFO or a link to a device under a frame's name is stale for --status and --resume,
 #     which never block on it;
+#   - one frame, and --status, of a million-frame sequence, without checking every frame first;
 #   - a NUL in a path, an unaddressable --memory-limit, an empty --frames, a misspelt command
 #     and a JPEG wider than libjpeg allows are bad input (exit 2), with messages that say so;
 #   - on a full disk (a 64 KiB tmpfs, where this test may mount one) PNG, JPEG, a preview and a
@@ -103,6 +104,20 @@ code=0
 [ "$code" -eq 1 ] || fail "a manifest directory: exit $code"
 grep -q "cannot read manifest mdir/shot/f.manifest.json: a directory" err.txt ||
     fail "a manifest directory: $(cat err.txt)"
+
+# ---- A million frames -------------------------------------------------------------------------
+# A run checks the frames it renders (and a spot check of the rest), and --status renders
+# nothing and checks none: one frame of a million-frame sequence is one frame's work.
+sed 's/^frames = .*/frames = 1000000/' "$(dirname "$scene")/animation/rotation-4d.toml" >million.toml
+grep -q "^frames = 1000000" million.toml || fail "no frames key to raise in rotation-4d.toml"
+"$qjulia" animate million.toml --frames 0-0 --width 16 --height 12 -q -o "million/f_#######.exr" \
+    >/dev/null || fail "frame 0 of a million"
+code=0
+"$qjulia" animate million.toml --status --width 16 --height 12 -o "million/f_#######.exr" \
+    >status.txt || code=$?
+[ "$code" -eq 1 ] || fail "--status of a million frames, one done: exit $code, expected 1"
+grep -q "1 of 1000000 done" status.txt || fail "--status of a million frames: $(cat status.txt)"
+echo "a million frames: one rendered, --status of all"
 
 # ---- Bad input -------------------------------------------------------------------------------
 mkdir -p o

@@ -1,8 +1,12 @@
 // tests/scene_test.cpp: the scene reader: defaults, every validation rule, and error locations.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -415,6 +419,158 @@ TEST(SceneFuzz, InvariantsCatchABrokenPromise) {
     fuzz::Invariants outOfRange;
     outOfRange.mesh(mesh);
     EXPECT_FALSE(outOfRange.hold());
+}
+
+// A camera 1e200 away once said "up is parallel to the view direction": its distance overflowed.
+TEST(SceneReader, FarPointsAreNamedAsFar) {
+    for (const std::string& text :
+         {std::string("[camera]\nposition = [0.0, 0.0, 1e200]\n"),
+          std::string("[camera]\nlook_at = [-2e9, 0.0, 0.0]\n"),
+          std::string("[[light]]\ntype = \"point\"\nposition = [0.0, 1e10, 0.0]\n"),
+          std::string("[fractal]\ntransform = { translate = [0.0, 0.0, 1e300] }\n"),
+          std::string("[[object]]\ntype = \"sphere\"\ncenter = [1e12, 0.0, 0.0]\n")}) {
+        const SceneError e = errorOf(text);
+        EXPECT_NE(e.message().find("within ±1e9"), std::string::npos) << e.what();
+        EXPECT_GT(e.line(), 0) << e.what();
+    }
+    EXPECT_NO_THROW(parseScene("[camera]\nposition = [0.0, 0.0, 1e9]\n", "far.toml"));
+}
+
+// ---- Every documented range, at both ends -----------------------------------------------------
+// The ranges come from docs/scene-format.md itself: each key whose type is "integer A..B",
+// "integer ≥ 0", "number in (a, b]" (any brackets), "number > 0" or "number ≥ 0" is tried just
+// inside and just outside each end, in the file, and must parse or fail there, at its line and
+// key. A reader that drifts from its documentation fails here, and so does a document that
+// drifts from its reader.
+
+struct RangeCase {
+    std::string section, key, value;  // value as TOML
+    bool inside;
+};
+
+double docNumber(std::string text) {
+    // "10⁶", "10⁻³": the superscript exponents the page uses.
+    static const std::vector<std::pair<std::string, std::string>> superscripts{
+        {"⁰", "0"}, {"¹", "1"}, {"²", "2"}, {"³", "3"}, {"⁴", "4"}, {"⁵", "5"},
+        {"⁶", "6"}, {"⁷", "7"}, {"⁸", "8"}, {"⁹", "9"}, {"⁻", "-"}};
+    const std::size_t ten = text.find("10");
+    if (ten != std::string::npos && text.size() > ten + 2 && (unsigned char)text[ten + 2] >= 0x80) {
+        std::string exponent = text.substr(ten + 2);
+        for (const auto& [glyph, digit] : superscripts) {
+            for (std::size_t at; (at = exponent.find(glyph)) != std::string::npos;)
+                exponent.replace(at, glyph.size(), digit);
+        }
+        return std::pow(10.0, std::stod(exponent));
+    }
+    return std::stod(text);
+}
+
+std::string tomlNumber(double v) {
+    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+    std::ostringstream out;
+    out.precision(17);
+    out << v;
+    std::string s = out.str();
+    if (s.find_first_of(".e") == std::string::npos) s += ".0";
+    return s;
+}
+
+std::vector<RangeCase> documentedRanges() {
+    std::ifstream doc(std::string(QJULIA_SOURCE_DIR) + "/docs/scene-format.md");
+    std::vector<RangeCase> cases;
+    std::string section, line;
+    const std::regex heading(R"(^#+ .*`\[{1,2}([a-z]+)\]{1,2}`)");
+    const std::regex row(R"(^\| `([a-z_]+)` \| ([^|]+) \|)");
+    const std::regex integerRange(R"(^integer (-?\d+)\.\.(\d+)$)");
+    const std::regex numberRange(R"(^number in ([\[(])([^,]+), ([^\])]+)([\])])$)");
+    std::smatch m;
+    while (std::getline(doc, line)) {
+        if (line.rfind("### `material`", 0) == 0) {
+            section += ".material";
+            continue;
+        }
+        if (line.rfind("### Transforms", 0) == 0) {
+            section = "fractal.transform";
+            continue;
+        }
+        if (std::regex_search(line, m, heading)) {
+            section = m[1];
+            continue;
+        }
+        if (section == "animation" || section == "sweep" || !std::regex_search(line, m, row))
+            continue;
+        const std::string key = m[1];
+        std::string type = m[2];
+        while (!type.empty() && type.back() == ' ') type.pop_back();
+        auto add = [&](const std::string& value, bool inside) {
+            cases.push_back({section, key, value, inside});
+        };
+        std::smatch r;
+        if (std::regex_match(type, r, integerRange)) {
+            const long long low = std::stoll(r[1]), high = std::stoll(r[2]);
+            add(std::to_string(low), true), add(std::to_string(high), true);
+            add(std::to_string(low - 1), false), add(std::to_string(high + 1), false);
+        } else if (type == "integer ≥ 0") {
+            add("0", true), add("-1", false);
+        } else if (std::regex_match(type, r, numberRange)) {
+            const double low = docNumber(r[2]), high = docNumber(r[3]);
+            const bool lowOpen = r[1] == "(", highOpen = r[4] == ")";
+            const double below = std::nextafter(low, -INFINITY),
+                         above = std::nextafter(high, INFINITY);
+            add(tomlNumber(lowOpen ? std::nextafter(low, INFINITY) : low), true);
+            add(tomlNumber(highOpen ? std::nextafter(high, -INFINITY) : high), true);
+            add(tomlNumber(lowOpen ? low : below), false);
+            add(tomlNumber(highOpen ? high : above), false);
+        } else if (type == "number > 0") {
+            add(tomlNumber(std::numeric_limits<double>::denorm_min()), true);
+            add("0.0", false), add("-1.0", false);
+        } else if (type == "number ≥ 0") {
+            add("0.0", true), add(tomlNumber(-std::numeric_limits<double>::denorm_min()), false);
+        }
+    }
+    return cases;
+}
+
+// The scene with `key = value` where the section keeps it, on line 3.
+std::string sceneWith(const RangeCase& c) {
+    const std::string line = c.key + " = " + c.value;
+    if (c.section == "fractal.material") return "[fractal]\n\nmaterial = { " + line + " }\n";
+    if (c.section == "fractal.transform") return "[fractal]\n\ntransform = { " + line + " }\n";
+    if (c.section == "object") return "[[object]]\ntype = \"sphere\"\n" + line + "\n";
+    if (c.section == "object.material")
+        return "[[object]]\ntype = \"sphere\"\nmaterial = { " + line + " }\n";
+    if (c.section == "light")
+        return std::string("[[light]]\ntype = ") +
+               (c.key == "angle" ? "\"directional\"" : "\"point\"") + "\n" + line + "\n";
+    return "[" + c.section + "]\n\n" + line + "\n";
+}
+
+TEST(SceneRanges, EveryDocumentedRangeHoldsAtBothEnds) {
+    const std::vector<RangeCase> cases = documentedRanges();
+    // The page documents about thirty ranged keys; finding few means the page's format changed.
+    ASSERT_GE(cases.size(), 80u) << "docs/scene-format.md's ranges were not found";
+    std::set<std::string> keys;
+    for (const RangeCase& c : cases) {
+        keys.insert(c.section + "." + c.key);
+        const std::string text = sceneWith(c);
+        SCOPED_TRACE(c.section + "." + c.key + " = " + c.value);
+        if (c.inside) {
+            EXPECT_NO_THROW(parseScene(text, "range.toml")) << text;
+            continue;
+        }
+        try {
+            parseScene(text, "range.toml");
+            ADD_FAILURE() << "accepted, outside its documented range:\n" << text;
+        } catch (const SceneError& e) {
+            EXPECT_EQ(e.line(), 3) << e.what();
+            EXPECT_NE(std::string(e.what()).find(c.key), std::string::npos) << e.what();
+        }
+    }
+    for (const char* key :
+         {"image.width", "image.seed", "camera.fov", "fractal.power", "fractal.bailout",
+          "fractal.material.specular", "fractal.transform.scale", "object.radius",
+          "object.material.reflectivity", "light.angle", "render.max_steps", "render.ao_samples"})
+        EXPECT_TRUE(keys.count(key)) << key << " has no documented range";
 }
 
 }  // namespace

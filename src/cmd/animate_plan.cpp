@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "src/cmd/console.h"
 #include "src/cmd/memory.h"
 #include "src/io/image_reader.h"
 #include "src/io/image_writer.h"
@@ -44,6 +45,33 @@ std::string compressRanges(const std::vector<int>& items) {
     return fmt::format("{}", fmt::join(parts, ", "));
 }
 
+namespace {
+
+// A line on stderr each second while a long run's frames are checked, and how long it took:
+// a million frames take most of a minute, which must not look like a hang.
+class CheckProgress {
+  public:
+    CheckProgress(bool quiet, std::size_t total) : quiet_(quiet), total_(total) {}
+    ~CheckProgress() {
+        if (shown_)
+            say(stderr, "\rqjulia: checked the scenes of {} frames in {:.1f} s\n", total_,
+                secondsSince(start_));
+    }
+    void step() {
+        if (quiet_ || (++done_ & 1023) != 0 || secondsSince(last_) < 1) return;
+        last_ = Clock::now();
+        shown_ = true;
+        say(stderr, "\rqjulia: checking the frames' scenes: {} of {}", done_, total_);
+    }
+
+  private:
+    bool quiet_, shown_ = false;
+    std::size_t total_, done_ = 0;
+    Clock::time_point start_ = Clock::now(), last_ = Clock::now();
+};
+
+}  // namespace
+
 Plan makePlan(const AnimateArgs& args) {
     Plan plan;
     std::vector<scene::Override> sets;
@@ -52,7 +80,11 @@ Plan makePlan(const AnimateArgs& args) {
     if (args.width > 0) sets.push_back({fmt::format("image.width={}", args.width)});
     if (args.height > 0) sets.push_back({fmt::format("image.height={}", args.height)});
     if (args.samples > 0) sets.push_back({fmt::format("image.samples={}", args.samples)});
-    plan.sequence = scene::loadSequence(args.scenePath, sets);
+    // A spot check of the whole sequence here (every item of a short one); below, every item
+    // this run renders. A million-frame sequence checked whole took a minute before each shard,
+    // and --status, which renders nothing, checked it all too.
+    constexpr int kSpotChecks = 64;
+    plan.sequence = scene::loadSequence(args.scenePath, sets, kSpotChecks);
     const int count = plan.sequence.count();
     const Scene first = scene::sceneFor(plan.sequence, 0);
     plan.pattern.emplace(args.output.empty() ? first.output.path : args.output);
@@ -76,13 +108,15 @@ Plan makePlan(const AnimateArgs& args) {
         args.threads > 0
             ? args.threads
             : int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-    for (int item : plan.items) {
+    CheckProgress progress(args.quiet || args.status, plan.items.size());
+    for (int item : args.status ? std::vector<int>{} : plan.items) {
+        progress.step();
         const Scene scene = scene::sceneFor(plan.sequence, item);
         (void)prepareFractal(scene.fractal.params);
         io::checkImageSize(plan.pattern->pattern(), scene.image.width, scene.image.height);
-        const double planned = plannedBytes(
-            scene, render::RenderOptions{}, scene.image.width, scene.image.height,
-            scene.image.height, 3, {plan.pattern->pattern()}, threads);
+        const double planned =
+            plannedBytes(scene, render::RenderOptions{}, scene.image.width, scene.image.height,
+                         scene.image.height, 3, {plan.pattern->pattern()}, threads);
         if (planned > double(limit))
             throw qjulia::UsageError(fmt::format(
                 "frame {} ({}x{}) needs about {} of memory, over the memory limit of {}; raise "

@@ -107,8 +107,7 @@ int checkMemory(const RenderArgs& args, const Scene& scene, const render::Render
         args.threads > 0
             ? args.threads
             : int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-    const double planned =
-        plannedBytes(scene, options, width, height, rows, 1, outputs, threads);
+    const double planned = plannedBytes(scene, options, width, height, rows, 1, outputs, threads);
     std::size_t limit = 0;
     try {
         limit = args.memoryLimit.empty() ? defaultMemoryLimit() : parseByteSize(args.memoryLimit);
@@ -141,6 +140,7 @@ io::WriteRequest writeRequestFor(const Scene& scene, const render::RenderOptions
         kernelName(kernel.target == Kernel::kAuto ? bestSimdKernel() : kernel);
     request.metadata = {
         QJULIA_VERSION, io::hashText(scene.sourceText), scene.sourceText, kernelUsed, -1, -1, ""};
+    request.cancel = options.cancel;  // SIGINT stops a band's write too
     return request;
 }
 

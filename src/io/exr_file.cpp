@@ -162,6 +162,8 @@ struct ExrWriter::State {
     std::unique_ptr<StdioOutput> stream;
     std::unique_ptr<Imf::OutputFile> out;
     std::vector<AovChannel> aovs;
+    Imf::Compression compression = Imf::ZIP_COMPRESSION;
+    int threads = 0;
     // One band's RGBA. Not a vector: zeroing it first cost more than converting into it.
     std::unique_ptr<uint16_t[]> halves;
     std::size_t halvesSize = 0;
@@ -195,6 +197,8 @@ ExrWriter::ExrWriter(std::FILE* file, const std::string& name, const WriteReques
     if (!m.label.empty()) header.insert("qjulia:label", Imf::StringAttribute(m.label));
 
     const int threads = exrThreads(width, request.aovs, compression.method);
+    s.compression = compression.method;
+    s.threads = threads;
     if (threads > 0) {
         static std::once_flag pool;
         std::call_once(pool, [] {
@@ -211,7 +215,7 @@ ExrWriter::ExrWriter(std::FILE* file, const std::string& name, const WriteReques
 
 ExrWriter::~ExrWriter() = default;
 
-void ExrWriter::write(const util::Framebuffer& band, int y) {
+void ExrWriter::write(const util::Framebuffer& band, int y, const std::atomic<int>* cancel) {
     State& s = *state_;
     const std::size_t pixels = std::size_t(band.width) * band.height;
     if (s.halvesSize < 4 * pixels) {
@@ -230,9 +234,17 @@ void ExrWriter::write(const util::Framebuffer& band, int y) {
         frame.insert(c.name, Imf::Slice::Make(Imf::FLOAT, (band.*c.buffer).data() + c.offset,
                                               origin, band.width, band.height,
                                               std::size_t(c.stride) * sizeof(float)));
+    // Slices of four line blocks per thread: enough to keep OpenEXR's pool busy, few enough that
+    // an interruption waits for tens of milliseconds, not for the band.
+    const int slice = 4 * linesPerBlock(s.compression) * std::max(1, s.threads);
     try {
         s.out->setFrameBuffer(frame);
-        s.out->writePixels(band.height);
+        for (int row = 0; row < band.height; row += slice) {
+            if (cancel && cancel->load()) throw Interrupted();
+            s.out->writePixels(std::min(slice, band.height - row));
+        }
+    } catch (const Interrupted&) {
+        throw;
     } catch (const std::exception& e) {
         throw IoError(fmt::format("cannot write {}: {}", s.name, e.what()));
     }

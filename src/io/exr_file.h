@@ -6,6 +6,7 @@
 // attributes and the data window of a crop inside the full image's display window.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <cstdio>
 #include <memory>
@@ -26,8 +27,9 @@ class ExrWriter {
     ExrWriter(const ExrWriter&) = delete;
     ExrWriter& operator=(const ExrWriter&) = delete;
 
-    // Rows [y, y + band.height) of the crop, in order from the top.
-    void write(const util::Framebuffer& band, int y);
+    // Rows [y, y + band.height) of the crop, in order from the top, in slices of a few line
+    // blocks; between them a set `cancel` throws Interrupted.
+    void write(const util::Framebuffer& band, int y, const std::atomic<int>* cancel = nullptr);
     // Writes the line offset table. The file is whole once `file` is flushed without error.
     void finish();
 

@@ -33,6 +33,9 @@ namespace {
 // hundreds of write calls per frame, and system calls are dear on a VM.
 constexpr std::size_t kFileBufferBytes = std::size_t(1) << 20;
 
+// Rows an 8-bit band is written in, between checks of the cancel flag.
+constexpr int kSliceRows = 64;
+
 }  // namespace
 
 struct ImageStream::State {
@@ -81,6 +84,7 @@ ImageStream::ImageStream(const std::string& path, const WriteRequest& request, i
       height_(height),
       exposure_(request.exposure),
       filmic_(request.filmic),
+      cancel_(request.cancel),
       state_(std::make_unique<State>()) {
     const std::filesystem::path target(path);
     const std::filesystem::path directory =
@@ -145,7 +149,7 @@ void ImageStream::abandon() {
 }
 
 void ImageStream::write(const util::Framebuffer& band, int y) {
-    if (state_->exr) return state_->exr->write(band, y);
+    if (state_->exr) return state_->exr->write(band, y, cancel_);
     const std::size_t pixels = std::size_t(band.width) * band.height;
     const int channels = state_->channels;
     if (state_->bytesSize < pixels * channels) {
@@ -163,9 +167,17 @@ void ImageStream::write(const util::Framebuffer& band, int y) {
             bytes[p * channels + 3] = static_cast<unsigned char>(
                 std::lround(std::clamp(band.rgba[4 * p + 3], 0.f, 1.f) * 255));
     }
-    if (state_->png) return state_->png->writeRows(band.height, bytes);
-    if (!state_->eightBit->writeRows(y, band.height, bytes))
-        throw IoError(fmt::format("cannot write {}: {}", path_, state_->eightBit->error()));
+    const std::size_t rowBytes = std::size_t(band.width) * channels;
+    for (int row = 0; row < band.height; row += kSliceRows) {
+        if (cancel_ && cancel_->load()) throw Interrupted();
+        const int rows = std::min(kSliceRows, band.height - row);
+        const unsigned char* slice = bytes + std::size_t(row) * rowBytes;
+        if (state_->png) {
+            state_->png->writeRows(rows, slice);
+        } else if (!state_->eightBit->writeRows(y + row, rows, slice)) {
+            throw IoError(fmt::format("cannot write {}: {}", path_, state_->eightBit->error()));
+        }
+    }
 }
 
 void ImageStream::commit() {
@@ -192,11 +204,13 @@ std::size_t streamBytes(const std::string& path, const WriteRequest& request, in
         case ImageFormat::Exr:
             return kFileBufferBytes +
                    exrWriterBytes(width, bandRows, request.aovs, request.compression);
-        case ImageFormat::Png: return kFileBufferBytes + 4 * band;
+        case ImageFormat::Png:
+            return kFileBufferBytes + 4 * band;
         // The encoded image, at most about a byte a pixel at quality 92.
         case ImageFormat::Jpeg:
             return kFileBufferBytes + 3 * band + std::size_t(width) * std::size_t(height);
-        case ImageFormat::Tiff: return 4 * band + (std::size_t(4) << 20);  // libtiff's strips
+        case ImageFormat::Tiff:
+            return 4 * band + (std::size_t(4) << 20);  // libtiff's strips
     }
     return 0;
 }

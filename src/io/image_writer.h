@@ -10,6 +10,7 @@
 
 #include <qjulia/error.h>
 
+#include <atomic>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -37,6 +38,9 @@ struct WriteRequest {
     double exposure = 1;                // for 8-bit formats
     bool filmic = false;                // 8-bit formats: the filmic curve before sRGB
     ImageMetadata metadata;
+    // Checked between slices of a band: once set, write() throws Interrupted. A band of a
+    // poster takes a good part of a second to compress, and SIGINT must not wait for it.
+    const std::atomic<int>* cancel = nullptr;
 };
 
 // What an ImageStream for `path` holds at its peak beside the bands it is given (width x height
@@ -79,6 +83,7 @@ class ImageStream {
     int width_, height_;
     double exposure_;
     bool filmic_;
+    const std::atomic<int>* cancel_;
     bool committed_ = false;
     std::unique_ptr<State> state_;
 };

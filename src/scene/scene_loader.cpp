@@ -70,8 +70,8 @@ void readImage(TableReader& t, ImageDesc& image) {
 void readCamera(TableReader& t, CameraDesc& camera) {
     camera.projection =
         Projection(t.choice("projection", int(camera.projection), {"perspective", "orthographic"}));
-    camera.position = t.vec3("position", camera.position);
-    camera.lookAt = t.vec3("look_at", camera.lookAt);
+    camera.position = t.point("position", camera.position);
+    camera.lookAt = t.point("look_at", camera.lookAt);
     camera.up = t.direction("up", camera.up);
     if (const toml::node* n = t.get("orientation")) {
         const Quaternion<double> q = t.quaternion(*n, "orientation");
@@ -155,7 +155,7 @@ void readMaterial(TableReader& t, MaterialDesc& m, bool fractal) {
 
 // translate, then a rotation as a quaternion or as axis and degrees, and a uniform scale.
 void readTransformKeys(TableReader& t, Transform& transform) {
-    transform.translate = t.vec3("translate", transform.translate);
+    transform.translate = t.point("translate", transform.translate);
     const toml::node* quaternion = t.get("rotation");
     const toml::node* axis = t.get("axis");
     const toml::node* degrees = t.get("degrees");
@@ -188,7 +188,7 @@ void readObject(TableReader& t, ObjectDesc& o, const std::string& sceneFile) {
     }
     readTransformKeys(t, o.transform);
     const char* centreKey = o.type == ObjectType::Plane ? "point" : "center";
-    o.point = t.vec3(centreKey, o.point);
+    o.point = t.point(centreKey, o.point);
     switch (o.type) {
         case ObjectType::Fractal:
             break;  // read above
@@ -302,7 +302,7 @@ void readFractal(TableReader& t, FractalDesc& f, bool asObject) {
 void readLight(TableReader& t, LightDesc& light) {
     light.type = LightType(t.choice("type", int(light.type), {"directional", "point"}));
     light.direction = t.direction("direction", light.direction);
-    light.position = t.vec3("position", light.position);
+    light.position = t.point("position", light.position);
     light.color = t.color("color", light.color);
     light.intensity = t.positive("intensity", light.intensity, true);
     light.shadows = t.boolean("shadows", light.shadows);
@@ -349,10 +349,9 @@ void readRender(TableReader& t, RenderDesc& r) {
 void readOutput(TableReader& t, OutputDesc& o) {
     o.path = t.path("path", o.path);
     if (o.path.empty()) t.failTable("output.path must not be empty");
-    static const std::vector<std::string> compressions{"zip",   "zip:1", "zip:2", "zip:3", "zip:4",
-                                                       "zip:5", "zip:6", "zip:7", "zip:8", "zip:9",
-                                                       "zips",  "piz",   "rle",   "none",
-                                                       "dwaa",  "dwab"};
+    static const std::vector<std::string> compressions{
+        "zip",   "zip:1", "zip:2", "zip:3", "zip:4", "zip:5", "zip:6", "zip:7",
+        "zip:8", "zip:9", "zips",  "piz",   "rle",   "none",  "dwaa",  "dwab"};
     o.compression = compressions[t.choice("compression", 0, compressions)];
     if (const toml::node* n = t.get("aovs")) {
         const toml::array* a = n->as_array();

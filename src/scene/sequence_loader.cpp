@@ -456,8 +456,9 @@ Sequence parseSequence(const std::string& text, const std::string& name,
     return sequence;
 }
 
-Sequence loadSequence(const std::string& path, const std::vector<Override>& sets) {
-    return parseSequence(readSceneText(path), path, sets);
+Sequence loadSequence(const std::string& path, const std::vector<Override>& sets,
+                      int validateItems) {
+    return parseSequence(readSceneText(path), path, sets, validateItems);
 }
 
 }  // namespace qjulia::scene

@@ -65,9 +65,11 @@ struct Sequence {
     std::vector<Override> overridesFor(int item) const;
 };
 
-// Reads the file and validates every item's scene. Throws SceneError (located at the offending
-// track or sweep key for animated values) or std::runtime_error when the file cannot be read.
-Sequence loadSequence(const std::string& path, const std::vector<Override>& sets = {});
+// Reads the file and validates its items' scenes (every item, or `validateItems` of them as
+// parseSequence says). Throws SceneError (located at the offending track or sweep key for
+// animated values) or std::runtime_error when the file cannot be read.
+Sequence loadSequence(const std::string& path, const std::vector<Override>& sets = {},
+                      int validateItems = -1);
 // `validateItems` < 0 validates every item; otherwise at most that many, spread over the
 // sequence ends first (the fuzzer's bound, so a million-frame input stays fast).
 Sequence parseSequence(const std::string& text, const std::string& name,

@@ -122,6 +122,18 @@ class TableReader {
         const std::vector<double> v = numbers(*n, key, 3);
         return {v[0], v[1], v[2]};
     }
+    // A point in the world: each coordinate within ±kMaxCoordinate. Past that the camera's
+    // distances overflow when squared, and long before it the kernels' float object space has
+    // no precision left.
+    static constexpr double kMaxCoordinate = 1e9;
+    Vec3<double> point(const std::string& key, const Vec3<double>& fallback) {
+        const Vec3<double> v = vec3(key, fallback);
+        if (const toml::node* n = table_.get(key);
+            n && !(std::abs(v.x) <= kMaxCoordinate && std::abs(v.y) <= kMaxCoordinate &&
+                   std::abs(v.z) <= kMaxCoordinate))
+            fail(*n, key, "coordinates must be within ±1e9");
+        return v;
+    }
     // A direction: non-zero.
     Vec3<double> direction(const std::string& key, const Vec3<double>& fallback) {
         const Vec3<double> v = vec3(key, fallback);
