@@ -51,7 +51,8 @@ bench: build
 bench-report: build
 	bash scripts/install-deps.sh --bench
 	mkdir -p out
-	$(BUILD)/qjulia-bench --benchmark_filter='^julia/.*threads:1$$' --benchmark_format=json \
+	$(BUILD)/qjulia-bench --benchmark_filter='^(julia|baseline)/.*threads:1$$' \
+	    --benchmark_format=json \
 	    $(BENCH_ARGS) > out/bench-report.json
 	/usr/bin/python3 scripts/bench-report.py out/bench-report.json out/bench-report.png
 

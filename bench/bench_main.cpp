@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
     int restCount = static_cast<int>(rest.size());
     qjulia::bench::registerTable1Benchmarks();
     qjulia::bench::registerKernelBenchmarks();
+    qjulia::bench::registerBaselineBenchmarks();
     qjulia::bench::registerNormalBenchmarks();
     qjulia::bench::registerRenderBenchmarks();
     qjulia::bench::registerWriteBenchmarks();

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <benchmark/benchmark.h>
+#include <qjulia/kernels.h>
 
 #include <memory>
 #include <vector>
@@ -29,6 +30,11 @@ void registerKernelBenchmarks();
 void registerNormalBenchmarks();
 void registerRenderBenchmarks();
 void registerWriteBenchmarks();
+void registerBaselineBenchmarks();
+// The kernel cases' points: the grid of gridSize^3 over the set's bounding sphere, in 4x2x2
+// bricks.
+void standardPoints(const PreparedFractal<float>& f, std::vector<float>& x, std::vector<float>& y,
+                    std::vector<float>& z);
 // After the run, on stderr (stdout is the reporter's: json stays json): Giter/s, useful-lane
 // fraction and speed-up over scalar for each kernel case.
 void printKernelSummary();

@@ -137,6 +137,12 @@ void registerPrecision(const char* precision) {
 
 }  // namespace
 
+void standardPoints(const PreparedFractal<float>& f, std::vector<float>& x, std::vector<float>& y,
+                    std::vector<float>& z) {
+    Points<float> p = brickOrderedPoints(f, gridSize);
+    x = std::move(p.x), y = std::move(p.y), z = std::move(p.z);
+}
+
 void setGridSize(int n) {
     if (n >= 4) gridSize = n;
 }
@@ -153,8 +159,8 @@ void SummaryReporter::ReportRuns(const std::vector<Run>& runs) {
         const std::string name = run.run_name.function_name;
         // With --benchmark_repetitions the median, reported after the repetitions, wins.
         const bool median = run.run_type == Run::RT_Aggregate && run.aggregate_name == "median";
-        if (name.rfind("julia/", 0) != 0 || (run.run_type != Run::RT_Iteration && !median))
-            continue;
+        const bool kernelCase = name.rfind("julia/", 0) == 0 || name.rfind("baseline/", 0) == 0;
+        if (!kernelCase || (run.run_type != Run::RT_Iteration && !median)) continue;
         const auto rate = run.counters.find("iters/s");
         const auto fraction = run.counters.find("useful_lanes");
         if (rate == run.counters.end()) continue;
@@ -168,22 +174,36 @@ void SummaryReporter::ReportRuns(const std::vector<Run>& runs) {
 
 void printKernelSummary() {
     if (results.empty()) return;
-    fmt::print(stderr, "\nqjulia-bench kernel summary (grid {}^3, useful lane-iterations):\n", gridSize);
-    fmt::print(stderr, "{:<46} {:>10} {:>8} {:>10}\n", "case", "Giter/s", "useful", "vs scalar");
+    // The standard case's plain scalar loop (baseline_bench.cpp): the speed-ups an optimised
+    // scalar program would see, beside those over the reference.
+    const auto plain = results.find("baseline/quadratic/f32/plain-scalar");
+    fmt::print(stderr, "\nqjulia-bench kernel summary (grid {}^3, useful lane-iterations):\n",
+               gridSize);
+    fmt::print(stderr, "{:<46} {:>10} {:>8} {:>10} {:>10}\n", "case", "Giter/s", "useful",
+               "vs scalar", "vs plain");
     for (const auto& [key, m] : results) {
-        // The scalar case of the same formula, precision and thread count.
+        // The scalar reference of the same formula, precision and thread count; the baselines
+        // are the standard case's.
         std::string scalarKey = key;
-        const std::size_t kernelStart = key.rfind('/') + 1;
-        const std::size_t kernelEnd = key.find(' ', kernelStart);
-        scalarKey.replace(kernelStart,
-                          (kernelEnd == std::string::npos ? key.size() : kernelEnd) - kernelStart,
-                          "scalar");
-        const auto scalar = results.find(scalarKey);
-        const std::string speedup = scalar != results.end() && scalar->second.rate > 0
-                                        ? fmt::format("{:.1f}x", m.rate / scalar->second.rate)
-                                        : "-";
-        fmt::print(stderr, "{:<46} {:>10.3f} {:>8.3f} {:>10}\n", key, m.rate * 1e-9, m.usefulFraction,
-                   speedup);
+        if (key.rfind("baseline/", 0) == 0) {
+            scalarKey = "julia/quadratic/f32/scalar";
+        } else {
+            const std::size_t kernelStart = key.rfind('/') + 1;
+            const std::size_t kernelEnd = key.find(' ', kernelStart);
+            scalarKey.replace(
+                kernelStart,
+                (kernelEnd == std::string::npos ? key.size() : kernelEnd) - kernelStart, "scalar");
+        }
+        auto ratio = [&](const auto& base) {
+            return base != results.end() && base->second.rate > 0
+                       ? fmt::format("{:.1f}x", m.rate / base->second.rate)
+                       : std::string("-");
+        };
+        const bool standard = key.rfind("julia/quadratic/f32/", 0) == 0 ||
+                              key.rfind("baseline/quadratic/f32/", 0) == 0;
+        fmt::print(stderr, "{:<46} {:>10.3f} {:>8.3f} {:>10} {:>10}\n", key, m.rate * 1e-9,
+                   m.usefulFraction, ratio(results.find(scalarKey)),
+                   standard ? ratio(plain) : std::string("-"));
     }
 }
 

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """scripts/bench-report.py: the kernel comparison of a qjulia-bench JSON report as a picture.
 
-For each formula and precision, a bar per kernel (one thread): Giter/s of useful lane-iterations,
+For each formula and precision, a bar per kernel (one thread; the standard case also has the plain
+loops of bench/baseline_bench.cpp): Giter/s of useful lane-iterations,
 with the useful-lane fraction over each bar and the speed-up over the scalar reference of the
 same case under the chart's title. Reads Google Benchmark's own JSON (qjulia-bench
 --benchmark_format=json, or --benchmark_out=FILE), so any run can be drawn and compared.
@@ -26,7 +27,7 @@ def kernel_cases(report):
     for run in report["benchmarks"]:
         name = run.get("run_name", run["name"])
         parts = name.split("/")
-        if parts[0] != "julia" or "threads:1" not in name or "iters/s" not in run:
+        if parts[0] not in ("julia", "baseline") or "threads:1" not in name or "iters/s" not in run:
             continue
         if run.get("run_type") == "aggregate" and run.get("aggregate_name") != "median":
             continue
