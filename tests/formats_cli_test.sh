@@ -26,14 +26,19 @@ grep -q "OpenImageIO .*$missing (missing)" info.txt || fail "info does not say t
     fail "EXR with a PNG preview needs the module"
 [ -s still.exr ] && [ -s still.png ] || fail "EXR or PNG not written"
 
-# A short sequence in EXR and in PNG: rendered, then --status and --resume read every frame back.
-for ext in exr png; do
+# sequence_done EXT: three frames rendered to .EXT, and --status finds all three done (it reads
+# each back and checks its stamp).
+sequence_done() {
+    local ext=$1
     "$qjulia" animate "$scenes/animation/rotation-4d.toml" --frames 0-2 --width 32 --height 24 \
-        -q -o "seq-$ext/f_####.$ext" >/dev/null || fail "animate to .$ext needs the module"
+        -q -o "seq-$ext/f_####.$ext" >/dev/null || fail "animate to .$ext"
     "$qjulia" animate "$scenes/animation/rotation-4d.toml" --frames 0-2 --width 32 --height 24 \
-        --status -o "seq-$ext/f_####.$ext" >status.txt || fail "--status of .$ext needs the module"
+        --status -o "seq-$ext/f_####.$ext" >status.txt || fail "--status of .$ext"
     grep -Eq "3 (of 3 )?(frames )?done|done: 3" status.txt || fail "--status of .$ext: $(cat status.txt)"
-done
+}
+# EXR and PNG sequences, with the module missing.
+sequence_done exr
+sequence_done png
 
 for out in still.jpg still.tif; do
     code=0
@@ -60,12 +65,7 @@ done
 "$qjulia" animate "$scenes/animation/rotation-4d.toml" --frames 0-2 --width 32 --height 24 -q \
     -o "seq-png/f_####.png" --contact-sheet sheet.png >/dev/null || fail "contact sheet"
 [ -s sheet.png ] || fail "contact sheet not written"
-# JPEG and TIFF frames carry their stamp too: --status finds them done.
-for ext in jpg tif; do
-    "$qjulia" animate "$scenes/animation/rotation-4d.toml" --frames 0-2 --width 32 --height 24 \
-        -q -o "seq-$ext/f_####.$ext" >/dev/null || fail "animate to .$ext"
-    "$qjulia" animate "$scenes/animation/rotation-4d.toml" --frames 0-2 --width 32 --height 24 \
-        --status -o "seq-$ext/f_####.$ext" >status.txt || fail "--status of .$ext"
-    grep -Eq "3 (of 3 )?(frames )?done|done: 3" status.txt || fail "--status of .$ext: $(cat status.txt)"
-done
+# JPEG and TIFF frames carry their stamp too.
+sequence_done jpg
+sequence_done tif
 echo "formats: all passed"
