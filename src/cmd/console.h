@@ -16,8 +16,7 @@ namespace qjulia::cmd {
 
 // Formats, then writes with stdio, ignoring a failed write: nobody is reading any more, so
 // there is nothing to tell and nothing to stop for. (Not fmt::print: it reports a failed write
-// by throwing, or, where the copy of fmt that OpenImageIO bundles is the one linked, by
-// aborting.)
+// by throwing.)
 template <typename... Args>
 void say(std::FILE* stream, fmt::format_string<Args...> format, Args&&... args) noexcept {
     try {
