@@ -8,8 +8,8 @@
 #   - one frame, and --status, of a million-frame sequence, without checking every frame first;
 #   - a NUL in a path, an unaddressable --memory-limit, an empty --frames, a misspelt command
 #     and a JPEG wider than libjpeg allows are bad input (exit 2), with messages that say so;
-#   - on a full disk (a 64 KiB tmpfs, where this test may mount one) PNG, JPEG, a preview and a
-#     contact sheet fail with exit 1 and leave the user's file as it was.
+#   - on a full disk (a 64 KiB tmpfs, where this test may mount one) PNG, JPEG, EXR, TIFF, a
+#     preview and a contact sheet fail with exit 1 and leave the user's file as it was.
 set -euo pipefail
 qjulia=$1
 work=$2
@@ -169,7 +169,7 @@ if mount -t tmpfs -o size=64k tmpfs "$disk" 2>/dev/null; then
         [ "$(sha256sum "$file")" = "$before" ] || fail "full disk, $*: $file was replaced"
         [ -z "$(ls -A "$disk" | grep '\.tmp-')" ] || fail "full disk, $*: left $(ls -A "$disk")"
     }
-    for ext in png jpg; do
+    for ext in png jpg exr tif; do
         "$qjulia" render "$scene" --width 16 --height 16 -o "$disk/keep.$ext" -q >/dev/null
         expect_full_disk "$disk/keep.$ext" \
             "$qjulia" render "$scene" --width 1200 --height 1200 -o "$disk/keep.$ext" -q
@@ -184,7 +184,7 @@ if mount -t tmpfs -o size=64k tmpfs "$disk" 2>/dev/null; then
     "$qjulia" render "$scene" --width 16 --height 16 -o "$disk/keep.png" -q >/dev/null
     expect_full_disk "$disk/keep.png" \
         "$qjulia" animate big.toml --resume --contact-sheet "$disk/keep.png" -q
-    echo "full disk: PNG, JPEG, a preview and a contact sheet fail cleanly, the old files kept"
+    echo "full disk: PNG, JPEG, EXR, TIFF, a preview and a contact sheet fail cleanly, the old files kept"
 else
     echo "full disk: SKIPPED, no tmpfs can be mounted here"
 fi

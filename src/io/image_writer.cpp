@@ -174,10 +174,20 @@ void ImageStream::write(const util::Framebuffer& band, int y) {
         const unsigned char* slice = bytes + std::size_t(row) * rowBytes;
         if (state_->png) {
             state_->png->writeRows(rows, slice);
-        } else if (!state_->eightBit->writeRows(y + row, rows, slice)) {
-            throw IoError(fmt::format("cannot write {}: {}", path_, state_->eightBit->error()));
+            continue;
         }
+        errno = 0;
+        if (!state_->eightBit->writeRows(y + row, rows, slice)) throw eightBitError();
     }
+}
+
+// The module's message, and the system's reason where a write set one: libtiff's own says
+// "Write error at scanline 160", not that the disk is full.
+IoError ImageStream::eightBitError() const {
+    const int error = errno;
+    std::string why = state_->eightBit->error();
+    if (error != 0) why += fmt::format(" ({})", std::strerror(error));
+    return IoError(fmt::format("cannot write {}: {}", path_, why));
 }
 
 void ImageStream::commit() {
@@ -185,8 +195,9 @@ void ImageStream::commit() {
         state_->exr->finish();
     } else if (state_->png) {
         state_->png->finish();
-    } else if (!state_->eightBit->close()) {
-        throw IoError(fmt::format("cannot write {}: {}", path_, state_->eightBit->error()));
+    } else {
+        errno = 0;
+        if (!state_->eightBit->close()) throw eightBitError();
     }
     // The encoded JPEG, into the file; close() below reports a failed write.
     if (!state_->encoded.empty() && state_->file)

@@ -76,6 +76,7 @@ class ImageStream {
 
   private:
     void abandon();
+    IoError eightBitError() const;
     struct State;
     std::string path_;
     std::unique_ptr<util::AtomicFile> file_;
