@@ -2,7 +2,6 @@
 #include "src/cmd/animate_plan.h"
 
 #include <fmt/format.h>
-#include <oneapi/tbb/global_control.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -104,10 +103,7 @@ Plan makePlan(const AnimateArgs& args) {
     // rendering plus two waiting for the writer), before any work.
     const std::size_t limit =
         args.memoryLimit.empty() ? defaultMemoryLimit() : parseByteSize(args.memoryLimit);
-    const int threads =
-        args.threads > 0
-            ? args.threads
-            : int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+    const int threads = workerThreads(args.threads);
     CheckProgress progress(args.quiet || args.status, plan.items.size());
     for (int item : args.status ? std::vector<int>{} : plan.items) {
         progress.step();

@@ -2,7 +2,6 @@
 #include "src/cmd/animate_run.h"
 
 #include <fmt/format.h>
-#include <oneapi/tbb/global_control.h>
 
 #include <filesystem>
 #include <memory>
@@ -13,6 +12,7 @@
 #include "src/anim/manifest.h"
 #include "src/anim/serial_worker.h"
 #include "src/cmd/console.h"
+#include "src/cmd/memory.h"
 #include "src/cmd/signals.h"
 #include "src/io/image_writer.h"
 #include "src/render/renderer.h"
@@ -237,8 +237,7 @@ class SequenceRun {
             worked ? totals_.renderSeconds / worked : 0.0,
             wall > 0 ? totals_.megapixels / wall : 0.0, shard_);
         if (!worked || args_.quiet) return;
-        const double threads =
-            double(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+        const double threads = double(workerThreads(args_.threads));
         const double overhead = totals_.sceneSeconds + totals_.setupSeconds +
                                 (totals_.writeCpuSeconds + totals_.manifestCpuSeconds) / threads;
         say(stderr,

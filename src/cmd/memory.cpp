@@ -2,6 +2,7 @@
 #include "src/cmd/memory.h"
 
 #include <fmt/format.h>
+#include <oneapi/tbb/global_control.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -48,6 +49,12 @@ std::size_t defaultMemoryLimit() {
     const long pages = ::sysconf(_SC_PHYS_PAGES), pageSize = ::sysconf(_SC_PAGESIZE);
     if (pages <= 0 || pageSize <= 0) return std::size_t(8) << 30;
     return std::size_t(double(pages) * double(pageSize) * 0.75);
+}
+
+int workerThreads(int requested) {
+    return requested > 0 ? requested
+                         : int(tbb::global_control::active_value(
+                               tbb::global_control::max_allowed_parallelism));
 }
 
 double plannedBytes(const Scene& scene, const render::RenderOptions& options, int width, int height,

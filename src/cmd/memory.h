@@ -21,6 +21,10 @@ std::size_t defaultMemoryLimit();
 // "1.2 GiB"
 std::string formatBytes(double bytes);
 
+// The worker threads a command runs with: `requested` (--threads) when set, else all oneTBB
+// allows.
+int workerThreads(int requested);
+
 // What a render of `scene` holds at its peak, for --memory-limit: the process itself, `bandsHeld`
 // bands of `bandRows` x width pixels (a still renders one at a time; animate holds the frame it
 // renders and those waiting for its writer), per-thread scratch, the meshes and their Embree

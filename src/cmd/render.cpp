@@ -103,10 +103,7 @@ int checkMemory(const RenderArgs& args, const Scene& scene, const render::Render
     const int rows = render::bandRows(scene, options, width, height);
     std::vector<std::string> outputs{scene.output.path};
     if (!args.preview.empty()) outputs.push_back(args.preview);
-    const int threads =
-        args.threads > 0
-            ? args.threads
-            : int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+    const int threads = workerThreads(args.threads);
     const double planned = plannedBytes(scene, options, width, height, rows, 1, outputs, threads);
     std::size_t limit = 0;
     try {
@@ -198,10 +195,7 @@ void printSummary(const RenderArgs& args, const Scene& scene, int width, int hei
                   const RenderTimes& times) {
     const double renderSeconds = times.stats.seconds - times.writeSeconds;
     const double megapixels = double(width) * height * 1e-6;
-    const int threadCount =
-        args.threads > 0
-            ? args.threads
-            : int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+    const int threadCount = workerThreads(args.threads);
     say(stdout,
         "qjulia: {} {}x{} ({} spp) in {:.3f} s (+{:.3f} s writing): {:.2f} Mpixel/s, {:.2f} "
         "Giter/s, kernel {}, {} threads\n",
