@@ -80,8 +80,6 @@ ImageStream::ImageStream(const std::string& path, const WriteRequest& request, i
                          int height)
     : path_(path),
       format_(formatForPath(path)),
-      width_(width),
-      height_(height),
       exposure_(request.exposure),
       filmic_(request.filmic),
       cancel_(request.cancel),
@@ -96,8 +94,7 @@ ImageStream::ImageStream(const std::string& path, const WriteRequest& request, i
     if (std::filesystem::is_directory(target, error))
         throw IoError(fmt::format("cannot write {}: it is a directory", path));
     // Before the temporary file: a missing module is an error with nothing to clean up.
-    const bool throughOiio = format_ == ImageFormat::Jpeg || format_ == ImageFormat::Tiff;
-    const OiioModule* oiio = throughOiio ? &oiioModule() : nullptr;
+    const OiioModule* oiio = usesOiioModule(path) ? &oiioModule() : nullptr;
 
     file_ = std::make_unique<util::AtomicFile>(path);
     const std::string& temporary = file_->temporaryPath();

@@ -81,7 +81,6 @@ class ImageStream {
     std::string path_;
     std::unique_ptr<util::AtomicFile> file_;
     ImageFormat format_;
-    int width_, height_;
     double exposure_;
     bool filmic_;
     const std::atomic<int>* cancel_;
