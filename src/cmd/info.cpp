@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/version.h>
+#include <png.h>
 #include <qjulia/kernels.h>
 
 #include <filesystem>
@@ -46,10 +47,12 @@ int runInfo() {
     // Without loading it: loading OpenImageIO is most of a second (src/io/oiio_module.h).
     const std::string module = io::oiioModulePath();
     std::error_code error;
-    say(stdout, "OpenImageIO {} for PNG, JPEG and TIFF, loaded when first used: {} ({})\n",
+    say(stdout, "OpenEXR {} for EXR, libpng {} for PNG\n", OPENEXR_VERSION_STRING,
+        PNG_LIBPNG_VER_STRING);
+    say(stdout,
+        "OpenImageIO {} for JPEG, TIFF and contact sheets, loaded when first used: {} ({})\n",
         QJULIA_OIIO_VERSION, module,
         std::filesystem::is_regular_file(module, error) ? "present" : "missing");
-    say(stdout, "OpenEXR {} for EXR\n", OPENEXR_VERSION_STRING);
     say(stdout, "oneTBB {} (interface {}), {} hardware threads\n", TBB_runtime_version(),
         TBB_runtime_interface_version(), tbb::info::default_concurrency());
     return kOk;
