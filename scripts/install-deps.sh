@@ -24,6 +24,7 @@ packages=(
     libcli11-dev
     libfmt-dev
     nlohmann-json3-dev
+    libmurmurhash-dev
     # Contact-sheet labels (qjulia animate --contact-sheet)
     fonts-dejavu-core
 )

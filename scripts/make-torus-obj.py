@@ -3,7 +3,9 @@
 
     python3 scripts/make-torus-obj.py [output.obj] [major segments] [minor segments]
 
-Quads are written as such (the scene reader triangulates polygons), with vertices shared.
+Quads are written as such (the scene reader triangulates polygons), with vertices shared, each
+with its exact normal (vn) for smooth shading and texture coordinates (vt) that run once around
+each circle: u along the ring, v around the tube, with a seam of their own where they wrap.
 """
 import math
 import sys
@@ -22,10 +24,22 @@ with open(out, "w") as f:
             v = 2 * math.pi * j / minor_segments
             r = major + minor * math.cos(v)
             f.write(f"v {r * math.cos(u):.6f} {minor * math.sin(v):.6f} {r * math.sin(u):.6f}\n")
+            f.write(f"vn {math.cos(v) * math.cos(u):.6f} {math.sin(v):.6f} "
+                    f"{math.cos(v) * math.sin(u):.6f}\n")
+    # (major + 1) x (minor + 1) texture coordinates: the last row and column repeat the first
+    # positions with u or v = 1, so no face's coordinates jump back across the seam.
+    for i in range(major_segments + 1):
+        for j in range(minor_segments + 1):
+            f.write(f"vt {i / major_segments:.6f} {j / minor_segments:.6f}\n")
     for i in range(major_segments):
         for j in range(minor_segments):
             a = i * minor_segments + j
             b = ((i + 1) % major_segments) * minor_segments + j
             c = ((i + 1) % major_segments) * minor_segments + (j + 1) % minor_segments
             d = i * minor_segments + (j + 1) % minor_segments
-            f.write(f"f {a + 1} {d + 1} {c + 1} {b + 1}\n")
+            ta = i * (minor_segments + 1) + j
+            tb = (i + 1) * (minor_segments + 1) + j
+            tc = (i + 1) * (minor_segments + 1) + j + 1
+            td = i * (minor_segments + 1) + j + 1
+            f.write(f"f {a + 1}/{ta + 1}/{a + 1} {d + 1}/{td + 1}/{d + 1} "
+                    f"{c + 1}/{tc + 1}/{c + 1} {b + 1}/{tb + 1}/{b + 1}\n")

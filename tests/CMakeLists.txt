@@ -20,10 +20,11 @@ add_executable(qjulia_tests
     robustness_test.cpp
     mesh_test.cpp
     embree_test.cpp
-    lighting_test.cpp)
+    lighting_test.cpp
+    compositing_test.cpp)
 target_include_directories(qjulia_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_tests PRIVATE qjulia_cmd qjulia_math GTest::gtest_main OpenImageIO::OpenImageIO
-                                           hwy::hwy TBB::tbb fmt::fmt)
+                                           hwy::hwy TBB::tbb fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(qjulia_tests PRIVATE QJULIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ${QJULIA_HWY_DEFINITIONS})
 gtest_discover_tests(qjulia_tests DISCOVERY_TIMEOUT 60)
 
@@ -236,6 +237,13 @@ add_test(NAME cli.formats_and_the_openimageio_module
                  ${CMAKE_CURRENT_BINARY_DIR}/formats)
 set_tests_properties(cli.formats_and_the_openimageio_module PROPERTIES TIMEOUT 300
                      PASS_REGULAR_EXPRESSION "formats: all passed")
+
+# ---- Images that re-render exactly (--from), 16-bit PNG and TIFF --------------------------------
+add_test(NAME cli.compositing_and_render_from
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compositing_cli_test.sh $<TARGET_FILE:qjulia>
+                 ${CMAKE_CURRENT_BINARY_DIR}/compositing)
+set_tests_properties(cli.compositing_and_render_from PROPERTIES TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "compositing: all passed")
 
 # ---- qjulia-bench honours Google Benchmark's flags ----------------------------------------------
 if(TARGET qjulia-bench)

@@ -59,7 +59,7 @@ TEST(ImageWriter, ExrChannelsMetadataAndDataWindow) {
     r.originX = 10;
     r.originY = 6;
     r.aovs = {"Z", "N", "P", "id", "iterations", "steps"};
-    r.metadata = {"0.1.0", "0123456789abcdef", "[image]\n", "AVX3", 1.5, -1, ""};
+    r.metadata = {"0.1.0", "0123456789abcdef", "[image]\n", "AVX3", 1.5, -1, "", {}, {}};
     const std::string path = scratch("aovs.exr").string();
     writeImage(path, r);
 
@@ -115,6 +115,42 @@ TEST(ImageWriter, PreviewsAndFormatsByExtension) {
             in->read_image(0, 0, 0, in->spec().nchannels, OIIO::TypeDesc::UINT8, px.data()));
         EXPECT_NEAR(px[0], 188, 2) << "linear 0.5 is sRGB 188";
     }
+}
+
+// Display images store straight alpha, as PNG and TIFF define it: a premultiplied half-covered
+// pixel keeps its colour, at 8 bits and at 16.
+TEST(ImageWriter, DisplayImagesAreStraightAlphaAtEightAndSixteenBits) {
+    util::Framebuffer fb = smallFramebuffer(4, 2);
+    for (int a = 0; a < 3; ++a) fb.rgba[a] = 0.25f;  // pixel 0: colour 0.5 at half coverage
+    fb.rgba[3] = 0.5f;
+    for (int a = 0; a < 4; ++a) fb.rgba[4 + a] = 0;  // pixel 1: nothing
+    WriteRequest r;
+    r.framebuffer = &fb;
+    r.fullWidth = 4;
+    r.fullHeight = 2;
+    for (const int depth : {8, 16})
+        for (const char* name : {"alpha.png", "alpha.tif"}) {
+            r.bitDepth = depth;
+            const std::string path = scratch(std::to_string(depth) + name).string();
+            writeImage(path, r);
+            // The samples as stored: OpenImageIO premultiplies on reading unless asked not to.
+            OIIO::ImageSpec config;
+            config.attribute("oiio:UnassociatedAlpha", 1);
+            auto in = OIIO::ImageInput::open(path, &config);
+            ASSERT_TRUE(in) << name;
+            EXPECT_EQ(in->spec().format,
+                      depth == 8 ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::UINT16)
+                << name;
+            std::vector<uint16_t> px(std::size_t(8) * in->spec().nchannels);
+            ASSERT_TRUE(
+                in->read_image(0, 0, 0, in->spec().nchannels, OIIO::TypeDesc::UINT16, px.data()));
+            // Read as 16 bits either way: OpenImageIO widens 8-bit values by 257.
+            const double srgbHalf =
+                std::lround(toSrgb(0.5f) * (depth == 8 ? 255 : 65535)) * (depth == 8 ? 257 : 1);
+            EXPECT_EQ(px[0], srgbHalf) << name << " at " << depth;
+            EXPECT_EQ(px[3], depth == 8 ? 128 * 257 : 32768) << name;
+            EXPECT_EQ(px[4 + 3], 0) << name;
+        }
 }
 
 TEST(ImageWriter, FailuresLeaveNothingBehind) {
@@ -307,7 +343,9 @@ TEST(ImageWriter, EveryCompressionReadsBack) {
             const float expected = float(Imath::half(fb.rgba[4 * p]));
             colourError = std::max(colourError,
                                    double(std::abs(pixels[p * spec.nchannels + red] - expected)));
-            if (!lossy) ASSERT_EQ(pixels[p * spec.nchannels + red], expected) << compression;
+            if (!lossy) {
+                ASSERT_EQ(pixels[p * spec.nchannels + red], expected) << compression;
+            }
         }
         EXPECT_LT(colourError, lossy ? 0.5 : 1e-9) << compression;
     }
@@ -321,7 +359,7 @@ TEST(ImageReader, StampsOfEveryFormatAndCutFiles) {
     r.fullWidth = 64;
     r.fullHeight = 48;
     r.aovs = {"Z"};
-    r.metadata = {"0.1.0", "00ff00ff00ff00ff", "[image]\n", "AVX2", 0.5, 7, "frame 7"};
+    r.metadata = {"0.1.0", "00ff00ff00ff00ff", "[image]\n", "AVX2", 0.5, 7, "frame 7", {}, {}};
     const std::filesystem::path dir = emptyFolder("stamps");
     for (const char* name : {"f.exr", "f.png", "f.tif", "f.jpg"}) {
         const std::string path = (dir / name).string();

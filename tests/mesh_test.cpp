@@ -1,7 +1,9 @@
-// tests/mesh_test.cpp: the OBJ and PLY readers: faces, index forms, binary layouts, and errors
-// that name the file and the line.
+// tests/mesh_test.cpp: the OBJ and PLY readers: faces, index forms, binary layouts, normals and
+// texture coordinates, concave polygons, and errors that name the file and the line.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +12,19 @@
 
 namespace qjulia::scene {
 namespace {
+
+// The summed area of a mesh's triangles: a triangulation that covers its polygons exactly, no
+// more and nothing twice, has their area.
+double area(const TriangleMesh& m) {
+    double sum = 0;
+    for (const auto& t : m.triangles) {
+        const Vec3<float>&a = m.positions[t[0]], &b = m.positions[t[1]], &c = m.positions[t[2]];
+        const Vec3<double> u{double(b.x) - a.x, double(b.y) - a.y, double(b.z) - a.z};
+        const Vec3<double> v{double(c.x) - a.x, double(c.y) - a.y, double(c.z) - a.z};
+        sum += 0.5 * length(cross(u, v));
+    }
+    return sum;
+}
 
 MeshError objError(const std::string& text) {
     try {
@@ -53,13 +68,76 @@ f 2 3 7 6
 
 TEST(MeshReader, ObjQuadsAndEveryIndexForm) {
     const TriangleMesh m = parseObj(kCubeObj, "cube.obj");
-    EXPECT_EQ(m.positions.size(), 8u);
     EXPECT_EQ(m.triangles.size(), 12u);
-    // f -8 -4 -1 -5 is 1 5 8 4 in absolute terms, fanned from the first.
-    EXPECT_EQ(m.triangles[8], (std::array<uint32_t, 3>{0, 4, 7}));
-    EXPECT_EQ(m.triangles[9], (std::array<uint32_t, 3>{0, 7, 3}));
+    EXPECT_DOUBLE_EQ(area(m), 6.0);
+    // Corners with a texture coordinate or a normal are vertices of their own: the 8 positions
+    // of the plain faces, and 4 for each of the three faces that name vt, vn or both.
+    EXPECT_EQ(m.positions.size(), 20u);
+    ASSERT_EQ(m.normals.size(), m.positions.size());
+    ASSERT_EQ(m.uvs.size(), m.positions.size());
+    // f -8 -4 -1 -5 is 1 5 8 4 in absolute terms: the x = 0 face.
+    for (uint32_t i : m.triangles[8]) EXPECT_EQ(m.positions[i].x, 0.0f);
     for (const auto& t : m.triangles)
         for (uint32_t i : t) EXPECT_LT(i, m.positions.size());
+}
+
+TEST(MeshReader, ObjNormalsAndTextureCoordinatesPerCorner) {
+    const TriangleMesh m = parseObj(
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 2\nvn 1 0 0\nvt 0.25 0.5\nvt 1\n"
+        "f 1/1/1 2/2/2 3//1\n",
+        "t.obj");
+    ASSERT_EQ(m.positions.size(), 3u);
+    ASSERT_EQ(m.normals.size(), 3u);
+    ASSERT_EQ(m.uvs.size(), 3u);
+    EXPECT_EQ(m.normals[0].z, 1.0f);  // made unit
+    EXPECT_EQ(m.normals[1].x, 1.0f);
+    EXPECT_EQ(m.uvs[0], (std::array<float, 2>{0.25f, 0.5f}));
+    EXPECT_EQ(m.uvs[1], (std::array<float, 2>{1.0f, 0.0f}));  // v defaults to 0
+    EXPECT_EQ(m.uvs[2], (std::array<float, 2>{0.0f, 0.0f}));  // none given
+    MeshError e = objError("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//2 3//1\n");
+    EXPECT_EQ(e.line(), 5);
+    EXPECT_NE(std::string(e.what()).find("normal 2 is not defined"), std::string::npos) << e.what();
+    e = objError("v 0 0 0\nf 1/3 1 1\n");
+    EXPECT_NE(std::string(e.what()).find("texture coordinate 3"), std::string::npos) << e.what();
+    e = objError("vn 0 0\n");
+    EXPECT_NE(std::string(e.what()).find("'vn x y z'"), std::string::npos) << e.what();
+    e = objError("vt 0 nan\n");
+    EXPECT_NE(std::string(e.what()).find("not a finite number"), std::string::npos) << e.what();
+}
+
+// Concave polygons, as modelling tools write them: a fan from the first corner would put
+// triangles outside them and cover parts twice, and the area would be wrong.
+TEST(MeshReader, ConcavePolygonsAreCutIntoEars) {
+    // An L of area 3, starting at its inner (reflex) corner, where a fan fails.
+    const TriangleMesh l =
+        parseObj("v 1 1 0\nv 1 2 0\nv 0 2 0\nv 0 0 0\nv 2 0 0\nv 2 1 0\nf 1 2 3 4 5 6\n", "l.obj");
+    EXPECT_EQ(l.triangles.size(), 4u);
+    EXPECT_NEAR(area(l), 3.0, 1e-12);
+    // A five-pointed star of ten corners, tilted out of every axis plane, both windings.
+    for (const bool reversed : {false, true}) {
+        std::string obj;
+        const double pi = 3.14159265358979323846;
+        for (int k = 0; k < 10; ++k) {
+            const double r = k % 2 ? 0.4 : 1.0, a = 2 * pi * k / 10;
+            const double x = r * std::cos(a), y = r * std::sin(a);
+            obj += fmt::format("v {} {} {}\n", x, 0.6 * y, 0.8 * y + 0.1 * x);
+        }
+        obj += "f";
+        for (int k = 0; k < 10; ++k) obj += fmt::format(" {}", reversed ? 10 - k : k + 1);
+        obj += "\n";
+        const TriangleMesh star = parseObj(obj, "star.obj");
+        EXPECT_EQ(star.triangles.size(), 8u);
+        // The star's area: ten triangles from the centre to each edge.
+        double expected = 0;
+        for (int k = 0; k < 10; ++k) {
+            const double r0 = k % 2 ? 0.4 : 1.0, r1 = k % 2 ? 1.0 : 0.4;
+            expected += 0.5 * r0 * r1 * std::sin(2 * pi / 10);
+        }
+        // The plane's scale: (x, 0.6 y, 0.8 y + 0.1 x) stretches areas by |(1, 0, .1) x (0, .6,
+        // .8)|.
+        expected *= length(cross(Vec3<double>{1, 0, 0.1}, Vec3<double>{0, 0.6, 0.8}));
+        EXPECT_NEAR(area(star), expected, 1e-5) << (reversed ? "reversed" : "forward");
+    }
 }
 
 TEST(MeshReader, ObjErrorsNameTheLine) {
@@ -145,8 +223,26 @@ TEST(MeshReader, PlyBinaryBothEndians) {
         ASSERT_EQ(m.positions.size(), 4u) << big;
         EXPECT_EQ(m.triangles.size(), 3u);
         EXPECT_EQ(m.positions[1].x, 2.0f) << (big ? "big" : "little") << " endian";
-        EXPECT_EQ(m.triangles[1], (std::array<uint32_t, 3>{0, 2, 3}));
+        EXPECT_DOUBLE_EQ(area(m), 6.0);  // the 2 x 2 quad and half of it again
+        EXPECT_EQ(m.triangles[2], (std::array<uint32_t, 3>{0, 2, 1}));
     }
+}
+
+TEST(MeshReader, PlyNormalsAndTextureCoordinates) {
+    const std::string ply =
+        "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int vertex_indices\n"
+        "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+        "property float nx\nproperty float ny\nproperty float nz\nproperty float s\n"
+        "property float t\nend_header\n3 0 1 2\n0 0 0 0 0 3 0 0\n1 0 0 0 0 1 1 0\n"
+        "0 1 0 0 0 0 0 1\n";
+    const TriangleMesh m = parsePly(ply, "tri.ply");  // faces before vertices, as PLY allows
+    ASSERT_EQ(m.triangles.size(), 1u);
+    ASSERT_EQ(m.normals.size(), 3u);
+    ASSERT_EQ(m.uvs.size(), 3u);
+    EXPECT_EQ(m.normals[0].z, 1.0f);
+    EXPECT_EQ(m.normals[2].z, 0.0f);  // no length: the triangle shades flat
+    EXPECT_EQ(m.uvs[1], (std::array<float, 2>{1.0f, 0.0f}));
+    EXPECT_EQ(m.uvs[2], (std::array<float, 2>{0.0f, 1.0f}));
 }
 
 TEST(MeshReader, PlyErrors) {

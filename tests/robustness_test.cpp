@@ -1,8 +1,8 @@
 // tests/robustness_test.cpp: extreme but valid parameters render without NaN or Inf.
 //
 // Each scene renders at 48x32 with every AOV, is written as an EXR, and every channel of the
-// file is scanned. Z is +infinity where a ray misses (the documented convention for depth) and
-// finite where it hits; every other channel is finite everywhere.
+// file is scanned. Every channel is finite everywhere; Z is 1e10 where a ray misses (the
+// documented convention for depth, util::kMissDepth).
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
@@ -12,6 +12,7 @@
 #include "src/io/image_writer.h"
 #include "src/render/renderer.h"
 #include "src/scene/scene_loader.h"
+#include "src/util/framebuffer.h"
 #include "tests/render_support.h"
 
 namespace qjulia {
@@ -104,7 +105,7 @@ TEST_P(Robustness, EveryChannelIsFinite) {
         for (int c = 0; c < spec.nchannels; ++c) {
             const float v = pixel[c];
             if (c == zChannel && !hit) {
-                ASSERT_EQ(v, std::numeric_limits<float>::infinity()) << "pixel " << p;
+                ASSERT_EQ(v, util::kMissDepth) << "pixel " << p;
                 continue;
             }
             ASSERT_TRUE(std::isfinite(v)) << GetParam().name << ": channel " << spec.channelnames[c]

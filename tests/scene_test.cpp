@@ -575,3 +575,95 @@ TEST(SceneRanges, EveryDocumentedRangeHoldsAtBothEnds) {
 
 }  // namespace
 }  // namespace qjulia::scene
+
+namespace qjulia::scene {
+namespace {
+
+// The scene an image embeds reads back to itself: every sample scene, with overrides, mesh
+// paths made absolute, [animation] and [sweep] left out (an item's values are overrides).
+TEST(SceneReader, TheRenderedTextReadsBackToTheSameScene) {
+    const std::filesystem::path scenes = std::filesystem::path(QJULIA_SOURCE_DIR) / "scenes";
+    int files = 0;
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(scenes)) {
+        if (entry.path().extension() != ".toml") continue;
+        const Scene first =
+            loadScene(entry.path().string(), {{"image.width=123"}, {"fractal.max_iterations=9"}});
+        EXPECT_EQ(first.renderedText.find("[animation]"), std::string::npos);
+        EXPECT_EQ(first.renderedText.find("[sweep]"), std::string::npos);
+        // Read from anywhere else, with no overrides: the same text, so the same scene.
+        const Scene again = parseScene(first.renderedText, "/elsewhere/embedded.toml");
+        EXPECT_EQ(again.renderedText, first.renderedText) << entry.path();
+        EXPECT_EQ(again.image.width, 123);
+        EXPECT_EQ(again.fractal.params.maxIterations, 9);
+        ASSERT_EQ(again.objects.size(), first.objects.size());
+        for (std::size_t i = 0; i < again.objects.size(); ++i)
+            if (again.objects[i].mesh) {
+                EXPECT_TRUE(std::filesystem::path(again.objects[i].path).is_absolute());
+                EXPECT_EQ(again.objects[i].mesh->triangles, first.objects[i].mesh->triangles);
+            }
+        ++files;
+    }
+    EXPECT_GE(files, 15);
+    // Doubles survive exactly.
+    const Scene exact =
+        parseScene("[fractal]\nc = [0.1, -0.30000000000000004, 1e-300, 0]\n", "e.toml");
+    const Scene back = parseScene(exact.renderedText, "e.toml");
+    EXPECT_EQ(back.fractal.params.c, exact.fractal.params.c);
+}
+
+TEST(SceneReader, NamesCropTransparencyAndOutputDepths) {
+    const Scene s = parseScene(R"(
+[fractal]
+name = "the set"
+[[object]]
+type = "sphere"
+[[object]]
+type = "sphere"
+name = "moon"
+[[object]]
+type = "sphere"
+[[object]]
+type = "plane"
+[[object]]
+type = "fractal"
+[image]
+width = 100
+height = 50
+crop = [10, 5, 60, 50]
+[background]
+transparent = true
+[output]
+cryptomatte_levels = 10
+bit_depth = 16
+)",
+                               "n.toml");
+    EXPECT_EQ(s.fractal.name, "the set");
+    const std::vector<std::string> names{"sphere1", "moon", "sphere3", "plane1", "fractal2"};
+    ASSERT_EQ(s.objects.size(), names.size());
+    for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(s.objects[i].name, names[i]);
+    EXPECT_EQ(s.objects[4].fractal->name, "fractal2");
+    ASSERT_TRUE(s.image.crop);
+    EXPECT_EQ(*s.image.crop, (std::array<int, 4>{10, 5, 60, 50}));
+    EXPECT_TRUE(s.background.transparent);
+    EXPECT_EQ(s.output.cryptomatteLevels, 10);
+    EXPECT_EQ(s.output.bitDepth, 16);
+    EXPECT_EQ(parseScene("[image]\n", "d.toml").fractal.name, "fractal");
+
+    const SceneError outside = errorOf("[image]\nwidth = 100\ncrop = [0, 0, 101, 10]\n");
+    EXPECT_EQ(outside.key(), "image.crop");
+    EXPECT_EQ(outside.line(), 3);
+    EXPECT_NE(std::string(outside.what()).find("x1 <= width"), std::string::npos);
+    EXPECT_EQ(errorOf("[image]\ncrop = [0, 0, 10.5, 10]\n").key(), "image.crop");
+    EXPECT_EQ(errorOf("[image]\ncrop = [5, 0, 5, 10]\n").key(), "image.crop");
+    EXPECT_EQ(errorOf("[output]\ncryptomatte_levels = 5\n").key(), "output.cryptomatte_levels");
+    EXPECT_EQ(errorOf("[output]\nbit_depth = 12\n").key(), "output.bit_depth");
+    EXPECT_EQ(errorOf("[fractal]\nname = \"\"\n").key(), "fractal.name");
+    EXPECT_EQ(errorOf("[background]\ntransparent = 1\n").key(), "background.transparent");
+    // --crop on the command line names itself in the message.
+    const SceneError flag =
+        errorOf("[image]\nwidth = 10\n", {{"image.crop=[0, 0, 20, 5]", "--crop 0 0 20 5"}});
+    EXPECT_NE(std::string(flag.what()).find("--crop 0 0 20 5"), std::string::npos) << flag.what();
+}
+
+}  // namespace
+}  // namespace qjulia::scene

@@ -198,7 +198,7 @@ keys = [{ frame = 0, value = 4 }, { frame = 10, value = 9 }]
     EXPECT_DOUBLE_EQ(mid.lights[0].intensity, 2.0);
     EXPECT_EQ(mid.fractal.params.maxIterations, 7);  // 6.5, rounded for an integer key
     EXPECT_DOUBLE_EQ(sceneFor(s, 4).lights[0].intensity, 1.0);
-    EXPECT_NE(sceneFor(s, 4).sourceText, sceneFor(s, 5).sourceText);  // hashed per frame
+    EXPECT_NE(sceneFor(s, 4).renderedText, sceneFor(s, 5).renderedText);  // hashed per frame
 }
 
 TEST(Sequence, OrientationTracksSlerp) {

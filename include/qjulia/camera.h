@@ -9,6 +9,7 @@
 #include <qjulia/vec.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -77,6 +78,50 @@ class Camera {
     }
 
     const Vec3<double>& forward() const { return forward_; }
+    // Where the lens focuses, along the view axis: the scene's focus_distance, or look_at's.
+    double focusDistance() const { return focusDistance_; }
+
+    // OpenEXR's worldToCamera, a 4x4 matrix in rows for row vectors (p' = p M, Imath's order):
+    // camera space is left-handed, with its origin at the camera, +x to the right of the
+    // image, +y up and +z along the view.
+    std::array<double, 16> worldToCamera() const {
+        std::array<double, 16> m{};
+        const Vec3<double>* axes[3] = {&right_, &up_, &forward_};
+        for (int column = 0; column < 3; ++column) {
+            const Vec3<double>& axis = *axes[column];
+            for (int row = 0; row < 3; ++row) m[std::size_t(4 * row + column)] = axis[row];
+            m[std::size_t(12 + column)] = -dot(position_, axis);
+        }
+        m[15] = 1;
+        return m;
+    }
+
+    // OpenEXR's worldToNDC, in the same order: after the homogeneous divide (Imath's
+    // multVecMatrix), x and y run from (0, 0) at the display window's top-left corner to (1, 1)
+    // at its bottom-right, and pixel (px, py)'s centre is at ((px + 0.5) / width, (py + 0.5) /
+    // height). Perspective: z is 1 / depth; orthographic: z is the depth.
+    std::array<double, 16> worldToNdc() const {
+        const double viewWidth = pixelSize_ * width_, viewHeight = pixelSize_ * height_;
+        std::array<double, 16> projection{};
+        projection[0] = 1 / viewWidth;
+        projection[5] = -1 / viewHeight;
+        if (projection_ == Projection::Perspective) {
+            // (x, y, z, 1) -> (x / w + z / 2, -y / h + z / 2, 1, z)
+            projection[8] = 0.5, projection[9] = 0.5, projection[11] = 1;
+            projection[14] = 1;
+        } else {
+            // (x, y, z, 1) -> (x / w + 1 / 2, -y / h + 1 / 2, z, 1)
+            projection[10] = 1;
+            projection[12] = 0.5, projection[13] = 0.5, projection[15] = 1;
+        }
+        const std::array<double, 16> view = worldToCamera();
+        std::array<double, 16> m{};
+        for (std::size_t row = 0; row < 4; ++row)
+            for (std::size_t column = 0; column < 4; ++column)
+                for (std::size_t k = 0; k < 4; ++k)
+                    m[4 * row + column] += view[4 * row + k] * projection[4 * k + column];
+        return m;
+    }
 
   private:
     Projection projection_;

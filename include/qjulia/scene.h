@@ -26,6 +26,8 @@ struct ImageDesc {
     int height = 360;
     int samples = 1;  // per pixel; > 1 = stratified jittered anti-aliasing
     uint64_t seed = 0;
+    // Render only [x0, x1) x [y0, y1) of the image (the EXR's data window); none = all of it.
+    std::optional<std::array<int, 4>> crop;
 };
 
 enum class Projection { Perspective, Orthographic };
@@ -89,6 +91,7 @@ struct MaterialDesc {
 };
 
 struct FractalDesc {
+    std::string name = "fractal";  // the Cryptomatte matte's name
     FractalParams<double> params;  // formula, power, c, z0, iterations, bailout, slice, rotation
     double detail = 1;             // hit threshold in pixel footprints
     MaterialDesc material;
@@ -97,8 +100,12 @@ struct FractalDesc {
 
 // ---- More objects ([[object]]): surfaces traced by Embree, and further fractals -------------
 
+// Normals and texture coordinates are per vertex, as the file gives them (empty when it gives
+// none): a triangle interpolates those of its corners.
 struct TriangleMesh {
     std::vector<Vec3<float>> positions;
+    std::vector<Vec3<float>> normals;       // unit; empty, or one per position
+    std::vector<std::array<float, 2>> uvs;  // empty, or one per position
     std::vector<std::array<uint32_t, 3>> triangles;
 };
 
@@ -106,6 +113,7 @@ enum class ObjectType { Plane, Sphere, Box, Mesh, Fractal };
 
 struct ObjectDesc {
     ObjectType type = ObjectType::Plane;
+    std::string name;  // the Cryptomatte matte's name; the reader gives "sphere1" and so on
     Transform transform;
     MaterialDesc material;
     // Plane, in object space: through `point`, facing `normal`; size > 0 makes it a size x size
@@ -143,6 +151,9 @@ struct LightDesc {
 struct BackgroundDesc {
     Vec3<double> top{0.05, 0.06, 0.08};
     Vec3<double> bottom{0.05, 0.06, 0.08};
+    // Transparent film: the background adds nothing to the primary rays, alpha is the coverage
+    // by geometry, and RGBA is premultiplied. Reflections still see the background.
+    bool transparent = false;
 };
 
 struct RenderDesc {
@@ -165,11 +176,15 @@ struct OutputDesc {
     std::string path = "out/render.exr";
     std::vector<std::string> aovs;    // knownAovs()
     std::string compression = "zip";  // EXR: zip, zip:1 .. zip:9, zips, piz, rle, none
+    int cryptomatteLevels = 6;        // ID/coverage ranks in the Cryptomatte layer (2 a layer)
+    int bitDepth = 8;                 // PNG and TIFF: 8 or 16 bits a channel
 };
 
 struct Scene {
     std::string sourcePath;  // the file it came from
-    std::string sourceText;  // its text, hashed into the image metadata
+    // The scene as rendered, every override applied, as TOML that reads back to this scene: what
+    // an image embeds (and hashes), and what `qjulia render --from` renders again.
+    std::string renderedText;
     ImageDesc image;
     CameraDesc camera;
     FractalDesc fractal;
@@ -182,8 +197,8 @@ struct Scene {
 
 // The AOV names a scene may ask for, in channel order.
 inline const std::vector<std::string>& knownAovs() {
-    static const std::vector<std::string> names{"Z",     "N",      "P",      "id", "iterations",
-                                                "steps", "albedo", "shadow", "ao"};
+    static const std::vector<std::string> names{
+        "Z", "N", "P", "id", "iterations", "steps", "albedo", "shadow", "ao", "uv", "cryptomatte"};
     return names;
 }
 

@@ -110,6 +110,7 @@ Plan makePlan(const AnimateArgs& args) {
         const Scene scene = scene::sceneFor(plan.sequence, item);
         (void)prepareFractal(scene.fractal.params);
         io::checkImageSize(plan.pattern->pattern(), scene.image.width, scene.image.height);
+        io::checkBitDepth(plan.pattern->pattern(), scene.output.bitDepth);
         const double planned =
             plannedBytes(scene, render::RenderOptions{}, scene.image.width, scene.image.height,
                          scene.image.height, 3, {plan.pattern->pattern()}, threads);
@@ -134,7 +135,7 @@ FrameState inspectItem(const Plan& plan, int item, std::string* why) {
         return FrameState::Stale;
     }
     const io::ImageStamp stamp = io::inspectImage(path);
-    const std::string hash = io::hashText(scene::sceneFor(plan.sequence, item).sourceText);
+    const std::string hash = io::hashText(scene::sceneFor(plan.sequence, item).renderedText);
     std::string problem;
     if (!stamp.complete)
         problem = "unreadable: " + stamp.problem;

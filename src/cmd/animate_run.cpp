@@ -14,6 +14,7 @@
 #include "src/cmd/console.h"
 #include "src/cmd/memory.h"
 #include "src/cmd/signals.h"
+#include "src/cmd/write_request.h"
 #include "src/io/image_writer.h"
 #include "src/render/renderer.h"
 
@@ -130,14 +131,16 @@ class SequenceRun {
         frame.path = pathOf(item);
         frame.started = Clock::now();
         frame.scene = std::make_shared<const Scene>(scene::sceneFor(plan_.sequence, item));
-        frame.record = {item, "", frame.path, host_, shard_, io::hashText(frame.scene->sourceText),
-                        "",   0,  ""};
+        frame.record = {item,  "",     frame.path,
+                        host_, shard_, io::hashText(frame.scene->renderedText),
+                        "",    0,      ""};
         {
             std::lock_guard<std::mutex> lock(totalsMutex_);
             totals_.sceneSeconds += secondsSince(frame.started);
         }
         render::RenderOptions options;
         options.kernel = plan_.kernel;
+        options.crop = render::cropOf(*frame.scene);
         options.cancel = &installStopSignals();
         auto stats = std::make_shared<render::RenderStats>();
         frame.pixels = std::make_shared<const render::Framebuffer>(
@@ -150,21 +153,12 @@ class SequenceRun {
     // On the writer thread: the frame's file, its manifest record, its progress line.
     void writeItem(RenderedFrame& frame) {
         const Scene& scene = *frame.scene;
-        io::WriteRequest request;
+        io::WriteRequest request = writeRequestFor(scene);
         request.framebuffer = frame.pixels.get();
-        request.fullWidth = scene.image.width;
-        request.fullHeight = scene.image.height;
-        request.aovs = scene.output.aovs;
-        request.compression = scene.output.compression;
-        request.exposure = scene.render.exposure;
-        request.filmic = scene.render.filmic;
-        request.metadata = {QJULIA_VERSION,
-                            frame.record.sceneHash,
-                            scene.sourceText,
-                            frame.stats->kernelName,
-                            frame.stats->seconds,
-                            frame.item,
-                            plan_.sequence.label(frame.item)};
+        request.metadata.kernel = frame.stats->kernelName;
+        request.metadata.renderSeconds = frame.stats->seconds;
+        request.metadata.frame = frame.item;
+        request.metadata.label = plan_.sequence.label(frame.item);
         const Clock::time_point step = Clock::now();
         const double stepCpu = threadCpuSeconds();
         anim::FrameRecord& record = frame.record;

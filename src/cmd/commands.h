@@ -15,8 +15,9 @@ int runInfo();
 
 struct RenderArgs {
     std::string scenePath;
-    std::string output;   // overrides [output] path
-    std::string preview;  // a second, 8-bit image of the same render
+    std::string fromImage;  // instead of scenePath: the scene an EXR or PNG embeds
+    std::string output;     // overrides [output] path
+    std::string preview;    // a second, 8-bit image of the same render
     int width = 0, height = 0, samples = 0, threads = 0;
     std::string kernel = "auto";
     std::vector<std::string> sets;

@@ -30,7 +30,12 @@ int main(int argc, char** argv) {
 
     RenderArgs render;
     CLI::App* renderCommand = app.add_subcommand("render", "Render a scene file to an image");
-    renderCommand->add_option("scene", render.scenePath, "Scene file (TOML)")->required();
+    CLI::Option* sceneOption =
+        renderCommand->add_option("scene", render.scenePath, "Scene file (TOML)");
+    renderCommand
+        ->add_option("--from", render.fromImage,
+                     "Render the scene an EXR or PNG of qjulia embeds, as it was rendered")
+        ->excludes(sceneOption);
     renderCommand->add_option("-o,--output", render.output,
                               "Output image (.exr, .png, .jpg, .tif)");
     renderCommand->add_option("--preview", render.preview,
@@ -54,7 +59,8 @@ int main(int argc, char** argv) {
     renderCommand->footer(
         "Example:\n"
         "  qjulia render scenes/default.toml -o out/c.exr --width 1920 --height 1080 \\\n"
-        "      --set 'fractal.c=[-0.4,0.6,0,0]' --preview out/c.png\n\n"
+        "      --set 'fractal.c=[-0.4,0.6,0,0]' --preview out/c.png\n"
+        "  qjulia render --from out/c.exr -o out/again.exr\n\n"
         "Exit codes: 0 ok, 1 render or I/O failure, 2 bad input, 130/143 interrupted.\n"
         "Manual: man qjulia; scene keys: docs/scene-format.md.");
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "src/cmd/write_request.h"
 #include "src/io/image_writer.h"
 
 namespace qjulia::cmd {
@@ -64,16 +65,16 @@ double plannedBytes(const Scene& scene, const render::RenderOptions& options, in
     // its libraries, oneTBB's and Embree's arenas; a thread's stack and tile scratch are well
     // under 2 MiB; Embree's BVH and our copy of a mesh take about 150 bytes a triangle.
     constexpr double kProcessBytes = 24.0 * (1 << 20), kThreadBytes = 2.0 * (1 << 20);
-    constexpr double kTriangleBytes = 160, kVertexBytes = 12;
+    constexpr double kTriangleBytes = 160, kVertexBytes = 12, kUvBytes = 8;
     double bytes = kProcessBytes + double(threads) * kThreadBytes;
     bytes += double(bandsHeld) * double(bandRows) * width * render::bytesPerPixel(scene, options);
     for (const ObjectDesc& object : scene.objects)
         if (object.mesh)
-            bytes += double(object.mesh->triangles.size()) * kTriangleBytes +
-                     double(object.mesh->positions.size()) * kVertexBytes;
-    io::WriteRequest request;
-    request.aovs = scene.output.aovs;
-    request.compression = scene.output.compression;
+            bytes +=
+                double(object.mesh->triangles.size()) * kTriangleBytes +
+                double(object.mesh->positions.size() + object.mesh->normals.size()) * kVertexBytes +
+                double(object.mesh->uvs.size()) * kUvBytes;
+    io::WriteRequest request = writeRequestFor(scene);
     bool module = false;
     for (const std::string& path : outputs) {
         bytes += double(io::streamBytes(path, request, width, height, bandRows));

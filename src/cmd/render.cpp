@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -13,6 +14,8 @@
 #include "src/cmd/input_errors.h"
 #include "src/cmd/memory.h"
 #include "src/cmd/signals.h"
+#include "src/cmd/write_request.h"
+#include "src/io/image_reader.h"
 #include "src/io/image_writer.h"
 #include "src/render/renderer.h"
 #include "src/scene/scene_loader.h"
@@ -57,17 +60,50 @@ class Progress {
 
 // ---- The steps of a render ------------------------------------------------------------------
 
+// The command line's changes to the scene, as overrides: --set, and the flags that stand for
+// scene keys. As overrides they are part of the scene as rendered, which the image embeds.
+std::vector<scene::Override> overridesOf(const RenderArgs& args) {
+    std::vector<scene::Override> overrides;
+    for (const std::string& s : args.sets) overrides.push_back({s, ""});
+    if (args.width > 0)
+        overrides.push_back(
+            {fmt::format("image.width={}", args.width), fmt::format("--width {}", args.width)});
+    if (args.height > 0)
+        overrides.push_back(
+            {fmt::format("image.height={}", args.height), fmt::format("--height {}", args.height)});
+    if (args.samples > 0)
+        overrides.push_back(
+            {fmt::format("image.samples={}", args.samples), fmt::format("--spp {}", args.samples)});
+    if (!args.crop.empty())
+        overrides.push_back({fmt::format("image.crop=[{}]", fmt::join(args.crop, ", ")),
+                             fmt::format("--crop {}", fmt::join(args.crop, " "))});
+    if (!args.output.empty())
+        overrides.push_back({"output.path=" + scene::tomlString(args.output), "-o " + args.output});
+    return overrides;
+}
+
+// The scene of `render --from IMAGE`: the one the image embeds (the scene as it was rendered),
+// with this command line's overrides on top. Writing over the image it came from is refused.
+Scene sceneFromImage(const RenderArgs& args) {
+    const std::string text = io::embeddedScene(args.fromImage);
+    Scene scene = scene::parseScene(text, args.fromImage + " (its scene)", overridesOf(args));
+    std::error_code error;
+    if (std::filesystem::equivalent(scene.output.path, args.fromImage, error))
+        throw std::invalid_argument(fmt::format(
+            "--from {}: the scene would write over the image it comes from; give -o OUT",
+            args.fromImage));
+    return scene;
+}
+
 // The scene as the flags make it, and how to render it. Everything is checked before any pixel
 // is computed: kOk, or the error has been printed and this is the exit code.
 int readRender(const RenderArgs& args, Scene& scene, render::RenderOptions& options) {
-    const int input = readInput(args.scenePath, [&] {
-        std::vector<scene::Override> overrides;
-        for (const std::string& s : args.sets) overrides.push_back({s});
-        scene = scene::loadScene(args.scenePath, overrides);
-        if (args.width > 0) scene.image.width = args.width;
-        if (args.height > 0) scene.image.height = args.height;
-        if (args.samples > 0) scene.image.samples = args.samples;
-        if (!args.output.empty()) scene.output.path = args.output;
+    const std::string& source = args.fromImage.empty() ? args.scenePath : args.fromImage;
+    const int input = readInput(source, [&] {
+        if (args.scenePath.empty() == args.fromImage.empty())
+            throw std::invalid_argument("give a scene file, or --from IMAGE, but not both");
+        scene = args.fromImage.empty() ? scene::loadScene(args.scenePath, overridesOf(args))
+                                       : sceneFromImage(args);
         (void)prepareFractal(scene.fractal.params);  // the kernels' own checks, before any work
         (void)io::formatForPath(scene.output.path);
         if (!args.preview.empty()) (void)io::formatForPath(args.preview);
@@ -77,21 +113,13 @@ int readRender(const RenderArgs& args, Scene& scene, render::RenderOptions& opti
                                                     fmt::join(availableKernelNames(), ", ")));
     });
     if (input != kOk) return input;
-    if (!args.crop.empty()) {
-        const auto& c = args.crop;
-        options.crop = {c[0], c[1], c[2], c[3]};
-        if (c[0] < 0 || c[1] < 0 || c[2] > scene.image.width || c[3] > scene.image.height ||
-            c[0] >= c[2] || c[1] >= c[3]) {
-            say(stderr, "qjulia: error: --crop {} {} {} {} is not inside the {}x{} image\n", c[0],
-                c[1], c[2], c[3], scene.image.width, scene.image.height);
-            return kBadInput;
-        }
-    }
+    options.crop = render::cropOf(scene);
     // A format's own limits are bad input too, found before any work.
     const int width = options.crop.width() > 0 ? options.crop.width() : scene.image.width;
     const int height = options.crop.height() > 0 ? options.crop.height() : scene.image.height;
-    return readInput(args.scenePath, [&] {
+    return readInput(source, [&] {
         io::checkImageSize(scene.output.path, width, height);
+        io::checkBitDepth(scene.output.path, scene.output.bitDepth);
         if (!args.preview.empty()) io::checkImageSize(args.preview, width, height);
     });
 }
@@ -123,21 +151,12 @@ int checkMemory(const RenderArgs& args, const Scene& scene, const render::Render
 
 // Everything the files need but the pixels.
 io::WriteRequest writeRequestFor(const Scene& scene, const render::RenderOptions& options) {
-    io::WriteRequest request;
-    request.fullWidth = scene.image.width;
-    request.fullHeight = scene.image.height;
-    request.originX = options.crop.width() > 0 ? options.crop.x0 : 0;
-    request.originY = options.crop.width() > 0 ? options.crop.y0 : 0;
-    request.aovs = scene.output.aovs;
-    request.compression = scene.output.compression;
-    request.exposure = scene.render.exposure;
-    request.filmic = scene.render.filmic;
+    io::WriteRequest request = cmd::writeRequestFor(scene);
     const Kernel kernel = options.kernel;
-    const std::string kernelUsed =
+    request.metadata.kernel =
         kernelName(kernel.target == Kernel::kAuto ? bestSimdKernel() : kernel);
-    request.metadata = {
-        QJULIA_VERSION, io::hashText(scene.sourceText), scene.sourceText, kernelUsed, -1, -1, ""};
-    request.cancel = options.cancel;  // SIGINT stops a band's write too
+    request.metadata.renderSeconds = -1;  // known once the render is done
+    request.cancel = options.cancel;      // SIGINT stops a band's write too
     return request;
 }
 
@@ -158,8 +177,11 @@ int renderAndWrite(const RenderArgs& args, const Scene& scene, const render::Ren
     std::vector<std::string> paths{scene.output.path};
     if (!args.preview.empty()) paths.push_back(args.preview);
     auto openFiles = [&] {
-        for (const std::string& path : paths)
-            files.push_back(std::make_unique<io::ImageStream>(path, request, width, height));
+        for (const std::string& path : paths) {
+            io::WriteRequest forPath = request;
+            if (files.size() == 1) forPath.bitDepth = 8;  // the preview
+            files.push_back(std::make_unique<io::ImageStream>(path, forPath, width, height));
+        }
     };
     const auto start = std::chrono::steady_clock::now();
     try {

@@ -4,7 +4,8 @@ qjulia_add_room(io
     SOURCES image_format.cpp image_writer.cpp exr_file.cpp half_pack.cpp image_reader.cpp srgb.cpp
             oiio_module.cpp png_file.cpp
     ROOMS util
-    PRIVATE OpenEXR::OpenEXR PNG::PNG hwy::hwy fmt::fmt ${CMAKE_DL_LIBS})
+    PRIVATE OpenEXR::OpenEXR PNG::PNG hwy::hwy fmt::fmt nlohmann_json::nlohmann_json
+            ${CMAKE_DL_LIBS})
 # The float-to-half conversion is Highway, with the kernels' target list.
 set_source_files_properties(half_pack.cpp PROPERTIES
     COMPILE_OPTIONS "-ffp-contract=off" COMPILE_DEFINITIONS "${QJULIA_HWY_DEFINITIONS}")
@@ -16,7 +17,7 @@ file(RELATIVE_PATH QJULIA_OIIO_MODULE_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}
      ${CMAKE_INSTALL_FULL_LIBDIR}/qjulia)
 set_property(SOURCE oiio_module.cpp APPEND PROPERTY COMPILE_DEFINITIONS
              QJULIA_OIIO_MODULE_FROM_BIN="${QJULIA_OIIO_MODULE_FROM_BIN}")
-add_library(qjulia_oiio MODULE oiio/module.cpp oiio/eight_bit_writer.cpp oiio/contact_sheet.cpp)
+add_library(qjulia_oiio MODULE oiio/module.cpp oiio/display_writer.cpp oiio/contact_sheet.cpp)
 target_include_directories(qjulia_oiio PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_oiio PRIVATE qjulia_math OpenImageIO::OpenImageIO)
 set_target_properties(qjulia_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

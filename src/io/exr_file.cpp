@@ -10,6 +10,7 @@
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfIntAttribute.h>
 #include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStandardAttributes.h>
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenEXR/ImfThreading.h>
 #include <fmt/format.h>
@@ -20,10 +21,12 @@
 #include <cerrno>
 #include <cstring>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <thread>
 #include <vector>
 
 #include "src/io/half_pack.h"
+#include "src/util/cryptomatte.h"
 
 namespace qjulia::io {
 
@@ -86,39 +89,86 @@ struct AovChannel {
     int stride, offset;  // floats per pixel, and this channel's index among them
 };
 
-std::vector<AovChannel> aovChannels(const std::vector<std::string>& aovs) {
-    using FB = util::Framebuffer;
+// The Cryptomatte layer's name, as Blender and Arnold call an object layer.
+constexpr const char* kCryptoLayer = "CryptoObject";
+
+// Channel names per AOV: 3-vectors as .X/.Y/.Z or .R/.G/.B, uv as .U/.V, and Cryptomatte's
+// ranks as CryptoObject00.R (rank 0's id), .G (its coverage), .B, .A (rank 1's), then
+// CryptoObject01 and on, as its specification lays them out.
+std::vector<AovChannel> aovChannels(const std::vector<std::string>& aovs, int cryptomatteLevels) {
     std::vector<AovChannel> c;
-    auto add3 = [&](const char* prefix, util::PixelBuffer FB::*buffer, const char* const* names) {
-        for (int i = 0; i < 3; ++i) c.push_back({std::string(prefix) + names[i], buffer, 3, i});
-    };
-    static const char* const xyz[] = {".X", ".Y", ".Z"};
-    static const char* const rgb[] = {".R", ".G", ".B"};
     for (const std::string& aov : aovs) {
-        if (aov == "Z") c.push_back({"Z", &FB::depth, 1, 0});
-        if (aov == "N") add3("N", &FB::normal, xyz);
-        if (aov == "P") add3("P", &FB::position, xyz);
-        if (aov == "id") c.push_back({"id", &FB::id, 1, 0});
-        if (aov == "iterations") c.push_back({"iterations", &FB::iterations, 1, 0});
-        if (aov == "steps") c.push_back({"steps", &FB::steps, 1, 0});
-        if (aov == "albedo") add3("albedo", &FB::albedo, rgb);
-        if (aov == "shadow") c.push_back({"shadow", &FB::shadow, 1, 0});
-        if (aov == "ao") c.push_back({"ao", &FB::ao, 1, 0});
+        if (aov == "id") {
+            c.push_back({"id", &util::Framebuffer::id, 1, 0});
+            continue;
+        }
+        const auto* entry = std::find_if(util::kAovBuffers.begin(), util::kAovBuffers.end(),
+                                         [&](const util::AovBuffer& b) { return b.name == aov; });
+        if (entry == util::kAovBuffers.end()) continue;
+        const int floats = int(util::aovFloats(*entry, cryptomatteLevels));
+        const char* suffixes = aov == "N" || aov == "P" ? "XYZ" : aov == "uv" ? "UV" : "RGBA";
+        for (int i = 0; i < floats; ++i) {
+            std::string name;
+            if (aov == "cryptomatte")
+                name = fmt::format("{}{:02d}.{}", kCryptoLayer, i / 4, "RGBA"[i % 4]);
+            else if (floats == 1)
+                name = aov;
+            else
+                name = fmt::format("{}.{}", aov, suffixes[i]);
+            c.push_back({name, entry->buffer, floats, i});
+        }
     }
     return c;
 }
 
-std::size_t fileBytesPerPixel(const std::vector<std::string>& aovs) {
-    return 4 * sizeof(uint16_t) + aovChannels(aovs).size() * sizeof(float);
+Imath::M44f matrix(const std::array<double, 16>& m) {
+    Imath::M44f out;
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) out[r][c] = float(m[std::size_t(4 * r + c)]);
+    return out;
+}
+
+// What compositors read: OpenEXR's camera matrices and chromaticities, the lens in ours, and
+// Cryptomatte's layer description with its manifest.
+void addCompositingAttributes(Imf::Header& header, const WriteRequest& request) {
+    // Linear Rec.709 primaries with a D65 white point: what the renderer's RGB is.
+    Imf::addChromaticities(header, Imf::Chromaticities());
+    if (const auto& camera = request.metadata.camera) {
+        Imf::addWorldToCamera(header, matrix(camera->worldToCamera));
+        Imf::addWorldToNDC(header, matrix(camera->worldToNdc));
+        header.insert("qjulia:projection",
+                      Imf::StringAttribute(camera->orthographic ? "orthographic" : "perspective"));
+        if (camera->orthographic)
+            header.insert("qjulia:viewHeight", Imf::FloatAttribute(float(camera->viewHeight)));
+        else
+            header.insert("qjulia:fov", Imf::FloatAttribute(float(camera->fov)));
+        header.insert("qjulia:aperture", Imf::FloatAttribute(float(camera->aperture)));
+        header.insert("qjulia:focusDistance", Imf::FloatAttribute(float(camera->focusDistance)));
+    }
+    if (std::find(request.aovs.begin(), request.aovs.end(), "cryptomatte") == request.aovs.end())
+        return;
+    nlohmann::ordered_json manifest = nlohmann::ordered_json::object();
+    for (const std::string& name : request.metadata.matteNames)
+        manifest[name] = util::cryptomatteHex(util::cryptomatteId(name));
+    const std::string prefix = "cryptomatte/" + util::cryptomatteKey(kCryptoLayer) + "/";
+    header.insert(prefix + "name", Imf::StringAttribute(kCryptoLayer));
+    header.insert(prefix + "hash", Imf::StringAttribute("MurmurHash3_32"));
+    header.insert(prefix + "conversion", Imf::StringAttribute("uint32_to_float32"));
+    header.insert(prefix + "manifest", Imf::StringAttribute(manifest.dump()));
+}
+
+std::size_t fileBytesPerPixel(const std::vector<std::string>& aovs, int cryptomatteLevels) {
+    return 4 * sizeof(uint16_t) + aovChannels(aovs, cryptomatteLevels).size() * sizeof(float);
 }
 
 // OpenEXR's threads for a crop this wide: one per core, fewer when the line buffers (two per
 // thread, each a block raw plus the compressor's two working copies) would pass the budget, and
 // none (compressing on the caller) when asked to.
-int exrThreads(int width, const std::vector<std::string>& aovs, Imf::Compression method) {
+int exrThreads(int width, const std::vector<std::string>& aovs, int cryptomatteLevels,
+               Imf::Compression method) {
     if (encodeOnCaller.load()) return 0;
-    const std::size_t block =
-        std::size_t(linesPerBlock(method)) * std::size_t(width) * fileBytesPerPixel(aovs);
+    const std::size_t block = std::size_t(linesPerBlock(method)) * std::size_t(width) *
+                              fileBytesPerPixel(aovs, cryptomatteLevels);
     const std::size_t fit = kLineBufferBudget / std::max<std::size_t>(1, 2 * 3 * block);
     const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
     return int(std::min(fit, cores));
@@ -175,7 +225,7 @@ ExrWriter::ExrWriter(std::FILE* file, const std::string& name, const WriteReques
     : state_(std::make_unique<State>()) {
     State& s = *state_;
     s.name = name;
-    s.aovs = aovChannels(request.aovs);
+    s.aovs = aovChannels(request.aovs, request.cryptomatteLevels);
     const CompressionChoice compression = compressionFor(request.compression);
     s.dataWindow = Imath::Box2i({request.originX, request.originY},
                                 {request.originX + width - 1, request.originY + height - 1});
@@ -195,8 +245,10 @@ ExrWriter::ExrWriter(std::FILE* file, const std::string& name, const WriteReques
         header.insert("qjulia:renderSeconds", Imf::FloatAttribute(float(m.renderSeconds)));
     if (m.frame >= 0) header.insert("qjulia:frame", Imf::IntAttribute(m.frame));
     if (!m.label.empty()) header.insert("qjulia:label", Imf::StringAttribute(m.label));
+    addCompositingAttributes(header, request);
 
-    const int threads = exrThreads(width, request.aovs, compression.method);
+    const int threads =
+        exrThreads(width, request.aovs, request.cryptomatteLevels, compression.method);
     s.compression = compression.method;
     s.threads = threads;
     if (threads > 0) {
@@ -256,15 +308,25 @@ void ExrWriter::finish() {
         throw IoError(fmt::format("cannot write {}: {}", state_->name, std::strerror(error)));
 }
 
-std::size_t exrWriterBytes(int width, int bandRows, const std::vector<std::string>& aovs,
-                           const std::string& compression) {
-    const Imf::Compression method = compressionFor(compression).method;
-    const std::size_t block =
-        std::size_t(linesPerBlock(method)) * std::size_t(width) * fileBytesPerPixel(aovs);
-    const int threads = exrThreads(width, aovs, method);
+std::size_t exrWriterBytes(int width, int bandRows, const WriteRequest& request) {
+    const Imf::Compression method = compressionFor(request.compression).method;
+    const std::size_t block = std::size_t(linesPerBlock(method)) * std::size_t(width) *
+                              fileBytesPerPixel(request.aovs, request.cryptomatteLevels);
+    const int threads = exrThreads(width, request.aovs, request.cryptomatteLevels, method);
     const std::size_t lineBuffers = std::max(1, 2 * threads);
     return std::size_t(bandRows) * std::size_t(width) * 4 * sizeof(uint16_t) +
            lineBuffers * 3 * block;
+}
+
+std::string exrScene(const std::string& path) {
+    try {
+        Imf::InputFile in(path.c_str());
+        if (auto* scene = in.header().findTypedAttribute<Imf::StringAttribute>("qjulia:scene"))
+            return scene->value();
+        return "";
+    } catch (const std::exception& e) {
+        throw std::runtime_error(fmt::format("cannot read {}: {}", path, e.what()));
+    }
 }
 
 ImageStamp inspectExr(const std::string& path) {

@@ -38,13 +38,16 @@ class ExrWriter {
     std::unique_ptr<State> state_;
 };
 
-// The bytes an EXR writer holds at once for a width-pixel crop with `aovs`, beside the band's
-// own buffers: the half RGBA of a band of `bandRows`, and OpenEXR's line buffers (each a block
-// of scan lines, raw and compressed, one pair per thread and then some).
-std::size_t exrWriterBytes(int width, int bandRows, const std::vector<std::string>& aovs,
-                           const std::string& compression);
+// The bytes an EXR writer holds at once for a width-pixel crop with the request's AOVs, beside the
+// band's own buffers: the half RGBA of a band of `bandRows`, and OpenEXR's line buffers (each a
+// block of scan lines, raw and compressed, one pair per thread and then some).
+std::size_t exrWriterBytes(int width, int bandRows, const WriteRequest& request);
 
 // Whether `path` opens as an EXR and every line block reads back, with its qjulia attributes.
 ImageStamp inspectExr(const std::string& path);
+
+// The qjulia:scene attribute of an EXR, from its header alone; empty when it has none. Throws
+// std::runtime_error naming the file when it cannot be read as an EXR.
+std::string exrScene(const std::string& path);
 
 }  // namespace qjulia::io

@@ -32,4 +32,11 @@ void checkImageSize(const std::string& path, int width, int height) {
             path, kJpegLimit, width, height));
 }
 
+void checkBitDepth(const std::string& path, int bitDepth) {
+    if (bitDepth == 16 && formatForPath(path) == ImageFormat::Jpeg)
+        throw UsageError(fmt::format(
+            "{}: a JPEG holds 8 bits a channel, and output.bit_depth is 16; write .png or .tif",
+            path));
+}
+
 }  // namespace qjulia::io

@@ -15,4 +15,8 @@ ImageFormat formatForPath(const std::string& path);
 // `path` asks for: JPEG stops at 65500 pixels a side (libjpeg's limit).
 void checkImageSize(const std::string& path, int width, int height);
 
+// Throws UsageError when `path`'s format cannot hold `bitDepth` bits a channel ([output]
+// bit_depth): 16 is for PNG and TIFF; JPEG holds 8, and EXR is half and float whatever it says.
+void checkBitDepth(const std::string& path, int bitDepth);
+
 }  // namespace qjulia::io

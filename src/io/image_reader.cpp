@@ -1,6 +1,7 @@
 // src/io/image_reader.cpp
 #include "src/io/image_reader.h"
 
+#include <fmt/format.h>
 #include <qjulia/error.h>
 
 #include <stdexcept>
@@ -25,6 +26,18 @@ ImageStamp inspectImage(const std::string& path) {
         stamp.problem = e.what();
         return stamp;
     }
+}
+
+std::string embeddedScene(const std::string& path) {
+    const ImageFormat format = formatForPath(path);
+    if (format != ImageFormat::Exr && format != ImageFormat::Png)
+        throw std::invalid_argument(
+            fmt::format("--from {}: only EXR and PNG images carry their scene", path));
+    const std::string text = format == ImageFormat::Exr ? exrScene(path) : pngScene(path);
+    if (text.empty())
+        throw std::invalid_argument(
+            fmt::format("--from {}: the image holds no qjulia scene (qjulia:scene)", path));
+    return text;
 }
 
 }  // namespace qjulia::io

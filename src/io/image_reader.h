@@ -16,4 +16,9 @@ struct ImageStamp {
 // PNG through libpng, JPEG and TIFF through the OpenImageIO module.
 ImageStamp inspectImage(const std::string& path);
 
+// The scene as rendered that an EXR (qjulia:scene) or PNG (its qjulia:scene text) of qjulia
+// embeds. Throws std::invalid_argument when the image has none or is of another format,
+// std::runtime_error naming the file when it cannot be read.
+std::string embeddedScene(const std::string& path);
+
 }  // namespace qjulia::io

@@ -48,9 +48,10 @@ struct ImageStream::State {
     std::vector<unsigned char> encoded;
     std::unique_ptr<ExrWriter> exr;
     std::unique_ptr<PngWriter> png;
-    std::unique_ptr<EightBitWriter> eightBit;  // JPEG and TIFF; after `encoded`, its output
-    int channels = 4;                          // of the 8-bit image
-    // One band of the 8-bit image; not zeroed first (a vector's resize would be).
+    std::unique_ptr<DisplayImageWriter> display;  // JPEG and TIFF; after `encoded`, its output
+    int channels = 4;                             // of the display image
+    int bytesPerSample = 1;                       // 2 at 16 bits
+    // One band of the display image; not zeroed first (a vector's resize would be).
     std::unique_ptr<unsigned char[]> bytes;
     std::size_t bytesSize = 0;
 
@@ -62,7 +63,7 @@ struct ImageStream::State {
     bool close() {
         exr.reset();
         png.reset();
-        eightBit.reset();
+        display.reset();
         if (!file) return true;
         int error = 0;
         if (std::fflush(file) != 0)
@@ -98,7 +99,7 @@ ImageStream::ImageStream(const std::string& path, const WriteRequest& request, i
 
     file_ = std::make_unique<util::AtomicFile>(path);
     const std::string& temporary = file_->temporaryPath();
-    // TIFF is written by libtiff itself, by name (see EightBitImageSpec).
+    // TIFF is written by libtiff itself, by name (see DisplayImageSpec).
     if (format_ != ImageFormat::Tiff) {
         state_->file = std::fopen(temporary.c_str(), "wb");
         if (!state_->file)
@@ -111,16 +112,19 @@ ImageStream::ImageStream(const std::string& path, const WriteRequest& request, i
             state_->exr = std::make_unique<ExrWriter>(state_->file, path, request, width, height);
             return;
         }
-        EightBitImageSpec spec;
+        DisplayImageSpec spec;
         spec.format = format_;
         spec.width = width;
         spec.height = height;
         spec.channels = state_->channels = format_ == ImageFormat::Jpeg ? 3 : 4;
+        spec.bitDepth = format_ == ImageFormat::Jpeg ? 8 : request.bitDepth;
+        state_->bytesPerSample = spec.bitDepth / 8;
         spec.temporaryPath = temporary;
         spec.file = state_->file;
         spec.memory = format_ == ImageFormat::Jpeg ? &state_->encoded : nullptr;
         spec.software = "qjulia " + request.metadata.version;
         spec.sceneHash = request.metadata.sceneHash;
+        if (format_ == ImageFormat::Png) spec.sceneText = request.metadata.sceneText;
         spec.frame = request.metadata.frame;
         spec.label = request.metadata.label;
         if (format_ == ImageFormat::Png) {
@@ -128,8 +132,8 @@ ImageStream::ImageStream(const std::string& path, const WriteRequest& request, i
             return;
         }
         std::string why;
-        state_->eightBit = oiio->openEightBit(spec, &why);
-        if (!state_->eightBit) throw IoError(fmt::format("cannot write {}: {}", path, why));
+        state_->display = oiio->openDisplayImage(spec, &why);
+        if (!state_->display) throw IoError(fmt::format("cannot write {}: {}", path, why));
     } catch (...) {
         abandon();
         throw;
@@ -145,26 +149,53 @@ void ImageStream::abandon() {
     if (file_) file_->abandon();
 }
 
+namespace {
+
+// The display image's samples of a band: exposed, tone-mapped and sRGB-encoded colour with
+// straight alpha, as PNG and TIFF define their alpha (the renderer's RGBA is premultiplied;
+// JPEG, without alpha, keeps the colour over black). 8 bits through the exact table, 16 through
+// the curve itself.
+template <typename Sample>
+void displaySamples(const util::Framebuffer& band, int channels, double exposure, bool useFilmic,
+                    Sample* out) {
+    const std::size_t pixels = std::size_t(band.width) * band.height;
+    const SrgbBytes& srgb = srgbBytes();
+    const bool straight = channels == 4;
+    for (std::size_t p = 0; p < pixels; ++p) {
+        const float alpha = std::clamp(band.rgba[4 * p + 3], 0.f, 1.f);
+        const float unpremultiply = straight && alpha > 0 && alpha < 1 ? 1 / alpha : 1;
+        for (int a = 0; a < 3; ++a) {
+            float c = band.rgba[4 * p + a] * unpremultiply * float(exposure);
+            if (useFilmic) c = filmic(c);
+            if constexpr (sizeof(Sample) == 1)
+                out[p * channels + a] = srgb(c);
+            else
+                out[p * channels + a] = Sample(std::lround(toSrgb(c) * 65535));
+        }
+        if (straight) {
+            constexpr float top = sizeof(Sample) == 1 ? 255.f : 65535.f;
+            out[p * channels + 3] = Sample(std::lround(alpha * top));
+        }
+    }
+}
+
+}  // namespace
+
 void ImageStream::write(const util::Framebuffer& band, int y) {
     if (state_->exr) return state_->exr->write(band, y, cancel_);
     const std::size_t pixels = std::size_t(band.width) * band.height;
     const int channels = state_->channels;
-    if (state_->bytesSize < pixels * channels) {
-        state_->bytes.reset(new unsigned char[pixels * channels]);
-        state_->bytesSize = pixels * channels;
+    const std::size_t sampleBytes = std::size_t(state_->bytesPerSample);
+    if (state_->bytesSize < pixels * channels * sampleBytes) {
+        state_->bytes.reset(new unsigned char[pixels * channels * sampleBytes]);
+        state_->bytesSize = pixels * channels * sampleBytes;
     }
     unsigned char* bytes = state_->bytes.get();
-    const SrgbBytes& srgb = srgbBytes();
-    for (std::size_t p = 0; p < pixels; ++p) {
-        for (int a = 0; a < 3; ++a) {
-            const float exposed = band.rgba[4 * p + a] * float(exposure_);
-            bytes[p * channels + a] = srgb(filmic_ ? filmic(exposed) : exposed);
-        }
-        if (channels == 4)
-            bytes[p * channels + 3] = static_cast<unsigned char>(
-                std::lround(std::clamp(band.rgba[4 * p + 3], 0.f, 1.f) * 255));
-    }
-    const std::size_t rowBytes = std::size_t(band.width) * channels;
+    if (sampleBytes == 1)
+        displaySamples(band, channels, exposure_, filmic_, bytes);
+    else
+        displaySamples(band, channels, exposure_, filmic_, reinterpret_cast<uint16_t*>(bytes));
+    const std::size_t rowBytes = std::size_t(band.width) * channels * sampleBytes;
     for (int row = 0; row < band.height; row += kSliceRows) {
         if (cancel_ && cancel_->load()) throw Interrupted();
         const int rows = std::min(kSliceRows, band.height - row);
@@ -174,15 +205,15 @@ void ImageStream::write(const util::Framebuffer& band, int y) {
             continue;
         }
         errno = 0;
-        if (!state_->eightBit->writeRows(y + row, rows, slice)) throw eightBitError();
+        if (!state_->display->writeRows(y + row, rows, slice)) throw displayError();
     }
 }
 
 // The module's message, and the system's reason where a write set one: libtiff's own says
 // "Write error at scanline 160", not that the disk is full.
-IoError ImageStream::eightBitError() const {
+IoError ImageStream::displayError() const {
     const int error = errno;
-    std::string why = state_->eightBit->error();
+    std::string why = state_->display->error();
     if (error != 0) why += fmt::format(" ({})", std::strerror(error));
     return IoError(fmt::format("cannot write {}: {}", path_, why));
 }
@@ -194,7 +225,7 @@ void ImageStream::commit() {
         state_->png->finish();
     } else {
         errno = 0;
-        if (!state_->eightBit->close()) throw eightBitError();
+        if (!state_->display->close()) throw displayError();
     }
     // The encoded JPEG, into the file; close() below reports a failed write.
     if (!state_->encoded.empty() && state_->file)
@@ -207,16 +238,17 @@ void ImageStream::commit() {
 
 std::size_t streamBytes(const std::string& path, const WriteRequest& request, int width, int height,
                         int bandRows) {
-    const std::size_t band = std::size_t(width) * std::size_t(bandRows);
+    const std::size_t sampleBytes = request.bitDepth == 16 ? 2 : 1;
+    const std::size_t band = std::size_t(width) * std::size_t(bandRows) * sampleBytes;
     switch (formatForPath(path)) {
         case ImageFormat::Exr:
-            return kFileBufferBytes +
-                   exrWriterBytes(width, bandRows, request.aovs, request.compression);
+            return kFileBufferBytes + exrWriterBytes(width, bandRows, request);
         case ImageFormat::Png:
             return kFileBufferBytes + 4 * band;
         // The encoded image, at most about a byte a pixel at quality 92.
         case ImageFormat::Jpeg:
-            return kFileBufferBytes + 3 * band + std::size_t(width) * std::size_t(height);
+            return kFileBufferBytes + 3 * band / sampleBytes +
+                   std::size_t(width) * std::size_t(height);
         case ImageFormat::Tiff:
             return 4 * band + (std::size_t(4) << 20);  // libtiff's strips
     }

@@ -10,8 +10,10 @@
 
 #include <qjulia/error.h>
 
+#include <array>
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -22,11 +24,25 @@
 
 namespace qjulia::io {
 
+// The camera as compositors rebuild it from an EXR (OpenEXR's standard attributes and ours).
+struct CameraMetadata {
+    std::array<double, 16> worldToCamera{}, worldToNdc{};  // Camera::worldToCamera(), ...
+    bool orthographic = false;
+    double fov = 0;            // vertical, degrees (perspective)
+    double viewHeight = 0;     // world units (orthographic)
+    double aperture = 0;       // thin-lens diameter; 0 = pinhole
+    double focusDistance = 0;  // along the view axis
+};
+
 struct ImageMetadata {
     std::string version, sceneHash, sceneText, kernel;
     double renderSeconds = 0;
     int frame = -1;     // an animation frame or sweep variant: qjulia:frame
     std::string label;  // what it is in its sequence ("fractal.c.x=0.25"): qjulia:label
+    std::optional<CameraMetadata> camera;
+    // The Cryptomatte manifest's names (the scene's fractal and objects), for the
+    // "cryptomatte" AOV.
+    std::vector<std::string> matteNames;
 };
 
 struct WriteRequest {
@@ -35,6 +51,8 @@ struct WriteRequest {
     int originX = 0, originY = 0;       // the crop's corner: the EXR data window's origin
     std::vector<std::string> aovs;      // for EXR
     std::string compression = "zip";    // for EXR
+    int cryptomatteLevels = 6;          // for EXR's "cryptomatte" AOV
+    int bitDepth = 8;                   // PNG and TIFF: 8 or 16
     double exposure = 1;                // for 8-bit formats
     bool filmic = false;                // 8-bit formats: the filmic curve before sRGB
     ImageMetadata metadata;
@@ -76,7 +94,7 @@ class ImageStream {
 
   private:
     void abandon();
-    IoError eightBitError() const;
+    IoError displayError() const;
     struct State;
     std::string path_;
     std::unique_ptr<util::AtomicFile> file_;

@@ -9,8 +9,10 @@
 #include <png.h>
 #include <qjulia/error.h>
 
+#include <bit>
 #include <csetjmp>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -53,7 +55,7 @@ struct PngWriter::State {
     PngErrors errors;
     png_structp png = nullptr;
     png_infop info = nullptr;
-    int width = 0, channels = 4;
+    int width = 0, channels = 4, bytesPerSample = 1;
 
     ~State() {
         if (png) png_destroy_write_struct(&png, &info);
@@ -63,12 +65,13 @@ struct PngWriter::State {
     }
 };
 
-PngWriter::PngWriter(const std::string& name, const EightBitImageSpec& spec)
+PngWriter::PngWriter(const std::string& name, const DisplayImageSpec& spec)
     : state_(std::make_unique<State>()) {
     State& s = *state_;
     s.name = name;
     s.width = spec.width;
     s.channels = spec.channels;
+    s.bytesPerSample = spec.bitDepth / 8;
     s.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &s.errors, onError, onWarning);
     if (!s.png) throw IoError(fmt::format("cannot write {}: libpng could not start", name));
     s.info = png_create_info_struct(s.png);
@@ -80,9 +83,12 @@ PngWriter::PngWriter(const std::string& name, const EightBitImageSpec& spec)
         {"Software", &spec.software}, {"qjulia:sceneHash", &spec.sceneHash}};
     if (spec.frame >= 0) texts.push_back({"qjulia:frame", &frame});
     if (!spec.label.empty()) texts.push_back({"qjulia:label", &spec.label});
+    // The scene as rendered, zlib-compressed (zTXt), for `qjulia render --from`.
+    if (!spec.sceneText.empty()) texts.push_back({"qjulia:scene", &spec.sceneText});
     std::vector<png_text> chunks(texts.size());
     for (std::size_t i = 0; i < texts.size(); ++i) {
-        chunks[i].compression = PNG_TEXT_COMPRESSION_NONE;
+        chunks[i].compression = texts[i].second == &spec.sceneText ? PNG_TEXT_COMPRESSION_zTXt
+                                                                   : PNG_TEXT_COMPRESSION_NONE;
         chunks[i].key = const_cast<char*>(texts[i].first);
         chunks[i].text = const_cast<char*>(texts[i].second->c_str());
         chunks[i].text_length = texts[i].second->size();
@@ -94,15 +100,18 @@ PngWriter::PngWriter(const std::string& name, const EightBitImageSpec& spec)
     png_textp text = chunks.data();
     const int textCount = int(chunks.size());
     const png_uint_32 width = png_uint_32(spec.width), height = png_uint_32(spec.height);
+    const int depth = spec.bitDepth;
     if (!pngCall(png, [=] {
             png_set_write_fn(png, file, writeToFile, flushNothing);
             png_set_compression_level(png, 1);
             png_set_filter(png, 0, PNG_FILTER_UP);
-            png_set_IHDR(png, info, width, height, 8, colour, PNG_INTERLACE_NONE,
+            png_set_IHDR(png, info, width, height, depth, colour, PNG_INTERLACE_NONE,
                          PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
             png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
             png_set_text(png, info, text, textCount);
             png_write_info(png, info);
+            // PNG's 16-bit samples are big-endian; ours are the machine's.
+            if (depth == 16 && std::endian::native == std::endian::little) png_set_swap(png);
         }))
         s.fail();
 }
@@ -112,7 +121,7 @@ PngWriter::~PngWriter() = default;
 void PngWriter::writeRows(int rows, const unsigned char* pixels) {
     State& s = *state_;
     png_structp png = s.png;
-    const std::size_t rowBytes = std::size_t(s.width) * s.channels;
+    const std::size_t rowBytes = std::size_t(s.width) * s.channels * s.bytesPerSample;
     if (!pngCall(png, [=] {
             for (int r = 0; r < rows; ++r)
                 png_write_row(png, const_cast<png_bytep>(pixels + std::size_t(r) * rowBytes));
@@ -141,6 +150,32 @@ struct PngReading {
 };
 
 }  // namespace
+
+std::string pngScene(const std::string& path) {
+    PngReading r;
+    r.file = std::fopen(path.c_str(), "rb");
+    if (!r.file)
+        throw std::runtime_error(fmt::format("cannot read {}: {}", path, std::strerror(errno)));
+    r.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &r.errors, onError, onWarning);
+    if (r.png) r.info = png_create_info_struct(r.png);
+    if (!r.info) throw std::runtime_error(fmt::format("cannot read {}: out of memory", path));
+    png_structp png = r.png;
+    png_infop info = r.info;
+    std::FILE* file = r.file;
+    png_textp text = nullptr;
+    int textCount = 0;
+    // The scene's chunk comes before the image data: the header is all that is read.
+    if (!pngCall(png, [&] {
+            png_init_io(png, file);
+            png_read_info(png, info);
+            png_get_text(png, info, &text, &textCount);
+        }))
+        throw std::runtime_error(fmt::format("cannot read {}: {}", path, r.errors.message));
+    for (int i = 0; i < textCount; ++i)
+        if (std::strcmp(text[i].key, "qjulia:scene") == 0)
+            return std::string(text[i].text, text[i].text_length);
+    return "";
+}
 
 ImageStamp inspectPng(const std::string& path) {
     ImageStamp stamp;

@@ -19,6 +19,7 @@
 #include "src/render/marcher.h"
 #include "src/render/tile.h"
 #include "src/render/tile_scratch.h"
+#include "src/util/cryptomatte.h"
 #include "src/util/thread_edges.h"
 
 namespace qjulia::render {
@@ -76,20 +77,20 @@ PreparedFractal<float> prepareFloatFractal(const FractalParams<double>& p) {
     return prepareFractal(f);
 }
 
+namespace {
+
+bool wantsAov(const Scene& scene, const RenderOptions& options, std::string_view name) {
+    const auto& aovs = scene.output.aovs;
+    return options.allAovs || std::find(aovs.begin(), aovs.end(), name) != aovs.end();
+}
+
+}  // namespace
+
 std::size_t bytesPerPixel(const Scene& scene, const RenderOptions& options) {
     std::size_t floats = 4 + 1;  // RGBA, id
-    for (const auto& [name, channels] : {std::pair<const char*, int>{"Z", 1},
-                                         {"N", 3},
-                                         {"P", 3},
-                                         {"iterations", 1},
-                                         {"steps", 1},
-                                         {"albedo", 3},
-                                         {"shadow", 1},
-                                         {"ao", 1}}) {
-        const auto& aovs = scene.output.aovs;
-        if (options.allAovs || std::find(aovs.begin(), aovs.end(), name) != aovs.end())
-            floats += channels;
-    }
+    for (const util::AovBuffer& aov : util::kAovBuffers)
+        if (wantsAov(scene, options, aov.name))
+            floats += util::aovFloats(aov, scene.output.cryptomatteLevels);
     return floats * sizeof(float);
 }
 
@@ -109,12 +110,17 @@ struct SceneSetup {
     // nothing to trace and is left out.
     std::vector<std::unique_ptr<FractalInstance>> fractals;
     std::vector<const FractalInstance*> fractalOfId;  // by `id`; null for surfaces
+    std::vector<float> matteOfId;                     // Cryptomatte's id of each `id`
     std::optional<embree::Device> device;
     std::optional<embree::Scene> embree;
 };
 
 void setUp(const Scene& scene, const RenderOptions& options, SceneSetup& setup) {
     setup.fractalOfId.assign(kFirstObjectId + scene.objects.size(), nullptr);
+    setup.matteOfId.assign(kFirstObjectId + scene.objects.size(), 0.0f);
+    setup.matteOfId[kFractalId] = util::cryptomatteId(scene.fractal.name);
+    for (std::size_t i = 0; i < scene.objects.size(); ++i)
+        setup.matteOfId[kFirstObjectId + i] = util::cryptomatteId(scene.objects[i].name);
     auto addFractal = [&](int id, const FractalDesc& desc) {
         auto f = std::make_unique<FractalInstance>(id, setup.fractals.size(), desc,
                                                    scene.render.maxSteps, options.kernel);
@@ -143,24 +149,16 @@ void setUp(const Scene& scene, const RenderOptions& options, SceneSetup& setup) 
 // The band's buffers, `fb.width` x `fb.height`: RGBA, id, and the AOVs the scene asks for (all
 // with options.allAovs). Uninitialised (pixel_buffer.h): the tiles write every pixel of each.
 void allocateBand(const Scene& scene, const RenderOptions& options, Framebuffer& fb) {
-    auto wanted = [&](const char* name) {
-        const auto& aovs = scene.output.aovs;
-        return options.allAovs || std::find(aovs.begin(), aovs.end(), name) != aovs.end();
-    };
     const std::size_t pixels = std::size_t(fb.width) * fb.height;
     util::resizeUninitialised(fb.rgba, 4 * pixels);
     util::resizeUninitialised(fb.id, pixels);
-    auto aov = [&](const char* name, PixelBuffer& buffer, std::size_t perPixel) {
-        if (wanted(name)) util::resizeUninitialised(buffer, perPixel * pixels);
-    };
-    aov("Z", fb.depth, 1);
-    aov("N", fb.normal, 3);
-    aov("P", fb.position, 3);
-    aov("iterations", fb.iterations, 1);
-    aov("steps", fb.steps, 1);
-    aov("albedo", fb.albedo, 3);
-    aov("shadow", fb.shadow, 1);
-    aov("ao", fb.ao, 1);
+    for (const util::AovBuffer& aov : util::kAovBuffers) {
+        if (wantsAov(scene, options, aov.name))
+            util::resizeUninitialised(
+                fb.*aov.buffer, util::aovFloats(aov, scene.output.cryptomatteLevels) * pixels);
+        else
+            (fb.*aov.buffer).clear();
+    }
 }
 
 // The tiles of one band over TBB's threads. One job per tile, each with its own stats slot. The
@@ -221,6 +219,7 @@ void renderBands(const Scene& scene, const RenderOptions& options, RenderStats& 
                               camera,
                               setup.fractals,
                               setup.fractalOfId,
+                              setup.matteOfId,
                               options.kernel,
                               setup.embree ? &*setup.embree : nullptr,
                               options.fractalThroughEmbree,

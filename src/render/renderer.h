@@ -29,6 +29,13 @@ struct Crop {
     int height() const { return y1 - y0; }
 };
 
+// The crop a scene's [image] crop asks for; empty (the whole image) without one.
+inline Crop cropOf(const Scene& scene) {
+    if (!scene.image.crop) return {};
+    const auto& c = *scene.image.crop;
+    return {c[0], c[1], c[2], c[3]};
+}
+
 struct RenderOptions {
     Kernel kernel = Kernel::automatic();
     Crop crop;  // empty (the default) means the whole image

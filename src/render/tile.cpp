@@ -100,6 +100,8 @@ bool anyMayReachSurface(const Context& c, const std::vector<Vec3<double>>& origi
 
 // Nearest hits through Embree for everything in `mask`, closer than what each ray hit already.
 void traceEmbree(const Context& c, RaySet& r, unsigned mask, KernelStats& stats) {
+    r.primitive.resize(r.size());
+    r.barycentric.resize(r.size());
     for (std::size_t start = 0; start < r.size(); start += kPacket) {
         const std::size_t count = std::min<std::size_t>(kPacket, r.size() - start);
         if (mask == embree::kSurfaceMask &&
@@ -137,6 +139,8 @@ void traceEmbree(const Context& c, RaySet& r, unsigned mask, KernelStats& stats)
             r.t[i] = packet.ray.tfar[j];
             r.id[i] = int(packet.hit.geomID[j]);
             r.normal[i] = {packet.hit.Ng_x[j], packet.hit.Ng_y[j], packet.hit.Ng_z[j]};
+            r.primitive[i] = packet.hit.primID[j];
+            r.barycentric[i] = {packet.hit.u[j], packet.hit.v[j]};
         }
     }
 }
@@ -233,19 +237,45 @@ void completeFractalHits(const Context& c, const FractalInstance& f, RaySet& r,
     }
 }
 
+// A mesh hit's normal from its corners' normals (smooth shading), on the side of the geometric
+// normal `geometric`, and its texture coordinates; both as the file gives them.
+void interpolateMesh(const ObjectDesc& object, const RaySet& r, std::size_t i,
+                     Vec3<double>& geometric, std::array<float, 2>& uv) {
+    const TriangleMesh& mesh = *object.mesh;
+    const auto& corners = mesh.triangles[r.primitive[i]];
+    const double u = r.barycentric[i][0], v = r.barycentric[i][1], w = 1 - u - v;
+    if (!mesh.normals.empty()) {
+        const Vec3<float>&a = mesh.normals[corners[0]], &b = mesh.normals[corners[1]],
+              &d = mesh.normals[corners[2]];
+        const Vec3<double> local{w * a.x + u * b.x + v * d.x, w * a.y + u * b.y + v * d.y,
+                                 w * a.z + u * b.z + v * d.z};
+        if (length(local) > 0) {
+            Vec3<double> smooth = normalize(rotate(object.transform.rotation, local));
+            if (dot(smooth, geometric) < 0) smooth = -smooth;
+            geometric = smooth;
+        }
+    }
+    if (!mesh.uvs.empty()) {
+        const auto &a = mesh.uvs[corners[0]], &b = mesh.uvs[corners[1]], &d = mesh.uvs[corners[2]];
+        for (int k = 0; k < 2; ++k) uv[k] = float(w * a[k] + u * b[k] + v * d[k]);
+    }
+}
+
 void completeHits(const Context& c, RaySet& r, KernelStats& stats, StageScratch& scratch) {
     const std::size_t n = r.size();
     r.point.resize(n);
     r.albedo.assign(n, Color{0, 0, 0});
     r.smooth.assign(n, 0);
+    r.uv.assign(n, {0, 0});
     for (std::size_t i = 0; i < n; ++i) {
         if (r.id[i] == 0) continue;
         r.point[i] = r.origin[i] + r.direction[i] * r.t[i];
         if (fractalOf(c, r.id[i])) continue;
         const ObjectDesc& object = c.scene.objects[std::size_t(r.id[i] - kFirstObjectId)];
         Vec3<double> normal = normalize(r.normal[i]);
-        if (dot(normal, r.direction[i]) > 0) normal = -normal;
-        r.normal[i] = normal;
+        const bool backFacing = dot(normal, r.direction[i]) > 0;
+        if (object.type == ObjectType::Mesh) interpolateMesh(object, r, i, normal, r.uv[i]);
+        r.normal[i] = backFacing ? -normal : normal;
         r.albedo[i] = surfaceAlbedo(object.material, toObject(object.transform, r.point[i]));
     }
     std::vector<uint32_t>& hits = scratch.hits;
@@ -425,11 +455,15 @@ void ambientOcclusion(const Context& c, const RaySet& r, const std::vector<Sampl
         if (r.id[i] != 0) ao[i] *= float(open[i]) / settings.aoSamples;
 }
 
+// `transparentFilm`: the background adds nothing (primary rays of a scene with a transparent
+// background); the fog's share of a hit becomes transparency, so that compositing over any
+// background fogs toward it.
 void shade(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys, Shaded& out,
-           KernelStats& stats, StageScratch& scratch) {
+           KernelStats& stats, StageScratch& scratch, bool transparentFilm) {
     const Scene& scene = c.scene;
     const std::size_t n = r.size();
     out.color.resize(n);
+    out.alpha.assign(n, 1.0f);
     out.shadow.assign(n, 0);
     LeavingPoints& from = scratch.from;
     from.marched.resize(n);
@@ -448,9 +482,12 @@ void shade(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys
     double totalIntensity = 0;
     for (const LightDesc& light : scene.lights) totalIntensity += light.intensity;
     for (std::size_t i = 0; i < n; ++i) {
-        const Color sky = background(scene.background, r.direction[i]);
+        const Color sky =
+            transparentFilm ? Color{0, 0, 0} : background(scene.background, r.direction[i]);
         if (r.id[i] == 0) {
+            // A glow is light without coverage: it adds to RGB, not to alpha.
             out.color[i] = sky + scene.render.glowColor * (1 - double(r.openness[i]));
+            if (transparentFilm) out.alpha[i] = 0;
             continue;
         }
         const MaterialDesc& m = materialOf(c, r.id[i]);
@@ -479,6 +516,7 @@ void shade(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys
         out.shadow[i] = totalIntensity > 0 ? float(lit / totalIntensity) : 1.0f;
         const double fog = std::exp(-scene.render.fogDensity * r.t[i]);
         out.color[i] = shaded * fog + sky * (1 - fog);
+        if (transparentFilm) out.alpha[i] = float(fog);
     }
 }
 
@@ -507,7 +545,7 @@ void reflect(const Context& c, const RaySet& primary, const std::vector<SampleKe
     if (bounce.size() == 0) return;
     traceEmbree(c, bounce, embree::kEverythingMask, stats);
     completeHits(c, bounce, stats, stage);
-    shade(c, bounce, bounceKeys, bounced, stats, stage);
+    shade(c, bounce, bounceKeys, bounced, stats, stage, /*transparentFilm=*/false);
     std::size_t k = 0;
     for (std::size_t i = 0; i < primary.size(); ++i) {
         if (primary.id[i] == 0) continue;
@@ -571,6 +609,95 @@ void primaryRays(const Context& c, int tx0, int ty0, int tx1, int ty1, int s, Ra
         }
 }
 
+// ---- Pixels from samples ---------------------------------------------------------------------
+
+// The tile's per-pixel sums over samples of what framebuffer.h says is filtered, and the id each
+// sample hit for Cryptomatte. Only what the framebuffer holds is summed.
+struct PixelSums {
+    TileScratch& s;
+    const Framebuffer& fb;
+    int samples;
+
+    void clear(std::size_t pixels) {
+        s.sum.assign(pixels, Color{0, 0, 0});
+        s.alphaSum.assign(pixels, 0);
+        if (!fb.normal.empty()) s.normalSum.assign(pixels, {0, 0, 0});
+        if (!fb.albedo.empty()) s.albedoSum.assign(pixels, Color{0, 0, 0});
+        if (!fb.shadow.empty()) s.shadowSum.assign(pixels, 0);
+        if (!fb.ao.empty()) s.aoSum.assign(pixels, 0);
+        if (!fb.cryptomatte.empty()) s.sampleIds.resize(pixels * std::size_t(samples));
+    }
+
+    // Sample `sample` of pixel p: ray p of the tile's primary rays.
+    void add(std::size_t p, int sample, const RaySet& rays, const Shaded& shaded) {
+        s.sum[p] += shaded.color[p];
+        s.alphaSum[p] += shaded.alpha[p];
+        if (!fb.cryptomatte.empty()) s.sampleIds[p * std::size_t(samples) + sample] = rays.id[p];
+        if (rays.id[p] == 0) return;
+        if (!fb.normal.empty()) s.normalSum[p] += rays.normal[p];
+        if (!fb.albedo.empty()) s.albedoSum[p] += rays.albedo[p];
+        if (!fb.shadow.empty()) s.shadowSum[p] += shaded.shadow[p];
+        if (!fb.ao.empty()) s.aoSum[p] += shaded.ao[p];
+    }
+
+    // The averages of pixel p into framebuffer pixel o.
+    void store(const Context& c, std::size_t p, std::size_t o, Framebuffer& out) const {
+        const double n = samples;
+        for (int a = 0; a < 3; ++a) out.rgba[4 * o + a] = float(s.sum[p][a] / n);
+        out.rgba[4 * o + 3] = float(double(s.alphaSum[p]) / n);
+        for (int a = 0; a < 3; ++a) {
+            if (!out.normal.empty()) out.normal[3 * o + a] = float(s.normalSum[p][a] / n);
+            if (!out.albedo.empty()) out.albedo[3 * o + a] = float(s.albedoSum[p][a] / n);
+        }
+        if (!out.shadow.empty()) out.shadow[o] = float(double(s.shadowSum[p]) / n);
+        if (!out.ao.empty()) out.ao[o] = float(double(s.aoSum[p]) / n);
+        if (!out.cryptomatte.empty()) storeMattes(c, p, o, out);
+    }
+
+    // Cryptomatte's ranking filter: the pixel's ids by falling coverage (the share of its samples
+    // that hit each), ties by id so that the order is the same on every run; the background has
+    // none. Ranks beyond the ids found are zero.
+    void storeMattes(const Context& c, std::size_t p, std::size_t o, Framebuffer& out) const {
+        const int* ids = s.sampleIds.data() + p * std::size_t(samples);
+        const std::size_t ranks =
+            out.cryptomatte.size() / (2 * std::size_t(out.width) * out.height);
+        float* slot = out.cryptomatte.data() + 2 * ranks * o;
+        std::fill(slot, slot + 2 * ranks, 0.0f);
+        // Few distinct ids per pixel: counting into a short list beats a map.
+        std::array<std::pair<int, int>, 16> counts{};  // (-count, id)
+        std::size_t distinct = 0;
+        for (int k = 0; k < samples; ++k) {
+            if (ids[k] == 0) continue;
+            std::size_t j = 0;
+            while (j < distinct && counts[j].second != ids[k]) ++j;
+            if (j == distinct) {
+                if (distinct == counts.size()) continue;  // a 17th object in one pixel: unranked
+                counts[distinct++] = {0, ids[k]};
+            }
+            --counts[j].first;
+        }
+        std::sort(counts.begin(), counts.begin() + distinct);
+        for (std::size_t r = 0; r < std::min(ranks, distinct); ++r) {
+            slot[2 * r] = c.matteOfId[std::size_t(counts[r].second)];
+            slot[2 * r + 1] = float(double(-counts[r].first) / samples);
+        }
+    }
+};
+
+// What a pixel's first sample alone gives (framebuffer.h): every buffer, misses included, since
+// they are not zeroed beforehand (pixel_buffer.h).
+void storeFirstSample(const RaySet& rays, std::size_t i, std::size_t o, Framebuffer& fb) {
+    const bool hit = rays.id[i] != 0;
+    if (!fb.steps.empty()) fb.steps[o] = float(rays.steps[i]);
+    fb.id[o] = float(rays.id[i]);
+    if (!fb.depth.empty()) fb.depth[o] = hit ? float(rays.t[i]) : util::kMissDepth;
+    for (int a = 0; a < 3; ++a)
+        if (!fb.position.empty()) fb.position[3 * o + a] = hit ? float(rays.point[i][a]) : 0;
+    if (!fb.iterations.empty()) fb.iterations[o] = hit ? rays.smooth[i] : 0;
+    for (int a = 0; a < 2; ++a)
+        if (!fb.uv.empty()) fb.uv[2 * o + a] = hit ? rays.uv[i][a] : 0;
+}
+
 }  // namespace
 
 // ---- One tile --------------------------------------------------------------------------------
@@ -585,9 +712,9 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
     Shaded& shaded = scratch.shaded;
     std::vector<SampleKey>& keys = scratch.keys;
     std::vector<int>&rayX = scratch.rayX, &rayY = scratch.rayY;
-    std::vector<Color>& sum = scratch.sum;
     StageScratch& stage = scratch.stages[0];
-    sum.assign(tilePixels, Color{0, 0, 0});
+    PixelSums sums{scratch, fb, samples};
+    sums.clear(std::size_t(tilePixels));
 
     // The primary rays' cones: the same for every sample, since they bound whole pixels.
     std::vector<PrimaryBeams>& beams = scratch.beams;
@@ -608,38 +735,21 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
             if (hasSurfaces(c)) traceEmbree(c, rays, embree::kSurfaceMask, stats);
         }
         completeHits(c, rays, stats, stage);
-        shade(c, rays, keys, shaded, stats, stage);
+        shade(c, rays, keys, shaded, stats, stage, scene.background.transparent);
         reflect(c, rays, keys, shaded, stats, scratch);
 
-        // ---- Sums and the AOVs (AOVs from the first sample).
         for (std::size_t i = 0; i < rays.size(); ++i) {
-            sum[i] += shaded.color[i];
+            sums.add(i, s, rays, shaded);
             if (s != 0) continue;
-            const int px = rayX[i] - c.crop.x0;
-            const int py = rayY[i] - c.crop.y0;
-            const std::size_t o = std::size_t(py) * fb.width + px;
-            // Every buffer, misses included: they are not zeroed beforehand (pixel_buffer.h).
-            const bool hit = rays.id[i] != 0;
-            if (!fb.steps.empty()) fb.steps[o] = float(rays.steps[i]);
-            fb.id[o] = float(rays.id[i]);
-            if (!fb.depth.empty())
-                fb.depth[o] = hit ? float(rays.t[i]) : std::numeric_limits<float>::infinity();
-            for (int a = 0; a < 3; ++a) {
-                if (!fb.normal.empty()) fb.normal[3 * o + a] = hit ? float(rays.normal[i][a]) : 0;
-                if (!fb.position.empty())
-                    fb.position[3 * o + a] = hit ? float(rays.point[i][a]) : 0;
-                if (!fb.albedo.empty()) fb.albedo[3 * o + a] = hit ? float(rays.albedo[i][a]) : 0;
-            }
-            if (!fb.iterations.empty()) fb.iterations[o] = hit ? rays.smooth[i] : 0;
-            if (!fb.shadow.empty()) fb.shadow[o] = hit ? shaded.shadow[i] : 0;
-            if (!fb.ao.empty()) fb.ao[o] = hit ? shaded.ao[i] : 0;
+            const std::size_t o =
+                std::size_t(rayY[i] - c.crop.y0) * fb.width + std::size_t(rayX[i] - c.crop.x0);
+            storeFirstSample(rays, i, o, fb);
         }
     }
     for (int y = ty0, p = 0; y < ty1; ++y)
         for (int x = tx0; x < tx1; ++x, ++p) {
             const std::size_t o = std::size_t(y - c.crop.y0) * fb.width + (x - c.crop.x0);
-            for (int a = 0; a < 3; ++a) fb.rgba[4 * o + a] = float(sum[p][a] / samples);
-            fb.rgba[4 * o + 3] = 1;
+            sums.store(c, std::size_t(p), o, fb);
         }
 }
 

@@ -53,6 +53,7 @@ struct Context {
     const Camera& camera;
     const std::vector<std::unique_ptr<FractalInstance>>& fractals;  // those the slice does not miss
     const std::vector<const FractalInstance*>& fractalOfId;         // by `id`; null for surfaces
+    const std::vector<float>& matteOfId;  // Cryptomatte's id float by `id`; 0 for the background
     Kernel kernel;
     const embree::Scene* embree;  // null when the scene has no [[object]]s
     bool fractalThroughEmbree;

@@ -33,17 +33,21 @@ struct RaySet {
     std::vector<int32_t> steps;
     std::vector<float> openness;       // with a glow: 1 - how near the ray passed a fractal
     std::vector<Vec3<double>> normal;  // unit, facing the ray
+    // Embree's triangle and barycentric coordinates of a hit on a surface (traceEmbree).
+    std::vector<uint32_t> primitive;
+    std::vector<std::array<float, 2>> barycentric;
     // completeHits fills these:
     std::vector<Vec3<double>> point;
     std::vector<Color> albedo;
     std::vector<float> smooth;
+    std::vector<std::array<float, 2>> uv;  // a mesh's texture coordinates; 0 elsewhere
 
     std::size_t size() const { return origin.size(); }
     void clear() {
         for (auto* v : {&origin, &direction, &normal, &point}) v->clear();
         for (auto* v : {&epsBase, &epsSlope, &t}) v->clear();
         owner.clear(), id.clear(), steps.clear(), albedo.clear(), smooth.clear();
-        openness.clear();
+        openness.clear(), primitive.clear(), barycentric.clear(), uv.clear();
     }
     void add(const Vec3<double>& o, const Vec3<double>& d, double base, double slope,
              uint32_t ownerRay) {
@@ -62,7 +66,7 @@ struct RaySet {
         t.assign(n, std::numeric_limits<double>::infinity()), id.assign(n, 0), steps.assign(n, 0),
             openness.assign(n, 1);
         normal.assign(n, {0, 0, 0});
-        point.clear(), albedo.clear(), smooth.clear();
+        point.clear(), albedo.clear(), smooth.clear(), uv.clear();
     }
     void set(std::size_t i, const Vec3<double>& o, const Vec3<double>& d, double base, double slope,
              uint32_t ownerRay) {
@@ -89,7 +93,8 @@ struct OcclusionRays {
 
 // What shading makes of a set of rays.
 struct Shaded {
-    std::vector<Color> color;
+    std::vector<Color> color;   // premultiplied by alpha
+    std::vector<float> alpha;   // 1, or with a transparent background the fog's transmittance
     std::vector<float> shadow;  // intensity-weighted light visibility
     std::vector<float> ao;
 };
@@ -135,7 +140,11 @@ struct TileScratch {
     Shaded shaded;
     std::vector<SampleKey> keys;
     std::vector<int> rayX, rayY;
-    std::vector<Color> sum;
+    // The pixels' sums over samples (PixelSums in tile.cpp), and with Cryptomatte the id each
+    // sample of each pixel hit (pixel p's samples at p * samples).
+    std::vector<Color> sum, normalSum, albedoSum;
+    std::vector<float> alphaSum, shadowSum, aoSum;
+    std::vector<int> sampleIds;
     // The primary rays' cones, one per fractal.
     std::vector<PrimaryBeams> beams;
     // The mirror bounce's rays, keys and shading.

@@ -13,7 +13,9 @@
 #include <functional>
 #include <limits>
 #include <sstream>
+#include <unordered_map>
 
+#include "src/scene/polygon.h"
 #include "src/util/files.h"
 
 namespace qjulia::scene {
@@ -66,61 +68,170 @@ bool parseNumber(std::string_view word, T& value) {
 }
 
 void addPolygon(TriangleMesh& mesh, const std::vector<uint32_t>& polygon) {
-    for (std::size_t k = 1; k + 1 < polygon.size(); ++k) {
-        const std::array<uint32_t, 3> t{polygon[0], polygon[k], polygon[k + 1]};
-        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;  // no area
-        mesh.triangles.push_back(t);
-    }
+    triangulatePolygon(mesh.positions, polygon, mesh.triangles);
+}
+
+// A normal as the mesh keeps it: unit, or zero where the file's has no length (the renderer
+// then shades that triangle flat).
+Vec3<float> unitOrZero(const Vec3<float>& n) {
+    const double l = std::sqrt(double(n.x) * n.x + double(n.y) * n.y + double(n.z) * n.z);
+    if (!(l > 0) || !std::isfinite(l)) return {0, 0, 0};
+    return {float(n.x / l), float(n.y / l), float(n.z / l)};
 }
 
 }  // namespace
 
 // ---- OBJ -------------------------------------------------------------------------------------
 
-TriangleMesh parseObj(std::string_view text, const std::string& name) {
-    static const std::vector<std::string_view> ignored{"vt", "vn", "vp", "o",      "g",
-                                                       "s",  "l",  "p",  "usemtl", "mtllib"};
+namespace {
+
+// A face corner's references, 0-based; -1 where the face gives no texture coordinate or normal.
+struct ObjCorner {
+    int64_t position = -1, uv = -1, normal = -1;
+    bool operator==(const ObjCorner&) const = default;
+};
+
+struct ObjCornerHash {
+    std::size_t operator()(const ObjCorner& c) const {
+        // Unsigned: the products wrap, as a hash's should (a signed overflow is undefined).
+        return std::size_t(uint64_t(c.position) * 0x9e3779b97f4a7c15ULL ^
+                           uint64_t(c.uv) * 0x632be59bd9b4e019ULL ^ uint64_t(c.normal));
+    }
+};
+
+// What a file gives before faces pick from it: OBJ indexes positions, texture coordinates and
+// normals separately, per corner.
+struct ObjData {
+    std::vector<Vec3<float>> positions, normals;
+    std::vector<std::array<float, 2>> uvs;
+    std::vector<std::vector<ObjCorner>> faces;
+    bool cornersHaveMore = false;  // some corner names a texture coordinate or a normal
+};
+
+// One number of a statement.
+float objNumber(std::string_view word, const std::function<void(const std::string&)>& fail) {
+    float v = 0;
+    if (!parseNumber(word, v) || !std::isfinite(v))
+        fail(fmt::format("'{}' is not a finite number", printable(word)));
+    return v;
+}
+
+// `index` of a face corner (1-based, or negative from the end) into a list of `count`.
+int64_t objReference(std::string_view word, std::string_view whole, std::size_t count,
+                     const char* what, const std::function<void(const std::string&)>& fail) {
+    long long index = 0;
+    if (!parseNumber(word, index) || index == 0)
+        fail(fmt::format("'{}' is not a {} reference (1-based)", printable(whole), what));
+    const long long n = static_cast<long long>(count);
+    const long long resolved = index > 0 ? index - 1 : n + index;
+    if (resolved < 0 || resolved >= n)
+        fail(fmt::format("{} {} is not defined: {} so far", what, index, n));
+    return resolved;
+}
+
+// "v", "v/vt", "v//vn" or "v/vt/vn".
+ObjCorner objCorner(std::string_view word, const ObjData& data,
+                    const std::function<void(const std::string&)>& fail) {
+    ObjCorner c;
+    const std::size_t first = word.find('/');
+    c.position = objReference(word.substr(0, first), word, data.positions.size(), "vertex", fail);
+    if (first == std::string_view::npos) return c;
+    const std::size_t second = word.find('/', first + 1);
+    const std::string_view uv = word.substr(first + 1, second - first - 1);
+    if (!uv.empty()) c.uv = objReference(uv, word, data.uvs.size(), "texture coordinate", fail);
+    if (second != std::string_view::npos)
+        c.normal = objReference(word.substr(second + 1), word, data.normals.size(), "normal", fail);
+    return c;
+}
+
+// The faces as a mesh. Without texture coordinates and normals the file's vertices are the
+// mesh's; with them, each distinct (position, uv, normal) triple becomes a vertex of its own,
+// since the mesh interpolates one of each per vertex.
+TriangleMesh objMesh(ObjData& data) {
     TriangleMesh mesh;
-    std::size_t pos = 0;
+    std::vector<uint32_t> polygon;
+    if (!data.cornersHaveMore) {
+        mesh.positions = std::move(data.positions);
+        for (const auto& face : data.faces) {
+            polygon.clear();
+            for (const ObjCorner& c : face) polygon.push_back(uint32_t(c.position));
+            addPolygon(mesh, polygon);
+        }
+        return mesh;
+    }
+    bool anyNormal = false, anyUv = false;
+    for (const auto& face : data.faces)
+        for (const ObjCorner& c : face) anyNormal |= c.normal >= 0, anyUv |= c.uv >= 0;
+    std::unordered_map<ObjCorner, uint32_t, ObjCornerHash> vertexOf;
+    for (const auto& face : data.faces) {
+        polygon.clear();
+        for (const ObjCorner& c : face) {
+            auto [at, added] = vertexOf.try_emplace(c, uint32_t(mesh.positions.size()));
+            if (added) {
+                mesh.positions.push_back(data.positions[std::size_t(c.position)]);
+                if (anyNormal)
+                    mesh.normals.push_back(c.normal >= 0 ? data.normals[std::size_t(c.normal)]
+                                                         : Vec3<float>{0, 0, 0});
+                if (anyUv)
+                    mesh.uvs.push_back(c.uv >= 0 ? data.uvs[std::size_t(c.uv)]
+                                                 : std::array<float, 2>{0, 0});
+            }
+            polygon.push_back(at->second);
+        }
+        addPolygon(mesh, polygon);
+    }
+    return mesh;
+}
+
+}  // namespace
+
+TriangleMesh parseObj(std::string_view text, const std::string& name) {
+    static const std::vector<std::string_view> ignored{"vp", "o", "g",      "s",
+                                                       "l",  "p", "usemtl", "mtllib"};
+    ObjData data;
+    std::size_t pos = 0, corners = 0;
     std::string_view line;
     int lineNumber = 0;
-    std::vector<uint32_t> polygon;
     while (nextLine(text, pos, line)) {
         ++lineNumber;
         const std::vector<std::string_view> words = splitWords(line);
         if (words.empty() || words[0].front() == '#') continue;
-        auto fail = [&](const std::string& message) { throw MeshError(name, lineNumber, message); };
-        if (words[0] == "v") {
-            if (words.size() < 4 || words.size() > 5)
-                fail("a vertex is 'v x y z' (with an optional w)");
-            float p[3];
-            for (int a = 0; a < 3; ++a)
-                if (!parseNumber(words[a + 1], p[a]) || !std::isfinite(p[a]))
-                    fail(fmt::format("'{}' is not a finite number", printable(words[a + 1])));
-            if (mesh.positions.size() >= kMaxElements) fail("too many vertices");
-            mesh.positions.push_back({p[0], p[1], p[2]});
+        const std::function<void(const std::string&)> fail = [&](const std::string& message) {
+            throw MeshError(name, lineNumber, message);
+        };
+        if (words[0] == "v" || words[0] == "vn") {
+            const bool normal = words[0] == "vn";
+            if (normal ? words.size() != 4 : (words.size() < 4 || words.size() > 5))
+                fail(normal ? "a normal is 'vn x y z'"
+                            : "a vertex is 'v x y z' (with an optional w)");
+            const Vec3<float> p{objNumber(words[1], fail), objNumber(words[2], fail),
+                                objNumber(words[3], fail)};
+            std::vector<Vec3<float>>& list = normal ? data.normals : data.positions;
+            if (list.size() >= kMaxElements)
+                fail(normal ? "too many normals" : "too many vertices");
+            list.push_back(normal ? unitOrZero(p) : p);
+        } else if (words[0] == "vt") {
+            if (words.size() < 2 || words.size() > 4)
+                fail("a texture coordinate is 'vt u [v [w]]'");
+            const float u = objNumber(words[1], fail);
+            const float v = words.size() > 2 ? objNumber(words[2], fail) : 0;
+            if (words.size() > 3) (void)objNumber(words[3], fail);
+            if (data.uvs.size() >= kMaxElements) fail("too many texture coordinates");
+            data.uvs.push_back({u, v});
         } else if (words[0] == "f") {
             if (words.size() < 4) fail("a face needs at least three vertices");
-            polygon.clear();
+            corners += words.size() - 1;
+            if (corners >= kMaxElements) fail("too many faces");
+            std::vector<ObjCorner>& face = data.faces.emplace_back();
             for (std::size_t k = 1; k < words.size(); ++k) {
-                const std::string_view ref = words[k].substr(0, words[k].find('/'));
-                long long index = 0;
-                if (!parseNumber(ref, index) || index == 0)
-                    fail(fmt::format("'{}' is not a vertex reference (1-based)",
-                                     printable(words[k])));
-                const long long count = static_cast<long long>(mesh.positions.size());
-                const long long resolved = index > 0 ? index - 1 : count + index;
-                if (resolved < 0 || resolved >= count)
-                    fail("vertex " + std::to_string(index) +
-                         " is not defined: " + std::to_string(count) + " vertices so far");
-                polygon.push_back(uint32_t(resolved));
+                face.push_back(objCorner(words[k], data, fail));
+                data.cornersHaveMore |= face.back().uv >= 0 || face.back().normal >= 0;
             }
-            if (mesh.triangles.size() + polygon.size() >= kMaxElements) fail("too many faces");
-            addPolygon(mesh, polygon);
         } else if (std::find(ignored.begin(), ignored.end(), words[0]) == ignored.end()) {
             fail(fmt::format("unknown OBJ statement '{}'", printable(words[0])));
         }
     }
+    TriangleMesh mesh = objMesh(data);
     if (mesh.triangles.empty()) throw MeshError(name, std::max(1, lineNumber), "no faces");
     return mesh;
 }
@@ -333,13 +444,25 @@ PlyHeader readPlyHeader(std::string_view bytes, const std::string& name) {
 }
 
 // Where a mesh's data are among the header's elements: the vertex and face elements, the
-// vertices' x, y and z properties, the faces' index list.
+// vertices' x, y and z properties (and nx, ny, nz; u, v), the faces' index list.
 struct PlyMeshLayout {
     const PlyElement* vertex = nullptr;
     const PlyElement* face = nullptr;
     int axis[3] = {-1, -1, -1};
+    int normal[3] = {-1, -1, -1};
+    int uv[2] = {-1, -1};
     int indices = -1;
+    bool hasNormals() const { return normal[0] >= 0 && normal[1] >= 0 && normal[2] >= 0; }
+    bool hasUvs() const { return uv[0] >= 0 && uv[1] >= 0; }
 };
+
+// The names tools give texture coordinates: Blender and MeshLab write s, t or u, v;
+// texture_u, texture_v appear too.
+int plyUvAxis(const std::string& name) {
+    if (name == "u" || name == "s" || name == "texture_u" || name == "texture_s") return 0;
+    if (name == "v" || name == "t" || name == "texture_v" || name == "texture_t") return 1;
+    return -1;
+}
 
 PlyMeshLayout plyMeshLayout(const PlyHeader& header, const std::string& name) {
     PlyMeshLayout layout;
@@ -350,10 +473,15 @@ PlyMeshLayout plyMeshLayout(const PlyHeader& header, const std::string& name) {
     if (!layout.vertex || !layout.face)
         throw MeshError(name, header.lines, "a mesh needs 'element vertex' and 'element face'");
     const std::vector<PlyProperty>& vertex = layout.vertex->properties;
-    for (std::size_t k = 0; k < vertex.size(); ++k)
-        for (int a = 0; a < 3; ++a)
-            if (vertex[k].name == std::string(1, char('x' + a)) && !vertex[k].isList)
-                layout.axis[a] = int(k);
+    static const char *const axes[] = {"x", "y", "z"}, *const normals[] = {"nx", "ny", "nz"};
+    for (std::size_t k = 0; k < vertex.size(); ++k) {
+        if (vertex[k].isList) continue;
+        for (int a = 0; a < 3; ++a) {
+            if (vertex[k].name == axes[a]) layout.axis[a] = int(k);
+            if (vertex[k].name == normals[a]) layout.normal[a] = int(k);
+        }
+        if (const int a = plyUvAxis(vertex[k].name); a >= 0) layout.uv[a] = int(k);
+    }
     if (layout.axis[0] < 0 || layout.axis[1] < 0 || layout.axis[2] < 0)
         throw MeshError(name, layout.vertex->line, "vertices need x, y and z properties");
     const std::vector<PlyProperty>& face = layout.face->properties;
@@ -366,9 +494,15 @@ PlyMeshLayout plyMeshLayout(const PlyHeader& header, const std::string& name) {
     return layout;
 }
 
-// One list property of an item; a face's index list becomes triangles of `mesh`.
+// The faces' corners, kept until every vertex is read: the header may put faces first, and
+// cutting a polygon needs its corners' positions.
+struct PlyPolygons {
+    std::vector<uint32_t> corners, sizes;
+};
+
+// One list property of an item; a face's index list is kept in `polygons`.
 void readPlyList(PlyReader& reader, const PlyProperty& prop, bool isIndexList,
-                 std::size_t vertexCount, const std::string& where, TriangleMesh& mesh,
+                 std::size_t vertexCount, const std::string& where, PlyPolygons& polygons,
                  std::vector<uint32_t>& polygon) {
     const double n = reader.value(prop.countSize, false, prop.countSigned, where);
     if (n < 0 || n > 1e6 || n != std::floor(n))
@@ -385,12 +519,14 @@ void readPlyList(PlyReader& reader, const PlyProperty& prop, bool isIndexList,
     }
     if (!isIndexList) return;
     if (polygon.size() < 3) reader.fail(where + ": a face needs three vertices");
-    addPolygon(mesh, polygon);
+    polygons.corners.insert(polygons.corners.end(), polygon.begin(), polygon.end());
+    polygons.sizes.push_back(uint32_t(polygon.size()));
 }
 
-// Every item of one element; only vertices' positions and faces' indices are kept.
+// Every item of one element; only vertices' positions, normals and texture coordinates, and
+// faces' indices are kept.
 void readPlyElement(PlyReader& reader, const PlyElement& element, const PlyMeshLayout& layout,
-                    TriangleMesh& mesh) {
+                    TriangleMesh& mesh, PlyPolygons& polygons) {
     // A corrupt count must not allocate: each item takes at least a byte per property.
     std::size_t minimum = 0;
     for (const PlyProperty& p : element.properties)
@@ -402,22 +538,34 @@ void readPlyElement(PlyReader& reader, const PlyElement& element, const PlyMeshL
     std::vector<uint32_t> polygon;
     for (std::size_t item = 0; item < element.count; ++item) {
         const std::string where = element.name + " " + std::to_string(item);
-        float p[3] = {0, 0, 0};
+        float p[3] = {0, 0, 0}, n[3] = {0, 0, 0};
+        std::array<float, 2> uv{0, 0};
         for (std::size_t k = 0; k < element.properties.size(); ++k) {
             const PlyProperty& prop = element.properties[k];
             if (prop.isList) {
                 readPlyList(reader, prop, isFace && int(k) == layout.indices, layout.vertex->count,
-                            where, mesh, polygon);
+                            where, polygons, polygon);
                 continue;
             }
             const double v = reader.value(prop.size, prop.isFloat, prop.isSigned, where);
-            for (int a = 0; a < 3; ++a)
-                if (isVertex && int(k) == layout.axis[a]) p[a] = float(v);
+            if (!isVertex) continue;
+            for (int a = 0; a < 3; ++a) {
+                if (int(k) == layout.axis[a]) p[a] = float(v);
+                if (int(k) == layout.normal[a]) n[a] = float(v);
+            }
+            for (int a = 0; a < 2; ++a)
+                if (int(k) == layout.uv[a]) uv[a] = float(v);
         }
         if (isVertex) {
             if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
                 reader.fail(where + ": the position does not fit a float");
             mesh.positions.push_back({p[0], p[1], p[2]});
+            if (layout.hasNormals()) mesh.normals.push_back(unitOrZero({n[0], n[1], n[2]}));
+            if (layout.hasUvs()) {
+                if (!std::isfinite(uv[0]) || !std::isfinite(uv[1]))
+                    reader.fail(where + ": the texture coordinate does not fit a float");
+                mesh.uvs.push_back(uv);
+            }
         }
         reader.endItem(where);
     }
@@ -431,7 +579,15 @@ TriangleMesh parsePly(std::string_view bytes, const std::string& name) {
     // Every element in header order: the body is read through, whatever it holds besides.
     PlyReader reader(bytes.substr(header.bodyOffset), header.format, name, header.lines);
     TriangleMesh mesh;
-    for (const PlyElement& element : header.elements) readPlyElement(reader, element, layout, mesh);
+    PlyPolygons polygons;
+    for (const PlyElement& element : header.elements)
+        readPlyElement(reader, element, layout, mesh, polygons);
+    std::vector<uint32_t> polygon;
+    for (std::size_t face = 0, at = 0; face < polygons.sizes.size(); at += polygons.sizes[face++]) {
+        const auto first = polygons.corners.begin() + std::ptrdiff_t(at);
+        polygon.assign(first, first + polygons.sizes[face]);
+        addPolygon(mesh, polygon);
+    }
     if (mesh.triangles.empty()) throw MeshError(name, layout.face->line, "no faces");
     return mesh;
 }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -64,6 +65,21 @@ void readImage(TableReader& t, ImageDesc& image) {
     image.samples = t.integer("samples", image.samples, 1, 4096);
     // Every seed TOML can write: any integer >= 0.
     image.seed = uint64_t(t.integer64("seed", 0, 0, std::numeric_limits<int64_t>::max()));
+    if (const toml::node* n = t.get("crop")) {
+        const std::vector<double> c = t.numbers(*n, "crop", 4);
+        const bool whole = std::all_of(c.begin(), c.end(), [](double v) {
+            return v == std::floor(v) && std::abs(v) <= 65535;
+        });
+        if (!whole) t.fail(*n, "crop", "expected four whole pixel numbers [x0, y0, x1, y1]");
+        const std::array<int, 4> box{int(c[0]), int(c[1]), int(c[2]), int(c[3])};
+        if (box[0] < 0 || box[1] < 0 || box[2] > image.width || box[3] > image.height ||
+            box[0] >= box[2] || box[1] >= box[3])
+            t.fail(*n, "crop",
+                   "must be [x0, y0, x1, y1] with 0 <= x0 < x1 <= width and 0 <= y0 < y1 <= "
+                   "height (" +
+                       std::to_string(image.width) + "x" + std::to_string(image.height) + ")");
+        image.crop = box;
+    }
     t.finish();
 }
 
@@ -176,12 +192,38 @@ void readTransformKeys(TableReader& t, Transform& transform) {
 
 void readFractal(TableReader& t, FractalDesc& f, bool asObject);
 
-void readObject(TableReader& t, ObjectDesc& o, const std::string& sceneFile) {
-    o.type = ObjectType(t.choice("type", -1, {"plane", "sphere", "box", "mesh", "fractal"}));
+const std::vector<std::string>& objectTypeNames() {
+    static const std::vector<std::string> names{"plane", "sphere", "box", "mesh", "fractal"};
+    return names;
+}
+
+// `name`: what the Cryptomatte manifest calls the object. Any non-empty text; names may repeat
+// (objects of one name share a matte, as the specification intends).
+std::string readName(TableReader& t, const std::string& fallback) {
+    const std::string name = t.string("name", fallback);
+    if (name.empty()) t.fail(*t.node("name"), "name", "must not be empty");
+    if (name.size() > 256) t.fail(*t.node("name"), "name", "is longer than 256 characters");
+    return name;
+}
+
+// The mesh file an [[object]]'s path names: relative to the scene file, so scenes and their
+// meshes move together.
+std::filesystem::path meshFile(const std::string& path, const std::string& sceneFile) {
+    std::filesystem::path file(path);
+    if (file.is_relative()) file = std::filesystem::path(sceneFile).parent_path() / file;
+    return file;
+}
+
+// `defaultName`: what the object is called without a `name` key ("sphere2").
+void readObject(TableReader& t, ObjectDesc& o, const std::string& sceneFile,
+                const std::string& defaultName) {
+    o.type = ObjectType(t.choice("type", -1, objectTypeNames()));
     if (int(o.type) < 0)
         t.failTable("every [[object]] needs a type: plane, sphere, box, mesh or fractal");
+    o.name = readName(t, defaultName);
     if (o.type == ObjectType::Fractal) {
         auto fractal = std::make_shared<FractalDesc>();
+        fractal->name = o.name;
         readFractal(t, *fractal, true);
         o.fractal = std::move(fractal);
         return;
@@ -209,9 +251,7 @@ void readObject(TableReader& t, ObjectDesc& o, const std::string& sceneFile) {
             const toml::node* n = t.get("path");
             if (!n) t.failTable("a mesh needs path = \"file.obj\" (or .ply)");
             o.path = t.path("path", "");
-            std::filesystem::path file(o.path);
-            // Relative to the scene file, so scenes and their meshes move together.
-            if (file.is_relative()) file = std::filesystem::path(sceneFile).parent_path() / file;
+            const std::filesystem::path file = meshFile(o.path, sceneFile);
             try {
                 o.mesh = std::make_shared<const TriangleMesh>(loadMesh(file.string()));
             } catch (const MeshError& e) {
@@ -228,6 +268,7 @@ void readObject(TableReader& t, ObjectDesc& o, const std::string& sceneFile) {
 
 // [fractal], or an [[object]] of type "fractal", whose transform keys are the object's own.
 void readFractal(TableReader& t, FractalDesc& f, bool asObject) {
+    if (!asObject) f.name = readName(t, f.name);
     FractalParams<double>& p = f.params;
     p.formula = FractalFormula(t.choice("formula", int(p.formula), {"julia", "mandelbrot"}));
     if (const toml::node* n = t.node("power")) {
@@ -330,6 +371,7 @@ void readBackground(TableReader& t, BackgroundDesc& b) {
     const Vec3<double> color = t.color("color", b.top);
     b.top = t.color("top", color);
     b.bottom = t.color("bottom", t.node("top") && !t.node("bottom") ? b.top : color);
+    b.transparent = t.boolean("transparent", b.transparent);
     t.finish();
 }
 
@@ -353,6 +395,19 @@ void readOutput(TableReader& t, OutputDesc& o) {
         "zip",   "zip:1", "zip:2", "zip:3", "zip:4", "zip:5", "zip:6", "zip:7",
         "zip:8", "zip:9", "zips",  "piz",   "rle",   "none",  "dwaa",  "dwab"};
     o.compression = compressions[t.choice("compression", 0, compressions)];
+    if (const toml::node* n = t.node("cryptomatte_levels")) {
+        o.cryptomatteLevels = t.integer("cryptomatte_levels", o.cryptomatteLevels, 2, 16);
+        if (o.cryptomatteLevels % 2 != 0)
+            t.fail(*n, "cryptomatte_levels", "must be even: each layer holds two ranks");
+    } else {
+        t.get("cryptomatte_levels");
+    }
+    if (const toml::node* n = t.node("bit_depth")) {
+        o.bitDepth = t.integer("bit_depth", o.bitDepth, 8, 16);
+        if (o.bitDepth != 8 && o.bitDepth != 16) t.fail(*n, "bit_depth", "must be 8 or 16");
+    } else {
+        t.get("bit_depth");
+    }
     if (const toml::node* n = t.get("aovs")) {
         const toml::array* a = n->as_array();
         if (!a) t.fail(*n, "aovs", "expected an array of names: " + joinNames(knownAovs()));
@@ -379,7 +434,7 @@ void readOutput(TableReader& t, OutputDesc& o) {
 constexpr std::size_t kMaxCreatedElements = 64;
 
 void applyOverride(toml::table& root, const Override& o) {
-    const std::string origin = "--set " + o.assignment;
+    const std::string origin = o.origin.empty() ? "--set " + o.assignment : o.origin;
     const std::size_t equals = o.assignment.find('=');
     if (equals == std::string::npos || equals == 0)
         throw SceneError(origin, 1, 1, "", "expected key.path=value");
@@ -436,6 +491,27 @@ void applyOverride(toml::table& root, const Override& o) {
     parent->insert_or_assign(parts.back(), *parsed.get("value"));
 }
 
+// The scene as rendered: the file's tables with every override applied, in toml++'s form,
+// without [animation] and [sweep] (an item's values are among the overrides), and with mesh paths
+// made absolute, so that the text renders the same image from wherever it is read.
+std::string renderedText(toml::table root, const std::string& sceneFile) {
+    root.erase("animation");
+    root.erase("sweep");
+    if (toml::array* objects = root["object"].as_array())
+        for (toml::node& node : *objects) {
+            toml::table* object = node.as_table();
+            if (!object || (*object)["type"].value_or(std::string()) != "mesh") continue;
+            if (auto path = (*object)["path"].value<std::string>())
+                object->insert_or_assign("path",
+                                         std::filesystem::absolute(meshFile(*path, sceneFile))
+                                             .lexically_normal()
+                                             .string());
+        }
+    std::ostringstream text;
+    text << toml::toml_formatter(root) << "\n";
+    return text.str();
+}
+
 }  // namespace
 
 // ---- Entry points ----------------------------------------------------------------------------
@@ -451,7 +527,9 @@ Scene parseScene(const std::string& text, const std::string& name,
     }
     // An empty file is almost always a mistake (a truncated copy, the wrong path): say so, rather
     // than render the defaults. `[image]` alone is the way to ask for them.
-    if (root.empty() && overrides.empty())
+    const bool onlyFlags = std::all_of(overrides.begin(), overrides.end(),
+                                       [](const Override& o) { return !o.origin.empty(); });
+    if (root.empty() && onlyFlags)
         throw SceneError(name, 1, 1, "",
                          "the scene file is empty: give at least one table, e.g. [image] for the "
                          "defaults (docs/scene-format.md)");
@@ -459,10 +537,12 @@ Scene parseScene(const std::string& text, const std::string& name,
 
     Scene scene;
     scene.sourcePath = name;
-    // The overrides are part of what was rendered: the text (and its hash) records them too.
-    scene.sourceText = text;
-    for (const Override& o : overrides) scene.sourceText += "\n# --set " + o.assignment;
-    TableReader top(root, "", name);
+    scene.renderedText = renderedText(root, name);
+    std::map<std::string, std::string> flagOrigins;
+    for (const Override& o : overrides)
+        if (!o.origin.empty())
+            flagOrigins[o.assignment.substr(0, o.assignment.find('='))] = o.origin;
+    TableReader top(root, "", name, &flagOrigins);
     if (auto t = top.table("image")) readImage(*t, scene.image);
     if (auto t = top.table("camera")) readCamera(*t, scene.camera);
     if (auto t = top.table("fractal")) readFractal(*t, scene.fractal, false);
@@ -470,7 +550,7 @@ Scene parseScene(const std::string& text, const std::string& name,
         const toml::array* a = lights->as_array();
         if (!a || !a->is_array_of_tables()) top.fail(*lights, "light", "expected [[light]] tables");
         for (std::size_t i = 0; i < a->size(); ++i) {
-            TableReader t(*a->get(i)->as_table(), "light." + std::to_string(i), name);
+            TableReader t(*a->get(i)->as_table(), "light." + std::to_string(i), name, &flagOrigins);
             LightDesc light;
             readLight(t, light);
             scene.lights.push_back(light);
@@ -482,10 +562,13 @@ Scene parseScene(const std::string& text, const std::string& name,
         const toml::array* a = objects->as_array();
         if (!a || !a->is_array_of_tables())
             top.fail(*objects, "object", "expected [[object]] tables");
+        std::map<std::string, int> ofType{{"fractal", 1}};  // [fractal] is the first
         for (std::size_t i = 0; i < a->size(); ++i) {
-            TableReader t(*a->get(i)->as_table(), "object." + std::to_string(i), name);
+            const toml::table& table = *a->get(i)->as_table();
+            TableReader t(table, "object." + std::to_string(i), name, &flagOrigins);
+            const std::string type = table["type"].value_or(std::string("object"));
             ObjectDesc object;
-            readObject(t, object, name);
+            readObject(t, object, name, type + std::to_string(++ofType[type]));
             scene.objects.push_back(std::move(object));
         }
     }
@@ -498,6 +581,12 @@ Scene parseScene(const std::string& text, const std::string& name,
     top.get("sweep");
     top.finish();
     return scene;
+}
+
+std::string tomlString(const std::string& text) {
+    std::ostringstream out;
+    out << toml::value<std::string>(text);
+    return out.str();
 }
 
 std::string readSceneText(const std::string& path) {

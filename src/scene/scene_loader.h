@@ -16,7 +16,13 @@ namespace qjulia::scene {
 // An override from the command line: `key.path=value`, the value in TOML syntax.
 struct Override {
     std::string assignment;
+    // What messages call it ("--width 320"); empty for --set, which messages call
+    // "--set <assignment>". An empty file with only such flags is still an empty file.
+    std::string origin = {};
 };
+
+// `text` as a TOML string value, quoted and escaped: for overrides built from flags.
+std::string tomlString(const std::string& text);
 
 // The text of a scene file. Throws std::runtime_error naming the file when it cannot be read.
 std::string readSceneText(const std::string& path);

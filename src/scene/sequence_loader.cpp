@@ -125,7 +125,7 @@ std::string tomlValue(const std::string& key, const std::vector<double>& value) 
     if (value.size() == 1) return tomlNumber(isIntegerKey(key) ? std::round(value[0]) : value[0]);
     std::vector<std::string> parts;
     for (double v : value) parts.push_back(tomlNumber(v));
-    return "[" + fmt::format("{}", fmt::join(parts, ", ")) + "]";
+    return fmt::format("[{}]", fmt::join(parts, ", "));
 }
 
 // ---- Values in the file ----------------------------------------------------------------------

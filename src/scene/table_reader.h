@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,15 +32,17 @@ inline std::string joinNames(const std::vector<std::string>& names) {
 // reported as unknown with the closest known key.
 class TableReader {
   public:
-    TableReader(const toml::table& table, std::string prefix, const std::string& file)
-        : table_(table), prefix_(std::move(prefix)), file_(file) {}
+    // `flagOrigins`: what messages call the overrides that flags made (qualified key ->
+    // "--crop 0 0 8 8"); the others are "--set <key>".
+    TableReader(const toml::table& table, std::string prefix, const std::string& file,
+                const std::map<std::string, std::string>* flagOrigins = nullptr)
+        : table_(table), prefix_(std::move(prefix)), file_(file), flagOrigins_(flagOrigins) {}
 
     [[noreturn]] void fail(const toml::node& node, const std::string& key,
                            const std::string& message) const {
         const toml::source_region& r = node.source();
         // Values that --set put in carry no position in the file.
-        if (r.begin.line == 0)
-            throw SceneError("--set " + qualified(key), 1, 1, qualified(key), message);
+        if (r.begin.line == 0) throw SceneError(overrideName(key), 1, 1, qualified(key), message);
         throw SceneError(file(r), int(r.begin.line), int(r.begin.column), qualified(key), message);
     }
     [[noreturn]] void failTable(const std::string& message) const { fail(table_, "", message); }
@@ -160,7 +163,7 @@ class TableReader {
         const toml::node* n = get(key);
         if (!n) return std::nullopt;
         if (!n->is_table()) fail(*n, key, "expected a table");
-        return TableReader(*n->as_table(), qualified(key), file_);
+        return TableReader(*n->as_table(), qualified(key), file_, flagOrigins_);
     }
     const toml::node* node(const std::string& key) const { return table_.get(key); }
     const toml::table& raw() const { return table_; }
@@ -172,7 +175,7 @@ class TableReader {
             if (std::find(known_.begin(), known_.end(), name) != known_.end()) continue;
             const std::string guess = closestMatch(name, known_);
             const toml::source_region& r = key.source();
-            const std::string where = r.begin.line == 0 ? "--set " + qualified(name) : file(r);
+            const std::string where = r.begin.line == 0 ? overrideName(name) : file(r);
             throw SceneError(where, std::max(1, int(r.begin.line)),
                              std::max(1, int(r.begin.column)), qualified(name),
                              "unknown key" + (guess.empty() ? std::string("; known keys here: " +
@@ -198,6 +201,12 @@ class TableReader {
         if (!std::isfinite(v)) fail(n, key, "must be a finite number (not NaN or infinity)");
         return v;
     }
+    std::string overrideName(const std::string& key) const {
+        if (flagOrigins_)
+            if (auto at = flagOrigins_->find(qualified(key)); at != flagOrigins_->end())
+                return at->second;
+        return "--set " + qualified(key);
+    }
     std::string file(const toml::source_region& r) const {
         return r.path && !r.path->empty() ? *r.path : file_;
     }
@@ -205,6 +214,7 @@ class TableReader {
     const toml::table& table_;
     std::string prefix_;
     const std::string& file_;
+    const std::map<std::string, std::string>* flagOrigins_;
     std::vector<std::string> known_;
 };
 

@@ -11,13 +11,15 @@ add_executable(qjulia_fuzz_scene scene_fuzz.cpp
     ${PROJECT_SOURCE_DIR}/src/scene/scene_loader.cpp
     ${PROJECT_SOURCE_DIR}/src/scene/sequence_loader.cpp
     ${PROJECT_SOURCE_DIR}/src/scene/mesh_loader.cpp
+    ${PROJECT_SOURCE_DIR}/src/scene/polygon.cpp
     ${PROJECT_SOURCE_DIR}/src/scene/track.cpp)
 target_include_directories(qjulia_fuzz_scene PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_fuzz_scene PRIVATE qjulia_math tomlplusplus::tomlplusplus fmt::fmt)
 target_compile_options(qjulia_fuzz_scene PRIVATE ${fuzz_flags})
 target_link_options(qjulia_fuzz_scene PRIVATE ${fuzz_flags})
 
-add_executable(qjulia_fuzz_mesh mesh_fuzz.cpp ${PROJECT_SOURCE_DIR}/src/scene/mesh_loader.cpp)
+add_executable(qjulia_fuzz_mesh mesh_fuzz.cpp ${PROJECT_SOURCE_DIR}/src/scene/mesh_loader.cpp
+    ${PROJECT_SOURCE_DIR}/src/scene/polygon.cpp)
 target_include_directories(qjulia_fuzz_mesh PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_fuzz_mesh PRIVATE qjulia_math fmt::fmt)
 target_compile_options(qjulia_fuzz_mesh PRIVATE ${fuzz_flags})

@@ -87,11 +87,19 @@ inline void Invariants::scene(const Scene& s) {
     }
 }
 
-// A mesh indexes only its own vertices, all finite, and has at least one triangle.
+// A mesh indexes only its own vertices, all finite, and has at least one triangle; normals and
+// texture coordinates are absent or one per vertex, normals unit or zero, all finite.
 inline void Invariants::mesh(const TriangleMesh& m) {
     QJULIA_REQUIRE(!m.triangles.empty());
     for (const auto& p : m.positions)
         QJULIA_REQUIRE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
+    QJULIA_REQUIRE(m.normals.empty() || m.normals.size() == m.positions.size());
+    QJULIA_REQUIRE(m.uvs.empty() || m.uvs.size() == m.positions.size());
+    for (const auto& n : m.normals) {
+        const double l = std::sqrt(double(n.x) * n.x + double(n.y) * n.y + double(n.z) * n.z);
+        QJULIA_REQUIRE(l == 0 || std::abs(l - 1) < 1e-5);
+    }
+    for (const auto& uv : m.uvs) QJULIA_REQUIRE(std::isfinite(uv[0]) && std::isfinite(uv[1]));
     for (const auto& t : m.triangles)
         for (uint32_t i : t) QJULIA_REQUIRE(i < m.positions.size());
 }

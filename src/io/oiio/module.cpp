@@ -21,7 +21,7 @@ ImageStamp inspect(const std::string& path) {
         return stamp;
     }
     const OIIO::ImageSpec& spec = in->spec();
-    // "qjulia:sceneHash=HEX qjulia:frame=N", the description eight_bit_writer.cpp writes.
+    // "qjulia:sceneHash=HEX qjulia:frame=N", the description display_writer.cpp writes.
     std::istringstream description(spec.get_string_attribute("ImageDescription"));
     for (std::string word; description >> word;) {
         const std::size_t equals = word.find('=');
@@ -49,10 +49,10 @@ std::string libraryVersion() {
 }
 
 // Nothing may escape into the executable (see oiio_module.h): std::bad_alloc included.
-std::unique_ptr<EightBitWriter> openEightBitCaught(const EightBitImageSpec& spec,
-                                                   std::string* error) {
+std::unique_ptr<DisplayImageWriter> openDisplayImageCaught(const DisplayImageSpec& spec,
+                                                           std::string* error) {
     try {
-        return openEightBit(spec, error);
+        return openDisplayImage(spec, error);
     } catch (const std::exception& e) {
         *error = e.what();
         return nullptr;
@@ -80,8 +80,8 @@ bool composeContactSheetCaught(const std::vector<SheetCell>& cells, int columns,
     }
 }
 
-const OiioModule kModule{kOiioModuleInterface, &libraryVersion, &openEightBitCaught, &inspectCaught,
-                         &composeContactSheetCaught};
+const OiioModule kModule{kOiioModuleInterface, &libraryVersion, &openDisplayImageCaught,
+                         &inspectCaught, &composeContactSheetCaught};
 
 }  // namespace
 

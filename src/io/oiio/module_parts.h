@@ -5,7 +5,8 @@
 
 namespace qjulia::io::oiio {
 
-std::unique_ptr<EightBitWriter> openEightBit(const EightBitImageSpec& spec, std::string* error);
+std::unique_ptr<DisplayImageWriter> openDisplayImage(const DisplayImageSpec& spec,
+                                                     std::string* error);
 ImageStamp inspect(const std::string& path);
 bool composeContactSheet(const std::vector<SheetCell>& cells, int columns, double exposure,
                          const std::string& path, std::vector<unsigned char>* encoded,

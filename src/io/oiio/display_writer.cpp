@@ -1,5 +1,5 @@
-// src/io/oiio/eight_bit_writer.cpp: 8-bit JPEG and TIFF through OpenImageIO, streamed in rows,
-// for the module's openEightBit.
+// src/io/oiio/display_writer.cpp: JPEG (8-bit) and TIFF (8- or 16-bit) through OpenImageIO,
+// streamed in rows, for the module's openDisplayImage.
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
@@ -11,14 +11,15 @@ namespace qjulia::io::oiio {
 
 namespace {
 
-class OiioEightBitWriter final : public EightBitWriter {
+class OiioDisplayWriter final : public DisplayImageWriter {
   public:
     std::unique_ptr<OIIO::Filesystem::IOProxy> proxy;
     std::unique_ptr<OIIO::ImageOutput> out;
     std::string why;
+    OIIO::TypeDesc type = OIIO::TypeDesc::UINT8;
 
     bool writeRows(int y, int rows, const unsigned char* pixels) override {
-        if (out->write_scanlines(y, y + rows, 0, OIIO::TypeDesc::UINT8, pixels)) return true;
+        if (out->write_scanlines(y, y + rows, 0, type, pixels)) return true;
         why = out->geterror();
         return false;
     }
@@ -34,8 +35,9 @@ class OiioEightBitWriter final : public EightBitWriter {
 
 }  // namespace
 
-std::unique_ptr<EightBitWriter> openEightBit(const EightBitImageSpec& spec, std::string* error) {
-    auto writer = std::make_unique<OiioEightBitWriter>();
+std::unique_ptr<DisplayImageWriter> openDisplayImage(const DisplayImageSpec& spec,
+                                                     std::string* error) {
+    auto writer = std::make_unique<OiioDisplayWriter>();
     writer->out = OIIO::ImageOutput::create(spec.temporaryPath);
     if (!writer->out) {
         *error = OIIO::geterror();
@@ -48,7 +50,8 @@ std::unique_ptr<EightBitWriter> openEightBit(const EightBitImageSpec& spec, std:
             std::make_unique<OIIO::Filesystem::IOFile>(spec.file, OIIO::Filesystem::IOProxy::Write);
     if (writer->proxy) writer->out->set_ioproxy(writer->proxy.get());
 
-    OIIO::ImageSpec image(spec.width, spec.height, spec.channels, OIIO::TypeDesc::UINT8);
+    writer->type = spec.bitDepth == 16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8;
+    OIIO::ImageSpec image(spec.width, spec.height, spec.channels, writer->type);
     image.attribute("Software", spec.software);
     image.attribute("oiio:ColorSpace", "sRGB");
     // TIFF and JPEG keep no metadata of ours but a description: the stamp --resume checks goes
