@@ -62,6 +62,19 @@ Scene sceneOf(const std::string& text, const std::vector<scene::Override>& sets 
 
 std::size_t pixelsOf(const Framebuffer& fb) { return std::size_t(fb.width) * fb.height; }
 
+// `fb`, rendered from `scene`, written as the command line writes it (cmd::writeRequestFor) to a
+// scratch EXR of this name (left in the temporary folder), and opened by OpenImageIO as a
+// compositor would.
+std::unique_ptr<OIIO::ImageInput> writtenExr(const Scene& scene, const Framebuffer& fb,
+                                             const std::string& name) {
+    io::WriteRequest request = cmd::writeRequestFor(scene);
+    request.framebuffer = &fb;
+    const std::string path = (std::filesystem::temp_directory_path() / name).string();
+    io::writeImage(path, request);
+    auto in = OIIO::ImageInput::open(path);
+    return in;
+}
+
 // ---- Alpha and the filtered AOVs --------------------------------------------------------------
 
 TEST(Compositing, TransparentAlphaIsCoverageWithPremultipliedColour) {
@@ -210,12 +223,7 @@ TEST(Cryptomatte, RankedCoveragesRecoverEachObjectsShare) {
 TEST(Cryptomatte, TheExrCarriesTheLayersAndTheManifest) {
     const Scene s = sceneOf(kThreeObjects);
     const Framebuffer fb = testing::renderForTest(s);
-    io::WriteRequest request = cmd::writeRequestFor(s);
-    request.framebuffer = &fb;
-    const std::string path =
-        (std::filesystem::temp_directory_path() / "qjulia_cryptomatte.exr").string();
-    io::writeImage(path, request);
-    auto in = OIIO::ImageInput::open(path);
+    const auto in = writtenExr(s, fb, "qjulia_cryptomatte.exr");
     ASSERT_TRUE(in);
     const OIIO::ImageSpec& spec = in->spec();
     const std::string key = util::cryptomatteKey("CryptoObject");
@@ -249,7 +257,6 @@ TEST(Cryptomatte, TheExrCarriesTheLayersAndTheManifest) {
         EXPECT_GT(covered, 20.0) << name;
     }
     EXPECT_EQ(spec.channelindex("CryptoObject03.R"), -1);  // six levels: three layers
-    std::filesystem::remove(path);
 }
 
 // ---- The camera ------------------------------------------------------------------------------
@@ -297,13 +304,8 @@ TEST(Compositing, WorldToNdcMapsThePositionAovOntoThePixelCentres) {
 
 TEST(Compositing, TheExrHeaderHasTheCameraAndTheColourSpace) {
     const Scene s = sceneOf(kThreeObjects, {{"camera.aperture=0.1"}, {"camera.fov=35"}});
-    io::WriteRequest request = cmd::writeRequestFor(s);
     const Framebuffer fb = testing::renderForTest(sceneOf(kThreeObjects, {{"image.samples=1"}}));
-    request.framebuffer = &fb;
-    const std::string path =
-        (std::filesystem::temp_directory_path() / "qjulia_camera.exr").string();
-    io::writeImage(path, request);
-    auto in = OIIO::ImageInput::open(path);
+    const auto in = writtenExr(s, fb, "qjulia_camera.exr");
     ASSERT_TRUE(in);
     const OIIO::ImageSpec& spec = in->spec();
     const Camera camera(s.camera, s.image.width, s.image.height);
@@ -321,7 +323,6 @@ TEST(Compositing, TheExrHeaderHasTheCameraAndTheColourSpace) {
     const float* c = static_cast<const float*>(chromaticities->data());
     EXPECT_FLOAT_EQ(c[0], 0.64f);
     EXPECT_FLOAT_EQ(c[6], 0.3127f);
-    std::filesystem::remove(path);
 }
 
 // ---- Meshes ----------------------------------------------------------------------------------

@@ -4,12 +4,14 @@
 #include <oneapi/tbb/global_control.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
 #include "src/render/march_update.h"
 #include "src/render/marcher.h"
 #include "src/render/renderer.h"
+#include "src/render/shading.h"
 #include "src/scene/scene_loader.h"
 #include "tests/render_support.h"
 
@@ -369,6 +371,79 @@ TEST(MarchUpdate, MatchesTheRulesRayByRay) {
     EXPECT_GT(exitsSeen, 1000);
     EXPECT_GT(insideSeen, 300);
     EXPECT_GT(calmVectors, 100);
+}
+
+}  // namespace
+}  // namespace qjulia::render
+
+namespace qjulia::render {
+namespace {
+
+// ---- Filtered textures -----------------------------------------------------------------------
+
+// The box-filtered square wave is the mean of the wave over its box, by brute-force integration,
+// over many seeded boxes of every size, and the wave itself for a box of no width.
+TEST(FilteredChecker, SquareWaveIsTheMeanOverItsBox) {
+    std::mt19937 random(7);
+    std::uniform_real_distribution<double> where(-50, 50), size(0, 3);
+    for (int k = 0; k < 2000; ++k) {
+        const double x = where(random), w = k % 10 == 0 ? 0 : size(random);
+        if (w == 0) {
+            EXPECT_EQ(filteredSquareWave(x, 0), (long(std::floor(x)) & 1) ? -1.0 : 1.0);
+            continue;
+        }
+        constexpr int kSteps = 20000;
+        double sum = 0;
+        for (int s = 0; s < kSteps; ++s) {
+            const double t = x - w + 2 * w * (s + 0.5) / kSteps;
+            sum += (long(std::floor(t)) & 1) ? -1.0 : 1.0;
+        }
+        EXPECT_NEAR(filteredSquareWave(x, w), sum / kSteps, 2e-4) << x << " " << w;
+    }
+}
+
+// A checkered floor running to the horizon: at one sample a pixel, the filtered checker is close
+// to a 256-sample render where the cells are far smaller than a pixel, where the point-sampled
+// checker turns to moire (its error there is measured in docs/performance.md).
+TEST(FilteredChecker, NoMoireTowardTheHorizonAtOneSample) {
+    const char* floor = R"(
+[image]
+width = 96
+height = 48
+[camera]
+position = [0.0, 0.6, 4.0]
+look_at = [0.0, 0.35, -20.0]
+fov = 40.0
+[[object]]
+type = "plane"
+material = { color = [0.9, 0.9, 0.9], checker = [0.1, 0.1, 0.1], checker_size = 0.5 }
+[[light]]
+shadows = false
+)";
+    const Scene one = scene::parseScene(floor, "floor.toml");
+    const Scene many = scene::parseScene(floor, "floor.toml", {{"image.samples=256"}});
+    const Framebuffer a = testing::renderForTest(one), b = testing::renderForTest(many);
+    // Where a cell is a quarter of a pixel or less (beyond 12 units), the image is the cells'
+    // mean: flat, and the 256-sample render's value, where point samples would pick black or
+    // white at random. (Not the row at the horizon, whose pixels are partly sky.)
+    double squared = 0, sum = 0, sumSquares = 0, refSum = 0;
+    int pixels = 0;
+    for (std::size_t p = std::size_t(a.width); p < std::size_t(a.width) * a.height; ++p) {
+        if (a.id[p] != kFirstObjectId || b.depth[p] < 12) continue;
+        if (b.id[p - std::size_t(a.width)] != kFirstObjectId) continue;
+        const double e = double(a.rgba[4 * p]) - b.rgba[4 * p];
+        squared += e * e;
+        sum += a.rgba[4 * p];
+        sumSquares += double(a.rgba[4 * p]) * a.rgba[4 * p];
+        refSum += b.rgba[4 * p];
+        ++pixels;
+    }
+    ASSERT_GT(pixels, 150);
+    const double mean = sum / pixels;
+    // The reference's own noise (256 samples of nearly black-or-white cells) is about 0.02.
+    EXPECT_LT(std::sqrt(squared / pixels), 0.04);
+    EXPECT_NEAR(mean, refSum / pixels, 0.01);
+    EXPECT_LT(std::sqrt(std::max(0.0, sumSquares / pixels - mean * mean)), 0.01);
 }
 
 }  // namespace

@@ -169,13 +169,33 @@ inline Color paletteColor(const MaterialDesc& m, double t) {
     return stops.empty() ? cosinePalette(t, m.color * 1.2) : stopsPalette(t, stops);
 }
 
-// The 3D checker of a surface material at an object-space point.
-inline Color surfaceAlbedo(const MaterialDesc& m, const Vec3<double>& objectPoint) {
+// The mean of the square wave (-1)^floor(t) over [x - w, x + w]: the difference of its integral,
+// a triangle wave, across the box (the box-filtered checker of Apodaca and Gritz, which pbrt-v4
+// uses for its checkerboard). w = 0 is the wave itself.
+inline double filteredSquareWave(double x, double w) {
+    auto integral = [](double t) {
+        const double m = t - 2 * std::floor(t / 2);  // t mod 2, in [0, 2)
+        return m < 1 ? m : 2 - m;
+    };
+    if (w < 1e-9) return (long(std::floor(x)) & 1) ? -1.0 : 1.0;
+    return (integral(x + w) - integral(x - w)) / (2 * w);
+}
+
+// The 3D checker of a surface material at an object-space point, box-filtered over the pixel's
+// footprint there: `halfWidth` is the footprint's half-extent along each object axis. The checker
+// is the product of three square waves, so its box average is the product of theirs: exact, with
+// no moire where cells shrink below a pixel toward the horizon, and the plain checker where the
+// footprint is a point.
+inline Color surfaceAlbedo(const MaterialDesc& m, const Vec3<double>& objectPoint,
+                           const Vec3<double>& halfWidth = {0, 0, 0}) {
     if (!m.checkerColor) return m.color;
     // A hair's offset keeps a plane through a cell boundary (y = 0) from flickering between cells.
     const Vec3<double> q = objectPoint / m.checkerSize + Vec3<double>{1e-7, 1e-7, 1e-7};
-    const long parity = long(std::floor(q.x)) + long(std::floor(q.y)) + long(std::floor(q.z));
-    return (parity & 1) ? *m.checkerColor : m.color;
+    const Vec3<double> w = halfWidth / m.checkerSize;
+    const double wave =
+        filteredSquareWave(q.x, w.x) * filteredSquareWave(q.y, w.y) * filteredSquareWave(q.z, w.z);
+    const double checker = 0.5 * (1 - wave);  // 0: all `color`, 1: all `checker`
+    return m.color * (1 - checker) + *m.checkerColor * checker;
 }
 
 }  // namespace qjulia::render

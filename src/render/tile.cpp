@@ -261,6 +261,31 @@ void interpolateMesh(const ObjectDesc& object, const RaySet& r, std::size_t i,
     }
 }
 
+// The half-extent, along each object axis, of the patch of surface that ray i's share of its pixel
+// covers: two ray differentials a footprint apart, perpendicular to the ray, carried onto the
+// tangent plane at the hit (pbrt's approach). Each of n samples covers 1/sqrt(n) of the pixel
+// (no less than an eighth, as pbrt clamps it), since the samples are averaged too. A grazing
+// hit is held to fifty footprints: its average is the checker's mean long before that.
+Vec3<double> footprintHalfWidth(const Context& c, const RaySet& r, std::size_t i,
+                                const Transform& transform) {
+    const double share = std::max(0.125, 1 / std::sqrt(double(c.scene.image.samples)));
+    const double width = r.footprint(i) * share;
+    const Vec3<double>& d = r.direction[i];
+    const Vec3<double>& n = r.normal[i];
+    const double facing = std::max(std::abs(dot(n, d)), 0.02);
+    Vec3<double> a, b;
+    orthonormalFrame(d, a, b);
+    Vec3<double> half{0, 0, 0};
+    for (const Vec3<double>* offset : {&a, &b}) {
+        // Moving the ray by `offset` moves its hit on the tangent plane by this much (n faces
+        // the ray, so n . d = -facing, and the step is perpendicular to n).
+        const Vec3<double> step = (*offset + d * (dot(n, *offset) / facing)) * (0.5 * width);
+        const Vec3<double> local = rotateFrame(transform.rotation, step) / transform.scale;
+        half += Vec3<double>{std::abs(local.x), std::abs(local.y), std::abs(local.z)};
+    }
+    return half;
+}
+
 void completeHits(const Context& c, RaySet& r, KernelStats& stats, StageScratch& scratch) {
     const std::size_t n = r.size();
     r.point.resize(n);
@@ -276,7 +301,19 @@ void completeHits(const Context& c, RaySet& r, KernelStats& stats, StageScratch&
         const bool backFacing = dot(normal, r.direction[i]) > 0;
         if (object.type == ObjectType::Mesh) interpolateMesh(object, r, i, normal, r.uv[i]);
         r.normal[i] = backFacing ? -normal : normal;
-        r.albedo[i] = surfaceAlbedo(object.material, toObject(object.transform, r.point[i]));
+        if (!object.material.checkerColor) {
+            r.albedo[i] = object.material.color;
+            continue;
+        }
+        Vec3<double> local = toObject(object.transform, r.point[i]);
+        // A plane's hit, exactly on it: Embree's float distance leaves it about 1e-7 off, which
+        // flips a cell where the plane runs along a cell boundary (the floor at y = 0).
+        if (object.type == ObjectType::Plane) {
+            const Vec3<double> n = normalize(object.normal);
+            local = local - n * dot(local - object.point, n);
+        }
+        r.albedo[i] =
+            surfaceAlbedo(object.material, local, footprintHalfWidth(c, r, i, object.transform));
     }
     std::vector<uint32_t>& hits = scratch.hits;
     for (const auto& f : c.fractals) {
