@@ -379,6 +379,47 @@ TEST(MarchUpdate, MatchesTheRulesRayByRay) {
 namespace qjulia::render {
 namespace {
 
+// ---- Sample patterns -------------------------------------------------------------------------
+
+// The first 2^m draws of any pixel and use put one point in every elementary interval of area
+// 2^-m (the (0, 2)-sequence property, which Owen scrambling keeps), for many seeded pixels, uses
+// and draw counts, and the draws of one pixel sample depend on nothing else.
+TEST(SamplePattern, ScrambledSobolStratifiesEveryPowerOfTwo) {
+    for (int pixel = 0; pixel < 40; ++pixel)
+        for (const uint32_t purpose : {uint32_t(kPixelJitter), uint32_t(kLight + 3)})
+            for (const int m : {2, 4, 7, 10}) {
+                const uint32_t n = 1u << m;
+                // n draws as 2^m samples of one, or 2^(m-1) samples of two.
+                for (const uint32_t perSample : {1u, 2u}) {
+                    std::vector<std::pair<double, double>> points;
+                    for (uint32_t k = 0; k < n; ++k) {
+                        double u, v;
+                        SampleKey(99, pixel, 3 * pixel, int(k / perSample))
+                            .uniform2(purpose, k % perSample, perSample, u, v);
+                        ASSERT_GE(u, 0.0);
+                        ASSERT_LT(u, 1.0);
+                        points.push_back({u, v});
+                    }
+                    for (int a = 0; a <= m; ++a) {
+                        const uint32_t columns = 1u << a, rows = n / columns;
+                        std::vector<int> count(n, 0);
+                        for (const auto& [u, v] : points)
+                            ++count[uint32_t(u * columns) * rows + uint32_t(v * rows)];
+                        for (uint32_t cell = 0; cell < n; ++cell)
+                            ASSERT_EQ(count[cell], 1) << "pixel " << pixel << " m " << m << " a "
+                                                      << a << " per sample " << perSample;
+                    }
+                }
+            }
+    // Different pixels and uses scramble differently.
+    double u1, v1, u2, v2, u3, v3;
+    SampleKey(99, 1, 2, 0).uniform2(kLens, 0, 1, u1, v1);
+    SampleKey(99, 2, 1, 0).uniform2(kLens, 0, 1, u2, v2);
+    SampleKey(99, 1, 2, 0).uniform2(kAmbientOcclusion, 0, 1, u3, v3);
+    EXPECT_NE(u1, u2);
+    EXPECT_NE(u1, u3);
+}
+
 // ---- Filtered textures -----------------------------------------------------------------------
 
 // The box-filtered square wave is the mean of the wave over its box, by brute-force integration,

@@ -27,17 +27,58 @@ inline uint64_t mix(uint64_t x) {  // splitmix64's finaliser
 
 inline double unitFromHash(uint64_t h) { return double(h >> 11) * (1.0 / 9007199254740992.0); }
 
-// The random stream of one pixel sample: every number it draws is a hash of the scene's seed,
-// the pixel, the sample and what the number is for, never of the order of work.
+inline uint32_t reverseBits(uint32_t v) {
+    v = (v << 16) | (v >> 16);
+    v = ((v & 0x00ff00ffu) << 8) | ((v & 0xff00ff00u) >> 8);
+    v = ((v & 0x0f0f0f0fu) << 4) | ((v & 0xf0f0f0f0u) >> 4);
+    v = ((v & 0x33333333u) << 2) | ((v & 0xccccccccu) >> 2);
+    return ((v & 0x55555555u) << 1) | ((v & 0xaaaaaaaau) >> 1);
+}
+
+// Point `index` of the first two dimensions of Sobol's sequence, as 32-bit fractions: the van der
+// Corput sequence, and the dimension whose direction numbers are v_k = v_(k-1) ^ (v_(k-1) >> 1).
+// Together a (0, 2)-sequence: the first 2^m points put one in every elementary interval of area
+// 2^-m, however the unit square is cut.
+inline void sobol2(uint32_t index, uint32_t& x, uint32_t& y) {
+    x = reverseBits(index);
+    y = 0;
+    for (uint32_t v = 1u << 31; index; index >>= 1, v ^= v >> 1)
+        if (index & 1) y ^= v;
+}
+
+// Owen's nested uniform scrambling, by Laine and Karras's hash on the reversed bits: each bit of
+// the fraction is flipped by a function of the seed and of the bits above it only, which keeps
+// the sequence's stratification and makes every seed an independent randomisation of it.
+inline uint32_t owenScramble(uint32_t fraction, uint32_t seed) {
+    uint32_t v = reverseBits(fraction);
+    v += seed;
+    v ^= v * 0x6c50b47cu;
+    v ^= v * 0xb82f1e52u;
+    v ^= v * 0xc7afe638u;
+    v ^= v * 0x8d22f6e6u;
+    return reverseBits(v);
+}
+
+// The random numbers of one pixel sample. Every number it draws is a function of the scene's
+// seed, the pixel, the sample and what the number is for, never of the order of work, so images
+// are the same on any thread count, tile, band, crop and shard. Each use draws from the pixel's
+// own Owen-scrambled 2D Sobol sequence (a scramble per pixel and use): sample s takes points
+// s * count .. s * count + count - 1, so the pixel's samples of a use are stratified together,
+// as pbrt's Sobol samplers are, instead of landing independently.
 struct SampleKey {
-    uint64_t key;
-    SampleKey(uint64_t seed, int px, int py, int sample)
-        : key(mix(seed ^ mix(uint64_t(px) << 32 | uint32_t(py)) ^ mix(uint64_t(sample) + 1))) {}
-    // Two uniform numbers in [0, 1) for use `purpose`, draw `index`.
-    void uniform2(uint32_t purpose, uint32_t index, double& u, double& v) const {
-        const uint64_t h = mix(key ^ mix(uint64_t(purpose) << 32 | index));
-        u = unitFromHash(h);
-        v = unitFromHash(mix(h));
+    uint64_t pixel;   // the pixel's stream
+    uint32_t sample;  // which of its samples
+    SampleKey(uint64_t seed, int px, int py, int sampleIndex)
+        : pixel(mix(seed ^ mix(uint64_t(uint32_t(px)) << 32 | uint32_t(py)))),
+          sample(uint32_t(sampleIndex)) {}
+    // Draw `index` of `count` that this sample makes for use `purpose`: two numbers in [0, 1).
+    void uniform2(uint32_t purpose, uint32_t index, uint32_t count, double& u, double& v) const {
+        uint32_t x, y;
+        sobol2(sample * count + index, x, y);
+        const uint64_t scramble = mix(pixel ^ (uint64_t(purpose) << 40));
+        constexpr double kFraction = 1.0 / 4294967296.0;
+        u = owenScramble(x, uint32_t(scramble)) * kFraction;
+        v = owenScramble(y, uint32_t(scramble >> 32)) * kFraction;
     }
 };
 

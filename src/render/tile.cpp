@@ -406,7 +406,7 @@ void lightVisibility(const Context& c, const RaySet& r, const std::vector<Sample
         const LightDisc disc(light, from.traced[i]);
         for (int s = 0; s < samples; ++s) {
             double u, v;
-            keys[r.owner[i]].uniform2(kLight + uint32_t(l), uint32_t(s), u, v);
+            keys[r.owner[i]].uniform2(kLight + uint32_t(l), uint32_t(s), uint32_t(samples), u, v);
             addRay(disc.sample(light, from.traced[i], u, v));
         }
     }
@@ -479,7 +479,8 @@ void ambientOcclusion(const Context& c, const RaySet& r, const std::vector<Sampl
         orthonormalFrame(r.normal[i], a, b);
         for (int s = 0; s < settings.aoSamples; ++s) {
             double u, v;
-            keys[r.owner[i]].uniform2(kAmbientOcclusion, uint32_t(s), u, v);
+            keys[r.owner[i]].uniform2(kAmbientOcclusion, uint32_t(s), uint32_t(settings.aoSamples),
+                                      u, v);
             rays.add(from.traced[i], cosineHemisphere(r.normal[i], a, b, u, v), settings.aoRadius,
                      r.footprint(i), mask);
             source.push_back(uint32_t(i));
@@ -625,17 +626,14 @@ void primaryRays(const Context& c, int tx0, int ty0, int tx1, int ty1, int s, Ra
     for (int y = ty0, i = 0; y < ty1; ++y)
         for (int x = tx0; x < tx1; ++x, ++i) {
             const SampleKey key(scene.image.seed, x, y, s);
-            // Stratified jitter: sample s of n falls in cell s of a ceil(sqrt(n))^2 grid.
+            // The pixel's samples are its scrambled Sobol points: stratified at every power of
+            // two, and well spread in between.
             double dx = 0.5, dy = 0.5;
-            if (samples > 1) {
-                const int side = int(std::ceil(std::sqrt(double(samples))));
-                dx = ((s % side) + unitFromHash(key.key)) / side;
-                dy = ((s / side) + unitFromHash(mix(key.key))) / side;
-            }
+            if (samples > 1) key.uniform2(kPixelJitter, 0, 1, dx, dy);
             double lensX = 0, lensY = 0;
             if (c.camera.hasLens()) {
                 double u, v;
-                key.uniform2(kLens, 0, u, v);
+                key.uniform2(kLens, 0, 1, u, v);
                 diskPoint(u, v, lensX, lensY);
             }
             const Ray ray = c.camera.ray(x + dx, y + dy, lensX, lensY);
