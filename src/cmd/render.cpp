@@ -163,7 +163,8 @@ io::WriteRequest writeRequestFor(const Scene& scene, const render::RenderOptions
 // How long the render took, apart from writing its files.
 struct RenderTimes {
     render::RenderStats stats;
-    double writeSeconds = 0;  // inside renderBands' sink, so not the render's time
+    double sinkSeconds = 0;   // writing inside renderBands' sink, counted in stats.seconds
+    double writeSeconds = 0;  // all of the writing: the sink's and the files' commit after it
 };
 
 // Renders the crop and writes the output (and the preview): an image of one band is written
@@ -193,7 +194,9 @@ int renderAndWrite(const RenderArgs& args, const Scene& scene, const render::Ren
                 openFiles();
             }
             for (auto& file : files) file->write(band, y);
-            times.writeSeconds += secondsBetween(sinkStart, std::chrono::steady_clock::now());
+            const double seconds = secondsBetween(sinkStart, std::chrono::steady_clock::now());
+            times.sinkSeconds += seconds;
+            times.writeSeconds += seconds;
         });
         if (options.cancel->load()) throw Interrupted();
         const auto commitStart = std::chrono::steady_clock::now();
@@ -215,7 +218,7 @@ int renderAndWrite(const RenderArgs& args, const Scene& scene, const render::Ren
 // renderer's.
 void printSummary(const RenderArgs& args, const Scene& scene, int width, int height,
                   const RenderTimes& times) {
-    const double renderSeconds = times.stats.seconds - times.writeSeconds;
+    const double renderSeconds = times.stats.seconds - times.sinkSeconds;
     const double megapixels = double(width) * height * 1e-6;
     const int threadCount = workerThreads(args.threads);
     say(stdout,
