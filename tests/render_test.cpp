@@ -420,6 +420,79 @@ TEST(SamplePattern, ScrambledSobolStratifiesEveryPowerOfTwo) {
     EXPECT_NE(u1, u3);
 }
 
+// ---- Adaptive sampling -----------------------------------------------------------------------
+
+// A soft shadow on a floor: flat areas settle at the fewest samples, the penumbra and the edges
+// take more, and the pixels are the same on any thread count and in any crop.
+TEST(AdaptiveSampling, NoisyPixelsTakeMoreAndTheImageIsDeterministic) {
+    const Scene s = scene::parseScene(R"(
+[image]
+width = 48
+height = 32
+samples = 64
+min_samples = 8
+noise_threshold = 0.005
+[camera]
+position = [0.0, 2.0, 3.0]
+look_at = [0.0, -0.3, 0.0]
+[fractal]
+c = [-0.2, 0.6, 0.2, 0.0]
+max_iterations = 8
+[[object]]
+type = "plane"
+point = [0.0, -1.0, 0.0]
+[[light]]
+type = "point"
+position = [1.5, 3.0, 1.0]
+radius = 0.6
+samples = 2
+[output]
+aovs = ["samples"]
+)",
+                                      "adaptive.toml");
+    const Framebuffer two = testing::renderForTest(s, {.threads = 2});
+    const Framebuffer one = testing::renderForTest(s, {.threads = 1});
+    RenderOptions options;
+    options.allAovs = true;
+    options.crop = {5, 3, 37, 29};
+    RenderStats stats;
+    const Framebuffer part = renderScene(s, options, stats);
+    int fewest = 0, most = 0;
+    for (std::size_t p = 0; p < std::size_t(two.width) * two.height; ++p) {
+        ASSERT_EQ(two.rgba[4 * p], one.rgba[4 * p]) << p;
+        ASSERT_EQ(two.samples[p], one.samples[p]) << p;
+        ASSERT_GE(two.samples[p], 8.0f);
+        ASSERT_LE(two.samples[p], 64.0f);
+        fewest += two.samples[p] == 8;
+        most += two.samples[p] > 32;
+    }
+    for (int y = 0; y < part.height; ++y)
+        for (int x = 0; x < part.width; ++x) {
+            const std::size_t p = std::size_t(y) * part.width + x;
+            const std::size_t q = std::size_t(y + 3) * two.width + x + 5;
+            ASSERT_EQ(part.rgba[4 * p + 1], two.rgba[4 * q + 1]) << x << "," << y;
+            ASSERT_EQ(part.samples[p], two.samples[q]) << x << "," << y;
+        }
+    EXPECT_GT(fewest, 1000);  // the sky and the open floor
+    EXPECT_GT(most, 10);      // penumbrae and edges
+    // Off, every pixel takes every sample.
+    const Framebuffer uniform = testing::renderForTest(
+        scene::parseScene("[image]\nwidth = 8\nheight = 8\nsamples = 5\n", "u.toml"));
+    for (float n : uniform.samples) EXPECT_EQ(n, 5.0f);
+}
+
+TEST(AdaptiveSampling, TheFewestSamplesDefaultToASixteenth) {
+    ImageDesc image;
+    image.samples = 256;
+    EXPECT_EQ(adaptiveMinSamples(image), 16);
+    image.samples = 16;
+    EXPECT_EQ(adaptiveMinSamples(image), 4);
+    image.samples = 2;
+    EXPECT_EQ(adaptiveMinSamples(image), 2);
+    image.minSamples = 1;
+    EXPECT_EQ(adaptiveMinSamples(image), 1);
+}
+
 // ---- Filtered textures -----------------------------------------------------------------------
 
 // The box-filtered square wave is the mean of the wave over its box, by brute-force integration,

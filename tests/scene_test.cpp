@@ -656,6 +656,12 @@ bit_depth = 16
     EXPECT_EQ(errorOf("[image]\ncrop = [0, 0, 10.5, 10]\n").key(), "image.crop");
     EXPECT_EQ(errorOf("[image]\ncrop = [5, 0, 5, 10]\n").key(), "image.crop");
     EXPECT_EQ(errorOf("[output]\ncryptomatte_levels = 5\n").key(), "output.cryptomatte_levels");
+    EXPECT_EQ(errorOf("[image]\nsamples = 4\nmin_samples = 8\n").key(), "image.min_samples");
+    EXPECT_EQ(errorOf("[image]\nnoise_threshold = -0.1\n").key(), "image.noise_threshold");
+    const Scene adaptive =
+        parseScene("[image]\nsamples = 64\nmin_samples = 8\nnoise_threshold = 0.01\n", "a.toml");
+    EXPECT_EQ(adaptive.image.minSamples, 8);
+    EXPECT_EQ(adaptive.image.noiseThreshold, 0.01);
     EXPECT_EQ(errorOf("[output]\nbit_depth = 12\n").key(), "output.bit_depth");
     EXPECT_EQ(errorOf("[fractal]\nname = \"\"\n").key(), "fractal.name");
     EXPECT_EQ(errorOf("[background]\ntransparent = 1\n").key(), "background.transparent");

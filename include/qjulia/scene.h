@@ -10,6 +10,7 @@
 #include <qjulia/rotation.h>
 #include <qjulia/vec.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -24,11 +25,23 @@ namespace qjulia {
 struct ImageDesc {
     int width = 640;
     int height = 360;
-    int samples = 1;  // per pixel; > 1 = stratified jittered anti-aliasing
+    int samples = 1;  // per pixel: the most a pixel gets; > 1 = anti-aliasing
+    // Adaptive sampling, in Cycles' terms: a pixel stops once the estimated error of its mean
+    // falls to noiseThreshold, after at least minSamples (0: a sixteenth of samples, at least 4).
+    // noiseThreshold 0 gives every pixel `samples`.
+    int minSamples = 0;
+    double noiseThreshold = 0;
     uint64_t seed = 0;
     // Render only [x0, x1) x [y0, y1) of the image (the EXR's data window); none = all of it.
     std::optional<std::array<int, 4>> crop;
 };
+
+// The fewest samples a pixel takes under adaptive sampling: minSamples, or by default a sixteenth
+// of samples and at least 4; never more than samples.
+inline int adaptiveMinSamples(const ImageDesc& image) {
+    const int fewest = image.minSamples > 0 ? image.minSamples : std::max(4, image.samples / 16);
+    return std::min(fewest, image.samples);
+}
 
 enum class Projection { Perspective, Orthographic };
 
@@ -197,8 +210,9 @@ struct Scene {
 
 // The AOV names a scene may ask for, in channel order.
 inline const std::vector<std::string>& knownAovs() {
-    static const std::vector<std::string> names{
-        "Z", "N", "P", "id", "iterations", "steps", "albedo", "shadow", "ao", "uv", "cryptomatte"};
+    static const std::vector<std::string> names{"Z",          "N",     "P",       "id",
+                                                "iterations", "steps", "albedo",  "shadow",
+                                                "ao",         "uv",    "samples", "cryptomatte"};
     return names;
 }
 

@@ -597,14 +597,18 @@ void reflect(const Context& c, const RaySet& primary, const std::vector<SampleKe
 
 // Sample s of every pixel of the tile, ray i for pixel i in raster order, with its key and image
 // coordinates.
-void primaryRays(const Context& c, int tx0, int ty0, int tx1, int ty1, int s, RaySet& rays,
-                 std::vector<SampleKey>& keys, std::vector<int>& rayX, std::vector<int>& rayY) {
+// `active`: the tile pixels (in raster order) that take sample s, ray k for pixel active[k]; null
+// for every pixel, ray i for pixel i.
+void primaryRays(const Context& c, int tx0, int ty0, int tx1, int ty1, int s,
+                 const std::vector<uint32_t>* active, RaySet& rays, std::vector<SampleKey>& keys,
+                 std::vector<int>& rayX, std::vector<int>& rayY) {
     const Scene& scene = c.scene;
     const int samples = scene.image.samples;
     const bool perspective = scene.camera.projection == Projection::Perspective;
     const double pixelSize = c.camera.footprint(1.0);
     const double epsBase = perspective ? 0.0 : pixelSize, epsSlope = perspective ? pixelSize : 0.0;
-    const std::size_t n = std::size_t(tx1 - tx0) * std::size_t(ty1 - ty0);
+    const int tileWidth = tx1 - tx0;
+    const std::size_t n = active ? active->size() : std::size_t(tileWidth) * std::size_t(ty1 - ty0);
     rays.reset(n);
     keys.clear();
     rayX.resize(n);
@@ -612,7 +616,7 @@ void primaryRays(const Context& c, int tx0, int ty0, int tx1, int ty1, int s, Ra
     // One sample through a pinhole, the common case, in a loop of its own: the lens's and the
     // jitter's calls in the same loop made GCC keep each ray on the stack, and reloading it
     // stalled on store forwarding.
-    if (samples == 1 && !c.camera.hasLens()) {
+    if (samples == 1 && !c.camera.hasLens() && !active) {
         for (int y = ty0, i = 0; y < ty1; ++y)
             for (int x = tx0; x < tx1; ++x, ++i) {
                 const Ray ray = c.camera.ray(x + 0.5, y + 0.5);
@@ -623,39 +627,45 @@ void primaryRays(const Context& c, int tx0, int ty0, int tx1, int ty1, int s, Ra
             }
         return;
     }
-    for (int y = ty0, i = 0; y < ty1; ++y)
-        for (int x = tx0; x < tx1; ++x, ++i) {
-            const SampleKey key(scene.image.seed, x, y, s);
-            // The pixel's samples are its scrambled Sobol points: stratified at every power of
-            // two, and well spread in between.
-            double dx = 0.5, dy = 0.5;
-            if (samples > 1) key.uniform2(kPixelJitter, 0, 1, dx, dy);
-            double lensX = 0, lensY = 0;
-            if (c.camera.hasLens()) {
-                double u, v;
-                key.uniform2(kLens, 0, 1, u, v);
-                diskPoint(u, v, lensX, lensY);
-            }
-            const Ray ray = c.camera.ray(x + dx, y + dy, lensX, lensY);
-            rays.set(std::size_t(i), ray.origin, ray.direction, epsBase, epsSlope, uint32_t(i));
-            keys.push_back(key);
-            rayX[std::size_t(i)] = x;
-            rayY[std::size_t(i)] = y;
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t p = active ? (*active)[i] : i;
+        const int x = tx0 + int(p % std::size_t(tileWidth)),
+                  y = ty0 + int(p / std::size_t(tileWidth));
+        const SampleKey key(scene.image.seed, x, y, s);
+        // The pixel's samples are its scrambled Sobol points: stratified at every power of
+        // two, and well spread in between.
+        double dx = 0.5, dy = 0.5;
+        if (samples > 1) key.uniform2(kPixelJitter, 0, 1, dx, dy);
+        double lensX = 0, lensY = 0;
+        if (c.camera.hasLens()) {
+            double u, v;
+            key.uniform2(kLens, 0, 1, u, v);
+            diskPoint(u, v, lensX, lensY);
         }
+        const Ray ray = c.camera.ray(x + dx, y + dy, lensX, lensY);
+        rays.set(i, ray.origin, ray.direction, epsBase, epsSlope, uint32_t(i));
+        keys.push_back(key);
+        rayX[i] = x;
+        rayY[i] = y;
+    }
 }
 
 // ---- Pixels from samples ---------------------------------------------------------------------
 
-// The tile's per-pixel sums over samples of what framebuffer.h says is filtered, and the id each
-// sample hit for Cryptomatte. Only what the framebuffer holds is summed.
+// The tile's per-pixel sums over samples of what framebuffer.h says is filtered, the id each
+// sample hit for Cryptomatte, and what adaptive sampling needs to judge a pixel's noise. Only
+// what the framebuffer holds is summed.
 struct PixelSums {
     TileScratch& s;
     const Framebuffer& fb;
-    int samples;
+    int samples;  // the most a pixel takes
 
     void clear(std::size_t pixels) {
         s.sum.assign(pixels, Color{0, 0, 0});
         s.alphaSum.assign(pixels, 0);
+        s.taken.assign(pixels, 0);
+        s.lumaSum.assign(pixels, 0);
+        s.lumaSquares.assign(pixels, 0);
         if (!fb.normal.empty()) s.normalSum.assign(pixels, {0, 0, 0});
         if (!fb.albedo.empty()) s.albedoSum.assign(pixels, Color{0, 0, 0});
         if (!fb.shadow.empty()) s.shadowSum.assign(pixels, 0);
@@ -663,21 +673,38 @@ struct PixelSums {
         if (!fb.cryptomatte.empty()) s.sampleIds.resize(pixels * std::size_t(samples));
     }
 
-    // Sample `sample` of pixel p: ray p of the tile's primary rays.
-    void add(std::size_t p, int sample, const RaySet& rays, const Shaded& shaded) {
-        s.sum[p] += shaded.color[p];
-        s.alphaSum[p] += shaded.alpha[p];
-        if (!fb.cryptomatte.empty()) s.sampleIds[p * std::size_t(samples) + sample] = rays.id[p];
-        if (rays.id[p] == 0) return;
-        if (!fb.normal.empty()) s.normalSum[p] += rays.normal[p];
-        if (!fb.albedo.empty()) s.albedoSum[p] += rays.albedo[p];
-        if (!fb.shadow.empty()) s.shadowSum[p] += shaded.shadow[p];
-        if (!fb.ao.empty()) s.aoSum[p] += shaded.ao[p];
+    // Pixel p's next sample: ray i of the pass.
+    void add(std::size_t p, std::size_t i, const RaySet& rays, const Shaded& shaded) {
+        const Color& color = shaded.color[i];
+        s.sum[p] += color;
+        s.alphaSum[p] += shaded.alpha[i];
+        const double luma = 0.2126 * color.x + 0.7152 * color.y + 0.0722 * color.z;
+        s.lumaSum[p] += luma;
+        s.lumaSquares[p] += luma * luma;
+        const int sample = s.taken[p]++;
+        if (!fb.cryptomatte.empty())
+            s.sampleIds[p * std::size_t(samples) + std::size_t(sample)] = rays.id[i];
+        if (rays.id[i] == 0) return;
+        if (!fb.normal.empty()) s.normalSum[p] += rays.normal[i];
+        if (!fb.albedo.empty()) s.albedoSum[p] += rays.albedo[i];
+        if (!fb.shadow.empty()) s.shadowSum[p] += shaded.shadow[i];
+        if (!fb.ao.empty()) s.aoSum[p] += shaded.ao[i];
+    }
+
+    // Whether pixel p's mean is good enough: the standard error of its mean luminance, over the
+    // square root of that luminance (noise is about as visible as it is large against the square
+    // root of the signal, the measure Cycles' threshold is in), at most `threshold`.
+    bool converged(std::size_t p, double threshold) const {
+        const double n = s.taken[p];
+        if (n < 2) return false;
+        const double mean = s.lumaSum[p] / n;
+        const double variance = std::max(0.0, (s.lumaSquares[p] - n * mean * mean) / (n - 1));
+        return std::sqrt(variance / n) <= threshold * std::sqrt(std::max(mean, 1e-3));
     }
 
     // The averages of pixel p into framebuffer pixel o.
     void store(const Context& c, std::size_t p, std::size_t o, Framebuffer& out) const {
-        const double n = samples;
+        const double n = s.taken[p];
         for (int a = 0; a < 3; ++a) out.rgba[4 * o + a] = float(s.sum[p][a] / n);
         out.rgba[4 * o + 3] = float(double(s.alphaSum[p]) / n);
         for (int a = 0; a < 3; ++a) {
@@ -686,6 +713,7 @@ struct PixelSums {
         }
         if (!out.shadow.empty()) out.shadow[o] = float(double(s.shadowSum[p]) / n);
         if (!out.ao.empty()) out.ao[o] = float(double(s.aoSum[p]) / n);
+        if (!out.samples.empty()) out.samples[o] = float(s.taken[p]);
         if (!out.cryptomatte.empty()) storeMattes(c, p, o, out);
     }
 
@@ -694,6 +722,7 @@ struct PixelSums {
     // none. Ranks beyond the ids found are zero.
     void storeMattes(const Context& c, std::size_t p, std::size_t o, Framebuffer& out) const {
         const int* ids = s.sampleIds.data() + p * std::size_t(samples);
+        const int taken = s.taken[p];
         const std::size_t ranks =
             out.cryptomatte.size() / (2 * std::size_t(out.width) * out.height);
         float* slot = out.cryptomatte.data() + 2 * ranks * o;
@@ -701,7 +730,7 @@ struct PixelSums {
         // Few distinct ids per pixel: counting into a short list beats a map.
         std::array<std::pair<int, int>, 16> counts{};  // (-count, id)
         std::size_t distinct = 0;
-        for (int k = 0; k < samples; ++k) {
+        for (int k = 0; k < taken; ++k) {
             if (ids[k] == 0) continue;
             std::size_t j = 0;
             while (j < distinct && counts[j].second != ids[k]) ++j;
@@ -714,7 +743,7 @@ struct PixelSums {
         std::sort(counts.begin(), counts.begin() + distinct);
         for (std::size_t r = 0; r < std::min(ranks, distinct); ++r) {
             slot[2 * r] = c.matteOfId[std::size_t(counts[r].second)];
-            slot[2 * r + 1] = float(double(-counts[r].first) / samples);
+            slot[2 * r + 1] = float(double(-counts[r].first) / taken);
         }
     }
 };
@@ -759,9 +788,22 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
         beams[f].march(c.camera, scene.image.width, scene.image.height, c.fractals[f]->prepared,
                        c.fractals[f]->desc.transform, c.kernel, tx0, ty0, tx1, ty1, stats);
 
+    // Adaptive sampling: from minSamples on, only the pixels whose noise is still above the
+    // threshold take the next sample. Each pixel's decision rests on its own samples alone, so
+    // the image is the same for any tile, band, crop or thread count.
+    const double threshold = scene.image.noiseThreshold;
+    const int minSamples = threshold > 0 ? adaptiveMinSamples(scene.image) : samples;
+    std::vector<uint32_t>& active = scratch.active;
     for (int s = 0; s < samples; ++s) {
         if (c.cancel && c.cancel->load(std::memory_order_relaxed)) return;
-        primaryRays(c, tx0, ty0, tx1, ty1, s, rays, keys, rayX, rayY);
+        const bool adapting = s >= minSamples;
+        if (adapting) {
+            active.clear();
+            for (std::size_t p = 0; p < std::size_t(tilePixels); ++p)
+                if (!sums.converged(p, threshold)) active.push_back(uint32_t(p));
+            if (active.empty()) break;
+        }
+        primaryRays(c, tx0, ty0, tx1, ty1, s, adapting ? &active : nullptr, rays, keys, rayX, rayY);
 
         if (c.fractalThroughEmbree && c.embree) {
             traceEmbree(c, rays, embree::kEverythingMask, stats);
@@ -774,7 +816,7 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
         reflect(c, rays, keys, shaded, stats, scratch);
 
         for (std::size_t i = 0; i < rays.size(); ++i) {
-            sums.add(i, s, rays, shaded);
+            sums.add(adapting ? active[i] : i, i, rays, shaded);
             if (s != 0) continue;
             const std::size_t o =
                 std::size_t(rayY[i] - c.crop.y0) * fb.width + std::size_t(rayX[i] - c.crop.x0);

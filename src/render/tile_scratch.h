@@ -145,6 +145,11 @@ struct TileScratch {
     std::vector<Color> sum, normalSum, albedoSum;
     std::vector<float> alphaSum, shadowSum, aoSum;
     std::vector<int> sampleIds;
+    // Adaptive sampling: each pixel's samples so far, its luminance's sum and sum of squares, the
+    // pixels still sampling, and the pixel of each primary ray of a pass.
+    std::vector<int> taken;
+    std::vector<double> lumaSum, lumaSquares;
+    std::vector<uint32_t> active, rayPixel;
     // The primary rays' cones, one per fractal.
     std::vector<PrimaryBeams> beams;
     // The mirror bounce's rays, keys and shading.

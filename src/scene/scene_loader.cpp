@@ -63,6 +63,18 @@ void readImage(TableReader& t, ImageDesc& image) {
     image.width = t.integer("width", image.width, 1, 65535);
     image.height = t.integer("height", image.height, 1, 65535);
     image.samples = t.integer("samples", image.samples, 1, 4096);
+    image.minSamples = t.integer("min_samples", image.minSamples, 0, 4096);
+    if (const toml::node* n = t.node("min_samples"); n && image.minSamples > image.samples)
+        t.fail(
+            *n, "min_samples",
+            "is more than samples (" + std::to_string(image.samples) + "), the most a pixel gets");
+    if (const toml::node* n = t.node("noise_threshold")) {
+        image.noiseThreshold = t.number("noise_threshold", 0);
+        if (!(image.noiseThreshold >= 0 && image.noiseThreshold <= 1))
+            t.fail(*n, "noise_threshold", "must be in [0, 1]; 0 turns adaptive sampling off");
+    } else {
+        t.get("noise_threshold");
+    }
     // Every seed TOML can write: any integer >= 0.
     image.seed = uint64_t(t.integer64("seed", 0, 0, std::numeric_limits<int64_t>::max()));
     if (const toml::node* n = t.get("crop")) {

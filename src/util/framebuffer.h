@@ -32,6 +32,7 @@ struct Framebuffer {
     PixelBuffer shadow;       // intensity-weighted visibility of the lights, 1 = lit
     PixelBuffer ao;           // ambient occlusion, 1 = open
     PixelBuffer uv;           // 2 per pixel: a mesh's texture coordinates, 0 elsewhere
+    PixelBuffer samples;      // the samples the pixel took (adaptive sampling stops early)
     PixelBuffer cryptomatte;  // 2 x levels per pixel: (id hash, coverage) by falling coverage
 };
 
@@ -47,7 +48,7 @@ struct AovBuffer {
     PixelBuffer Framebuffer::*buffer;
     int floatsPerPixel;
 };
-inline constexpr std::array<AovBuffer, 10> kAovBuffers{
+inline constexpr std::array<AovBuffer, 11> kAovBuffers{
     {{"Z", &Framebuffer::depth, 1},
      {"N", &Framebuffer::normal, 3},
      {"P", &Framebuffer::position, 3},
@@ -57,6 +58,7 @@ inline constexpr std::array<AovBuffer, 10> kAovBuffers{
      {"shadow", &Framebuffer::shadow, 1},
      {"ao", &Framebuffer::ao, 1},
      {"uv", &Framebuffer::uv, 2},
+     {"samples", &Framebuffer::samples, 1},
      {"cryptomatte", &Framebuffer::cryptomatte, 0}}};
 
 inline std::size_t aovFloats(const AovBuffer& aov, int cryptomatteLevels) {
