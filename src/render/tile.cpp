@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "src/render/beams.h"
+#include "src/render/pixel_sums.h"
 #include "src/render/shading.h"
 #include "src/render/tile_scratch.h"
 
@@ -648,118 +649,6 @@ void primaryRays(const Context& c, int tx0, int ty0, int tx1, int ty1, int s,
         rayX[i] = x;
         rayY[i] = y;
     }
-}
-
-// ---- Pixels from samples ---------------------------------------------------------------------
-
-// The tile's per-pixel sums over samples of what framebuffer.h says is filtered, the id each
-// sample hit for Cryptomatte, and what adaptive sampling needs to judge a pixel's noise. Only
-// what the framebuffer holds is summed.
-struct PixelSums {
-    TileScratch& s;
-    const Framebuffer& fb;
-    int samples;  // the most a pixel takes
-
-    void clear(std::size_t pixels) {
-        s.sum.assign(pixels, Color{0, 0, 0});
-        s.alphaSum.assign(pixels, 0);
-        s.taken.assign(pixels, 0);
-        s.lumaSum.assign(pixels, 0);
-        s.lumaSquares.assign(pixels, 0);
-        if (!fb.normal.empty()) s.normalSum.assign(pixels, {0, 0, 0});
-        if (!fb.albedo.empty()) s.albedoSum.assign(pixels, Color{0, 0, 0});
-        if (!fb.shadow.empty()) s.shadowSum.assign(pixels, 0);
-        if (!fb.ao.empty()) s.aoSum.assign(pixels, 0);
-        if (!fb.cryptomatte.empty()) s.sampleIds.resize(pixels * std::size_t(samples));
-    }
-
-    // Pixel p's next sample: ray i of the pass.
-    void add(std::size_t p, std::size_t i, const RaySet& rays, const Shaded& shaded) {
-        const Color& color = shaded.color[i];
-        s.sum[p] += color;
-        s.alphaSum[p] += shaded.alpha[i];
-        const double luma = 0.2126 * color.x + 0.7152 * color.y + 0.0722 * color.z;
-        s.lumaSum[p] += luma;
-        s.lumaSquares[p] += luma * luma;
-        const int sample = s.taken[p]++;
-        if (!fb.cryptomatte.empty())
-            s.sampleIds[p * std::size_t(samples) + std::size_t(sample)] = rays.id[i];
-        if (rays.id[i] == 0) return;
-        if (!fb.normal.empty()) s.normalSum[p] += rays.normal[i];
-        if (!fb.albedo.empty()) s.albedoSum[p] += rays.albedo[i];
-        if (!fb.shadow.empty()) s.shadowSum[p] += shaded.shadow[i];
-        if (!fb.ao.empty()) s.aoSum[p] += shaded.ao[i];
-    }
-
-    // Whether pixel p's mean is good enough: the standard error of its mean luminance, over the
-    // square root of that luminance (noise is about as visible as it is large against the square
-    // root of the signal, the measure Cycles' threshold is in), at most `threshold`.
-    bool converged(std::size_t p, double threshold) const {
-        const double n = s.taken[p];
-        if (n < 2) return false;
-        const double mean = s.lumaSum[p] / n;
-        const double variance = std::max(0.0, (s.lumaSquares[p] - n * mean * mean) / (n - 1));
-        return std::sqrt(variance / n) <= threshold * std::sqrt(std::max(mean, 1e-3));
-    }
-
-    // The averages of pixel p into framebuffer pixel o.
-    void store(const Context& c, std::size_t p, std::size_t o, Framebuffer& out) const {
-        const double n = s.taken[p];
-        for (int a = 0; a < 3; ++a) out.rgba[4 * o + a] = float(s.sum[p][a] / n);
-        out.rgba[4 * o + 3] = float(double(s.alphaSum[p]) / n);
-        for (int a = 0; a < 3; ++a) {
-            if (!out.normal.empty()) out.normal[3 * o + a] = float(s.normalSum[p][a] / n);
-            if (!out.albedo.empty()) out.albedo[3 * o + a] = float(s.albedoSum[p][a] / n);
-        }
-        if (!out.shadow.empty()) out.shadow[o] = float(double(s.shadowSum[p]) / n);
-        if (!out.ao.empty()) out.ao[o] = float(double(s.aoSum[p]) / n);
-        if (!out.samples.empty()) out.samples[o] = float(s.taken[p]);
-        if (!out.cryptomatte.empty()) storeMattes(c, p, o, out);
-    }
-
-    // Cryptomatte's ranking filter: the pixel's ids by falling coverage (the share of its samples
-    // that hit each), ties by id so that the order is the same on every run; the background has
-    // none. Ranks beyond the ids found are zero.
-    void storeMattes(const Context& c, std::size_t p, std::size_t o, Framebuffer& out) const {
-        const int* ids = s.sampleIds.data() + p * std::size_t(samples);
-        const int taken = s.taken[p];
-        const std::size_t ranks =
-            out.cryptomatte.size() / (2 * std::size_t(out.width) * out.height);
-        float* slot = out.cryptomatte.data() + 2 * ranks * o;
-        std::fill(slot, slot + 2 * ranks, 0.0f);
-        // Few distinct ids per pixel: counting into a short list beats a map.
-        std::array<std::pair<int, int>, 16> counts{};  // (-count, id)
-        std::size_t distinct = 0;
-        for (int k = 0; k < taken; ++k) {
-            if (ids[k] == 0) continue;
-            std::size_t j = 0;
-            while (j < distinct && counts[j].second != ids[k]) ++j;
-            if (j == distinct) {
-                if (distinct == counts.size()) continue;  // a 17th object in one pixel: unranked
-                counts[distinct++] = {0, ids[k]};
-            }
-            --counts[j].first;
-        }
-        std::sort(counts.begin(), counts.begin() + distinct);
-        for (std::size_t r = 0; r < std::min(ranks, distinct); ++r) {
-            slot[2 * r] = c.matteOfId[std::size_t(counts[r].second)];
-            slot[2 * r + 1] = float(double(-counts[r].first) / taken);
-        }
-    }
-};
-
-// What a pixel's first sample alone gives (framebuffer.h): every buffer, misses included, since
-// they are not zeroed beforehand (pixel_buffer.h).
-void storeFirstSample(const RaySet& rays, std::size_t i, std::size_t o, Framebuffer& fb) {
-    const bool hit = rays.id[i] != 0;
-    if (!fb.steps.empty()) fb.steps[o] = float(rays.steps[i]);
-    fb.id[o] = float(rays.id[i]);
-    if (!fb.depth.empty()) fb.depth[o] = hit ? float(rays.t[i]) : util::kMissDepth;
-    for (int a = 0; a < 3; ++a)
-        if (!fb.position.empty()) fb.position[3 * o + a] = hit ? float(rays.point[i][a]) : 0;
-    if (!fb.iterations.empty()) fb.iterations[o] = hit ? rays.smooth[i] : 0;
-    for (int a = 0; a < 2; ++a)
-        if (!fb.uv.empty()) fb.uv[2 * o + a] = hit ? rays.uv[i][a] : 0;
 }
 
 }  // namespace
