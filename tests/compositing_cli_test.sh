@@ -2,7 +2,8 @@
 # tests/compositing_cli_test.sh QJULIA WORKDIR: images that re-render exactly, for real.
 #   - a render with every kind of override (--width, --height, --spp, --set, --crop) embeds the
 #     scene as rendered, and `render --from` of its EXR and of its PNG gives the same pixels, bit
-#     for bit, in every channel (OpenImageIO's idiff, with no tolerance);
+#     for bit, in every channel (OpenImageIO's idiff, with no tolerance), as it does for a frame
+#     of an animation;
 #   - --from refuses to write over the image it reads, and images without a scene;
 #   - output.bit_depth = 16 writes 16-bit PNG and TIFF, and is refused for JPEG.
 set -euo pipefail
@@ -34,6 +35,12 @@ oiiotool --info -v first.exr | grep -A200 "qjulia:scene" >scene.txt
 for key in "width = 96" "height = 64" "samples = 2" "crop = \[ 10, 8, 90, 60 \]" "transparent = true"; do
     grep -Eq "$key" scene.txt || fail "the embedded scene lacks '$key': $(cat scene.txt)"
 done
+
+# A frame of an animation embeds its own still scene, the track's values applied.
+"$qjulia" animate "$scenes/animation/rotation-4d.toml" --frames 3-3 --width 48 --height 32 -q \
+    -o anim/f_####.exr >/dev/null || fail "animate"
+"$qjulia" render --from anim/f_0003.exr -o anim/again.exr -q >/dev/null || fail "--from a frame"
+identical anim/f_0003.exr anim/again.exr
 
 # --from with overrides of its own, and with neither a scene nor --from.
 "$qjulia" render --from first.exr -o smaller.exr --set image.crop=[0,0,48,32] -q >/dev/null ||
