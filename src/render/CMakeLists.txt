@@ -1,8 +1,8 @@
 # render: the wavefront marcher, the primary cones, the fractals as Embree user geometry, the
 # stages of a tile and bands of tiles over threads.
 qjulia_add_room(render
-    SOURCES beams.cpp fractal_geometry.cpp marcher.cpp march_update.cpp pixel_sums.cpp renderer.cpp
-            tile.cpp
+    SOURCES beams.cpp fractal_geometry.cpp lighting.cpp marcher.cpp march_update.cpp pixel_sums.cpp
+            renderer.cpp tile.cpp tracing.cpp
     ROOMS util kernels embree
     PUBLIC TBB::tbb
     PRIVATE hwy::hwy)

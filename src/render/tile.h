@@ -62,6 +62,17 @@ struct Context {
     const std::atomic<int>* cancel;
 };
 
+// The fractal with object id `id`, or null for a surface or the background.
+inline const FractalInstance* fractalOf(const Context& c, int id) {
+    return std::size_t(id) < c.fractalOfId.size() ? c.fractalOfId[std::size_t(id)] : nullptr;
+}
+// The material of what id `id` is (not the background).
+inline const MaterialDesc& materialOf(const Context& c, int id) {
+    if (const FractalInstance* f = fractalOf(c, id)) return f->desc.material;
+    return c.scene.objects[std::size_t(id - kFirstObjectId)].material;
+}
+inline bool hasSurfaces(const Context& c) { return c.embree && c.embree->hasSurfaces(); }
+
 struct TileScratch;  // tile_scratch.h
 
 // Renders pixels [tx0, tx1) x [ty0, ty1) into fb (whose pixels are c.crop's) with the calling
