@@ -68,13 +68,9 @@ void readImage(TableReader& t, ImageDesc& image) {
         t.fail(
             *n, "min_samples",
             "is more than samples (" + std::to_string(image.samples) + "), the most a pixel gets");
-    if (const toml::node* n = t.node("noise_threshold")) {
-        image.noiseThreshold = t.number("noise_threshold", 0);
-        if (!(image.noiseThreshold >= 0 && image.noiseThreshold <= 1))
-            t.fail(*n, "noise_threshold", "must be in [0, 1]; 0 turns adaptive sampling off");
-    } else {
-        t.get("noise_threshold");
-    }
+    image.noiseThreshold = t.numberWhere(
+        "noise_threshold", image.noiseThreshold, [](double v) { return v >= 0 && v <= 1; },
+        "must be in [0, 1]; 0 turns adaptive sampling off");
     // Every seed TOML can write: any integer >= 0.
     image.seed = uint64_t(t.integer64("seed", 0, 0, std::numeric_limits<int64_t>::max()));
     if (const toml::node* n = t.get("crop")) {
@@ -108,12 +104,9 @@ void readCamera(TableReader& t, CameraDesc& camera) {
         if (t.node("look_at"))
             t.fail(*n, "orientation", "give either orientation or look_at, not both");
     }
-    if (const toml::node* n = t.node("fov")) {
-        camera.fov = t.number("fov", camera.fov);
-        if (!(camera.fov > 0 && camera.fov < 180)) t.fail(*n, "fov", "must be in (0, 180) degrees");
-    } else {
-        t.get("fov");
-    }
+    camera.fov = t.numberWhere(
+        "fov", camera.fov, [](double v) { return v > 0 && v < 180; },
+        "must be in (0, 180) degrees");
     camera.height = t.positive("height", camera.height);
     camera.aperture = t.positive("aperture", camera.aperture, true);
     camera.focusDistance = t.positive("focus_distance", camera.focusDistance, true);
@@ -165,13 +158,9 @@ void readMaterial(TableReader& t, MaterialDesc& m, bool fractal) {
             m.palette.name = paletteNames()[t.choice("palette", 0, paletteNames())];
         }
     } else {
-        if (const toml::node* n = t.node("reflectivity")) {
-            m.reflectivity = t.number("reflectivity", 0);
-            if (!(m.reflectivity >= 0 && m.reflectivity <= 1))
-                t.fail(*n, "reflectivity", "must be in [0, 1]");
-        } else {
-            t.get("reflectivity");
-        }
+        m.reflectivity = t.numberWhere(
+            "reflectivity", m.reflectivity, [](double v) { return v >= 0 && v <= 1; },
+            "must be in [0, 1]");
         if (t.node("checker"))
             m.checkerColor = t.color("checker", {0, 0, 0});
         else
@@ -283,23 +272,16 @@ void readFractal(TableReader& t, FractalDesc& f, bool asObject) {
     if (!asObject) f.name = readName(t, f.name);
     FractalParams<double>& p = f.params;
     p.formula = FractalFormula(t.choice("formula", int(p.formula), {"julia", "mandelbrot"}));
-    if (const toml::node* n = t.node("power")) {
-        p.power = t.number("power", p.power);
-        // The renderer marches in float: a power beyond float's range would pass here and fail
-        // later, unlocated. Far beyond any useful set, and well inside float.
-        if (!(p.power >= 2 && p.power <= 1e6)) t.fail(*n, "power", "must be a real in [2, 1e6]");
-    } else {
-        t.get("power");
-    }
+    // The renderer marches in float: a power beyond float's range would pass here and fail
+    // later, unlocated. 1e6 is far beyond any useful set, and well inside float.
+    p.power = t.numberWhere(
+        "power", p.power, [](double v) { return v >= 2 && v <= 1e6; },
+        "must be a real in [2, 1e6]");
     p.c = t.quaternion("c", p.c);
     p.z0 = t.quaternion("z0", p.z0);
     p.maxIterations = t.integer("max_iterations", p.maxIterations, 1, 100000);
-    if (const toml::node* n = t.node("bailout")) {
-        p.bailout = t.number("bailout", p.bailout);
-        if (!(p.bailout > 1 && p.bailout <= 1e6)) t.fail(*n, "bailout", "must be in (1, 1e6]");
-    } else {
-        t.get("bailout");
-    }
+    p.bailout = t.numberWhere(
+        "bailout", p.bailout, [](double v) { return v > 1 && v <= 1e6; }, "must be in (1, 1e6]");
     p.derivative =
         DerivativeMode(t.choice("derivative", int(p.derivative), {"quaternion", "scalar"}));
     f.detail = t.positive("detail", f.detail);
@@ -361,10 +343,10 @@ void readLight(TableReader& t, LightDesc& light) {
     light.shadows = t.boolean("shadows", light.shadows);
     if (light.type == LightType::Point) {
         light.radius = t.positive("radius", light.radius, true);
-    } else if (const toml::node* n = t.node("angle")) {
-        light.angle = t.number("angle", 0);
-        if (!(light.angle >= 0 && light.angle < 90))
-            t.fail(*n, "angle", "must be in [0, 90) degrees");
+    } else {
+        light.angle = t.numberWhere(
+            "angle", light.angle, [](double v) { return v >= 0 && v < 90; },
+            "must be in [0, 90) degrees");
     }
     for (const char* wrongKind : {"radius", "angle"})
         if (const toml::node* n = t.get(wrongKind))
@@ -407,19 +389,11 @@ void readOutput(TableReader& t, OutputDesc& o) {
         "zip",   "zip:1", "zip:2", "zip:3", "zip:4", "zip:5", "zip:6", "zip:7",
         "zip:8", "zip:9", "zips",  "piz",   "rle",   "none",  "dwaa",  "dwab"};
     o.compression = compressions[t.choice("compression", 0, compressions)];
-    if (const toml::node* n = t.node("cryptomatte_levels")) {
-        o.cryptomatteLevels = t.integer("cryptomatte_levels", o.cryptomatteLevels, 2, 16);
-        if (o.cryptomatteLevels % 2 != 0)
-            t.fail(*n, "cryptomatte_levels", "must be even: each layer holds two ranks");
-    } else {
-        t.get("cryptomatte_levels");
-    }
-    if (const toml::node* n = t.node("bit_depth")) {
-        o.bitDepth = t.integer("bit_depth", o.bitDepth, 8, 16);
-        if (o.bitDepth != 8 && o.bitDepth != 16) t.fail(*n, "bit_depth", "must be 8 or 16");
-    } else {
-        t.get("bit_depth");
-    }
+    o.cryptomatteLevels = t.integerWhere(
+        "cryptomatte_levels", o.cryptomatteLevels, 2, 16, [](int v) { return v % 2 == 0; },
+        "must be even: each layer holds two ranks");
+    o.bitDepth = t.integerWhere(
+        "bit_depth", o.bitDepth, 8, 16, [](int v) { return v == 8 || v == 16; }, "must be 8 or 16");
     if (const toml::node* n = t.get("aovs")) {
         const toml::array* a = n->as_array();
         if (!a) t.fail(*n, "aovs", "expected an array of names: " + joinNames(knownAovs()));

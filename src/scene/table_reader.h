@@ -56,6 +56,25 @@ class TableReader {
         const toml::node* n = get(key);
         return n ? toNumber(*n, key) : fallback;
     }
+    // A number that must pass `holds` (else an error saying `requirement`, "must be in [0, 1]");
+    // `fallback` when the key is absent.
+    template <typename Holds>
+    double numberWhere(const std::string& key, double fallback, Holds holds,
+                       const std::string& requirement) {
+        const toml::node* n = get(key);
+        if (!n) return fallback;
+        const double v = toNumber(*n, key);
+        if (!holds(v)) fail(*n, key, requirement);
+        return v;
+    }
+    // The same for an integer in [lo, hi] that must also pass `holds`.
+    template <typename Holds>
+    int integerWhere(const std::string& key, int fallback, int64_t lo, int64_t hi, Holds holds,
+                     const std::string& requirement) {
+        const int v = integer(key, fallback, lo, hi);
+        if (const toml::node* n = node(key); n && !holds(v)) fail(*n, key, requirement);
+        return v;
+    }
     double positive(const std::string& key, double fallback, bool allowZero = false) {
         const toml::node* n = get(key);
         if (!n) return fallback;
