@@ -39,6 +39,8 @@ find_package(nlohmann_json 3 REQUIRED)
 # libmurmurhash ships a pkg-config file and no CMake package.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MURMURHASH REQUIRED IMPORTED_TARGET libmurmurhash)
+# qjulia explore's HTTP server; Debian ships cpp-httplib compiled, with a pkg-config file only.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 if(BUILD_TESTING)
     find_package(GTest REQUIRED)
 endif()

@@ -25,6 +25,8 @@ packages=(
     libfmt-dev
     nlohmann-json3-dev
     libmurmurhash-dev
+    # qjulia explore's HTTP server
+    libcpp-httplib-dev
     # Contact-sheet labels (qjulia animate --contact-sheet)
     fonts-dejavu-core
 )
@@ -45,6 +47,8 @@ case "${1:-}" in
             clang libclang-rt-14-dev
             # make package: dpkg-shlibdeps works out the .deb's dependencies
             dpkg-dev
+            # qjulia explore's browser test: a real headless Chromium driven by Selenium
+            chromium chromium-driver python3-selenium
         )
         # make bench-report draws with Debian's matplotlib
         [ "$1" = --bench ] && packages+=(python3-matplotlib)

@@ -21,7 +21,8 @@ add_executable(qjulia_tests
     mesh_test.cpp
     embree_test.cpp
     lighting_test.cpp
-    compositing_test.cpp)
+    compositing_test.cpp
+    explore_test.cpp)
 target_include_directories(qjulia_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_tests PRIVATE qjulia_cmd qjulia_math GTest::gtest_main OpenImageIO::OpenImageIO
                                            hwy::hwy TBB::tbb fmt::fmt nlohmann_json::nlohmann_json)
@@ -244,6 +245,22 @@ add_test(NAME cli.compositing_and_render_from
                  ${CMAKE_CURRENT_BINARY_DIR}/compositing)
 set_tests_properties(cli.compositing_and_render_from PROPERTIES TIMEOUT 300
                      PASS_REGULAR_EXPRESSION "compositing: all passed")
+
+# ---- qjulia explore: its API with a real HTTP client, its page in a real browser -------------------
+# Debian's python3 (python3-selenium), with Chromium and chromedriver; label "explore".
+add_test(NAME explore.api
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/explore/explore_api_test.py
+                 $<TARGET_FILE:qjulia> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/explore_api)
+set_tests_properties(explore.api PROPERTIES LABELS explore TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "explore API: all checks passed")
+add_test(NAME explore.browser
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/explore/explore_browser_test.py
+                 $<TARGET_FILE:qjulia> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/explore_browser)
+# The browser renders frames as fast as it can: alone, so that other tests neither slow it nor
+# are slowed by it.
+set_tests_properties(explore.browser PROPERTIES LABELS explore TIMEOUT 300 RUN_SERIAL TRUE
+                     PASS_REGULAR_EXPRESSION "explore browser: all checks passed")
 
 # ---- qjulia-bench honours Google Benchmark's flags ----------------------------------------------
 if(TARGET qjulia-bench)

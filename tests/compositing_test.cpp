@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "src/cmd/write_request.h"
+#include "src/io/write_request.h"
 #include "src/io/image_writer.h"
 #include "src/render/renderer.h"
 #include "src/scene/scene_loader.h"
@@ -62,12 +62,12 @@ Scene sceneOf(const std::string& text, const std::vector<scene::Override>& sets 
 
 std::size_t pixelsOf(const Framebuffer& fb) { return std::size_t(fb.width) * fb.height; }
 
-// `fb`, rendered from `scene`, written as the command line writes it (cmd::writeRequestFor) to a
+// `fb`, rendered from `scene`, written as the command line writes it (io::writeRequestFor) to a
 // scratch EXR of this name (left in the temporary folder), and opened by OpenImageIO as a
 // compositor would.
 std::unique_ptr<OIIO::ImageInput> writtenExr(const Scene& scene, const Framebuffer& fb,
                                              const std::string& name) {
-    io::WriteRequest request = cmd::writeRequestFor(scene);
+    io::WriteRequest request = io::writeRequestFor(scene);
     request.framebuffer = &fb;
     const std::string path = (std::filesystem::temp_directory_path() / name).string();
     io::writeImage(path, request);

@@ -2,8 +2,8 @@
 # tests reach its helpers (byte sizes, signals); main.cpp alone makes the binary.
 qjulia_add_room(cmd
     SOURCES info.cpp render.cpp animate.cpp animate_plan.cpp animate_run.cpp signals.cpp
-            memory.cpp write_request.cpp
-    ROOMS util kernels scene embree render io anim
+            memory.cpp explore.cpp
+    ROOMS util kernels scene embree render io anim explore
     PRIVATE CLI11::CLI11 fmt::fmt hwy::hwy OpenEXR::OpenEXRConfig)
 target_compile_definitions(qjulia_cmd PRIVATE QJULIA_VERSION="${PROJECT_VERSION}"
                                               QJULIA_OIIO_VERSION="${OpenImageIO_VERSION}")

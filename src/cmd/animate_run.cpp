@@ -14,7 +14,7 @@
 #include "src/cmd/console.h"
 #include "src/cmd/memory.h"
 #include "src/cmd/signals.h"
-#include "src/cmd/write_request.h"
+#include "src/io/write_request.h"
 #include "src/io/image_writer.h"
 #include "src/render/renderer.h"
 
@@ -153,7 +153,7 @@ class SequenceRun {
     // On the writer thread: the frame's file, its manifest record, its progress line.
     void writeItem(RenderedFrame& frame) {
         const Scene& scene = *frame.scene;
-        io::WriteRequest request = writeRequestFor(scene);
+        io::WriteRequest request = io::writeRequestFor(scene);
         request.framebuffer = frame.pixels.get();
         request.metadata.kernel = frame.stats->kernelName;
         request.metadata.renderSeconds = frame.stats->seconds;

@@ -45,4 +45,15 @@ struct AnimateArgs {
 
 int runAnimate(const AnimateArgs& args);
 
+struct ExploreArgs {
+    std::string scenePath;  // empty: the default scene
+    std::string bind = "127.0.0.1";
+    int port = 8765;  // 0: any free port
+    std::string saveDir = ".";
+    std::vector<std::string> allowHosts;
+    int threads = 0;
+};
+
+int runExplore(const ExploreArgs& args);
+
 }  // namespace qjulia::cmd

@@ -105,6 +105,28 @@ int main(int argc, char** argv) {
         "  sbatch --array=0-7 scripts/slurm/render-array.sbatch SCENE.toml 'out/f_####.exr'\n\n"
         "Manual: man qjulia; farms: docs/farm.md; sequence keys: docs/scene-format.md.");
 
+    ExploreArgs explore;
+    CLI::App* exploreCommand = app.add_subcommand(
+        "explore", "Explore a scene live in the browser: a local server and its page");
+    exploreCommand->add_option("scene", explore.scenePath,
+                               "Scene file to start from (default: the built-in default scene)");
+    exploreCommand->add_option("--port", explore.port, "Port to listen on; 0 picks a free one")
+        ->check(CLI::Range(0, 65535));
+    exploreCommand->add_option("--bind", explore.bind,
+                               "Address to listen on (default 127.0.0.1: this machine only)");
+    exploreCommand->add_option("--save-dir", explore.saveDir,
+                               "Folder that saved scenes and stills go into (default: .)");
+    exploreCommand->add_option("--allow-host", explore.allowHosts,
+                               "Another name the browser may reach the server by (Host header)");
+    exploreCommand->add_option("--threads", explore.threads, "Worker threads (default: all)")
+        ->check(CLI::Range(1, 4096));
+    exploreCommand->footer(
+        "Example:\n"
+        "  qjulia explore scenes/default.toml --save-dir out\n"
+        "  then open the URL it prints; from another machine: ssh -L 8765:127.0.0.1:8765 HOST\n\n"
+        "The URL carries a token that every request needs. Ctrl-C stops the server.\n"
+        "Manual: man qjulia; the page and its API: docs/explore.md.");
+
     // A first word that is no option and no subcommand is a misspelt command: name it, rather
     // than CLI11's "A subcommand is required".
     std::vector<std::string> names;
@@ -128,6 +150,7 @@ int main(int argc, char** argv) {
         if (info->parsed()) return runInfo();
         if (renderCommand->parsed()) return runRender(render);
         if (animateCommand->parsed()) return runAnimate(animate);
+        if (exploreCommand->parsed()) return runExplore(explore);
     } catch (const std::exception& e) {
         say(stderr, "qjulia: error: {}\n", e.what());
         return exitCodeFor(e);

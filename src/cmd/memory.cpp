@@ -8,7 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "src/cmd/write_request.h"
+#include "src/io/write_request.h"
 #include "src/io/image_writer.h"
 
 namespace qjulia::cmd {
@@ -74,7 +74,7 @@ double plannedBytes(const Scene& scene, const render::RenderOptions& options, in
                 double(object.mesh->triangles.size()) * kTriangleBytes +
                 double(object.mesh->positions.size() + object.mesh->normals.size()) * kVertexBytes +
                 double(object.mesh->uvs.size()) * kUvBytes;
-    io::WriteRequest request = writeRequestFor(scene);
+    io::WriteRequest request = io::writeRequestFor(scene);
     bool module = false;
     for (const std::string& path : outputs) {
         bytes += double(io::streamBytes(path, request, width, height, bandRows));

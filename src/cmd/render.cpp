@@ -14,7 +14,7 @@
 #include "src/cmd/input_errors.h"
 #include "src/cmd/memory.h"
 #include "src/cmd/signals.h"
-#include "src/cmd/write_request.h"
+#include "src/io/write_request.h"
 #include "src/io/image_reader.h"
 #include "src/io/image_writer.h"
 #include "src/render/renderer.h"
@@ -151,7 +151,7 @@ int checkMemory(const RenderArgs& args, const Scene& scene, const render::Render
 
 // Everything the files need but the pixels.
 io::WriteRequest writeRequestFor(const Scene& scene, const render::RenderOptions& options) {
-    io::WriteRequest request = cmd::writeRequestFor(scene);
+    io::WriteRequest request = io::writeRequestFor(scene);
     const Kernel kernel = options.kernel;
     request.metadata.kernel =
         kernelName(kernel.target == Kernel::kAuto ? bestSimdKernel() : kernel);

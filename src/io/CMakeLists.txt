@@ -2,7 +2,7 @@
 # TIFF through the OpenImageIO module), streamed and atomic, and images read back.
 qjulia_add_room(io
     SOURCES image_format.cpp image_writer.cpp exr_file.cpp half_pack.cpp image_reader.cpp srgb.cpp
-            oiio_module.cpp png_file.cpp
+            oiio_module.cpp png_file.cpp write_request.cpp
     ROOMS util
     PRIVATE OpenEXR::OpenEXR PNG::PNG hwy::hwy fmt::fmt nlohmann_json::nlohmann_json
             ${CMAKE_DL_LIBS})
@@ -22,3 +22,6 @@ target_include_directories(qjulia_oiio PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_oiio PRIVATE qjulia_math OpenImageIO::OpenImageIO)
 set_target_properties(qjulia_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 add_dependencies(qjulia_io qjulia_oiio)
+# The version goes into every file's metadata.
+set_property(SOURCE write_request.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             QJULIA_VERSION="${PROJECT_VERSION}")

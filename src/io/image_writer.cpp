@@ -7,8 +7,10 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <vector>
 
 #include "src/io/exr_file.h"
 #include "src/io/oiio_module.h"
@@ -265,6 +267,50 @@ void writeImage(const std::string& path, const WriteRequest& request) {
     ImageStream stream(path, request, fb.width, fb.height);
     stream.write(fb, 0);
     stream.commit();
+}
+
+std::string encodePng(const WriteRequest& request) {
+    const util::Framebuffer& fb = *request.framebuffer;
+    char* data = nullptr;
+    std::size_t size = 0;
+    // open_memstream: the PNG encoder writes through a FILE, and this one grows in memory.
+    std::FILE* memory = ::open_memstream(&data, &size);
+    if (!memory) throw IoError(fmt::format("cannot encode a PNG: {}", std::strerror(errno)));
+    auto release = [&] {
+        if (memory) std::fclose(memory);
+        std::free(data);
+    };
+    try {
+        DisplayImageSpec spec;
+        spec.width = fb.width;
+        spec.height = fb.height;
+        spec.bitDepth = request.bitDepth;
+        spec.file = memory;
+        spec.software = "qjulia " + request.metadata.version;
+        spec.sceneHash = request.metadata.sceneHash;
+        spec.sceneText = request.metadata.sceneText;
+        const std::size_t samples = std::size_t(fb.width) * fb.height * 4;
+        PngWriter png("the PNG reply", spec);
+        if (request.bitDepth == 16) {
+            std::vector<uint16_t> pixels(samples);
+            displaySamples(fb, 4, request.exposure, request.filmic, pixels.data());
+            png.writeRows(fb.height, reinterpret_cast<const unsigned char*>(pixels.data()));
+        } else {
+            std::vector<unsigned char> pixels(samples);
+            displaySamples(fb, 4, request.exposure, request.filmic, pixels.data());
+            png.writeRows(fb.height, pixels.data());
+        }
+        png.finish();
+    } catch (...) {
+        release();
+        throw;
+    }
+    const bool failed = std::fclose(memory) != 0;
+    memory = nullptr;
+    std::string encoded = failed ? std::string() : std::string(data, size);
+    release();
+    if (failed) throw IoError("cannot encode a PNG: out of memory");
+    return encoded;
 }
 
 }  // namespace qjulia::io

@@ -207,17 +207,34 @@ std::string readName(TableReader& t, const std::string& fallback) {
     return name;
 }
 
-// The mesh file an [[object]]'s path names: relative to the scene file, so scenes and their
-// meshes move together.
-std::filesystem::path meshFile(const std::string& path, const std::string& sceneFile) {
+// The mesh file an [[object]]'s path names: relative to the scene file (or the access's folder),
+// so scenes and their meshes move together.
+std::filesystem::path meshFile(const std::string& path, const std::string& sceneFile,
+                               const MeshAccess& access) {
     std::filesystem::path file(path);
-    if (file.is_relative()) file = std::filesystem::path(sceneFile).parent_path() / file;
+    if (file.is_relative())
+        file = (access.folder.empty() ? std::filesystem::path(sceneFile).parent_path()
+                                      : std::filesystem::path(access.folder)) /
+               file;
     return file;
+}
+
+// Whether `file`, links followed, lies inside `folder`. weakly_canonical, so that a missing file
+// inside the folder is a missing file, and one outside is outside, alike.
+bool insideFolder(const std::filesystem::path& file, const std::string& folder) {
+    std::error_code error;
+    const std::filesystem::path root = std::filesystem::weakly_canonical(
+        folder.empty() ? std::filesystem::path(".") : std::filesystem::path(folder), error);
+    if (error) return false;
+    const std::filesystem::path resolved = std::filesystem::weakly_canonical(file, error);
+    if (error) return false;
+    const std::filesystem::path relative = resolved.lexically_relative(root);
+    return !relative.empty() && *relative.begin() != "..";
 }
 
 // `defaultName`: what the object is called without a `name` key ("sphere2").
 void readObject(TableReader& t, ObjectDesc& o, const std::string& sceneFile,
-                const std::string& defaultName) {
+                const MeshAccess& access, const std::string& defaultName) {
     o.type = ObjectType(t.choice("type", -1, objectTypeNames()));
     if (int(o.type) < 0)
         t.failTable("every [[object]] needs a type: plane, sphere, box, mesh or fractal");
@@ -252,7 +269,9 @@ void readObject(TableReader& t, ObjectDesc& o, const std::string& sceneFile,
             const toml::node* n = t.get("path");
             if (!n) t.failTable("a mesh needs path = \"file.obj\" (or .ply)");
             o.path = t.path("path", "");
-            const std::filesystem::path file = meshFile(o.path, sceneFile);
+            const std::filesystem::path file = meshFile(o.path, sceneFile, access);
+            if (access.confined && !insideFolder(file, access.folder))
+                t.fail(*n, "path", "a mesh must lie inside the scene's folder");
             try {
                 o.mesh = std::make_shared<const TriangleMesh>(loadMesh(file.string()));
             } catch (const MeshError& e) {
@@ -480,7 +499,7 @@ void applyOverride(toml::table& root, const Override& o) {
 // The scene as rendered: the file's tables with every override applied, in toml++'s form,
 // without [animation] and [sweep] (an item's values are among the overrides), and with mesh paths
 // made absolute, so that the text renders the same image from wherever it is read.
-std::string renderedText(toml::table root, const std::string& sceneFile) {
+std::string renderedText(toml::table root, const std::string& sceneFile, const MeshAccess& access) {
     root.erase("animation");
     root.erase("sweep");
     if (toml::array* objects = root["object"].as_array())
@@ -488,10 +507,10 @@ std::string renderedText(toml::table root, const std::string& sceneFile) {
             toml::table* object = node.as_table();
             if (!object || (*object)["type"].value_or(std::string()) != "mesh") continue;
             if (auto path = (*object)["path"].value<std::string>())
-                object->insert_or_assign("path",
-                                         std::filesystem::absolute(meshFile(*path, sceneFile))
-                                             .lexically_normal()
-                                             .string());
+                object->insert_or_assign(
+                    "path", std::filesystem::absolute(meshFile(*path, sceneFile, access))
+                                .lexically_normal()
+                                .string());
         }
     std::ostringstream text;
     text << toml::toml_formatter(root) << "\n";
@@ -503,7 +522,7 @@ std::string renderedText(toml::table root, const std::string& sceneFile) {
 // ---- Entry points ----------------------------------------------------------------------------
 
 Scene parseScene(const std::string& text, const std::string& name,
-                 const std::vector<Override>& overrides) {
+                 const std::vector<Override>& overrides, const MeshAccess& meshes) {
     toml::table root;
     try {
         root = toml::parse(text, name);
@@ -523,7 +542,7 @@ Scene parseScene(const std::string& text, const std::string& name,
 
     Scene scene;
     scene.sourcePath = name;
-    scene.renderedText = renderedText(root, name);
+    scene.renderedText = renderedText(root, name, meshes);
     std::map<std::string, std::string> flagOrigins;
     for (const Override& o : overrides)
         if (!o.origin.empty())
@@ -554,7 +573,7 @@ Scene parseScene(const std::string& text, const std::string& name,
             TableReader t(table, "object." + std::to_string(i), name, &flagOrigins);
             const std::string type = table["type"].value_or(std::string("object"));
             ObjectDesc object;
-            readObject(t, object, name, type + std::to_string(++ofType[type]));
+            readObject(t, object, name, meshes, type + std::to_string(++ofType[type]));
             scene.objects.push_back(std::move(object));
         }
     }
@@ -567,6 +586,18 @@ Scene parseScene(const std::string& text, const std::string& name,
     top.get("sweep");
     top.finish();
     return scene;
+}
+
+std::string sceneAsJson(const std::string& text, const std::string& name) {
+    try {
+        const toml::table root = toml::parse(text, name);
+        std::ostringstream json;
+        json << toml::json_formatter(root);
+        return json.str();
+    } catch (const toml::parse_error& e) {
+        throw SceneError(name, int(e.source().begin.line), int(e.source().begin.column), "",
+                         std::string(e.description()));
+    }
 }
 
 std::string tomlString(const std::string& text) {

@@ -27,12 +27,26 @@ std::string tomlString(const std::string& text);
 // The text of a scene file. Throws std::runtime_error naming the file when it cannot be read.
 std::string readSceneText(const std::string& path);
 
+// Where an [[object]]'s mesh path may lead. By default a relative path is relative to the scene
+// file and any file may be read. A server that parses scenes from requests (qjulia explore) sets
+// `folder` and `confined`: relative paths start there, and a path that resolves (links followed)
+// outside it is a scene error that reads nothing and says nothing of the file.
+struct MeshAccess {
+    std::string folder;  // empty: the scene file's folder
+    bool confined = false;
+};
+
 // Reads and validates a scene file. Throws SceneError for any problem with the file's content or
 // an override, std::runtime_error (naming the file) when it cannot be read.
 Scene loadScene(const std::string& path, const std::vector<Override>& overrides = {});
 // The same from text already in memory; `name` stands for the file in messages.
 Scene parseScene(const std::string& text, const std::string& name,
-                 const std::vector<Override>& overrides = {});
+                 const std::vector<Override>& overrides = {}, const MeshAccess& meshes = {});
+
+// A scene's tables as JSON (toml++'s JSON form: tables are objects, [[light]] and [[object]]
+// arrays of objects), for programs that edit scenes, such as qjulia explore's page. Throws
+// SceneError when `text` is not TOML.
+std::string sceneAsJson(const std::string& text, const std::string& name);
 
 // The candidate closest to `word` by edit distance, if it is close enough to be a likely typo.
 std::string closestMatch(const std::string& word, const std::vector<std::string>& candidates);

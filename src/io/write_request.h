@@ -1,4 +1,4 @@
-// src/cmd/write_request.h: what the image files of a scene need besides its pixels.
+// src/io/write_request.h: what the image files of a scene need besides its pixels.
 #pragma once
 
 #include <qjulia/scene.h>
@@ -7,12 +7,12 @@
 
 #include "src/io/image_writer.h"
 
-namespace qjulia::cmd {
+namespace qjulia::io {
 
 // The whole image's size, the AOVs and their encoding, the tone mapping of 8- and 16-bit files,
 // and the metadata: the scene as rendered and its hash, the camera, the Cryptomatte names.
 // The crop's origin comes from [image] crop; the caller adds the kernel, timings and a sequence's
 // frame.
-io::WriteRequest writeRequestFor(const Scene& scene);
+WriteRequest writeRequestFor(const Scene& scene);
 
-}  // namespace qjulia::cmd
+}  // namespace qjulia::io

@@ -1,12 +1,12 @@
-// src/cmd/write_request.cpp
-#include "src/cmd/write_request.h"
+// src/io/write_request.cpp
+#include "src/io/write_request.h"
 
 #include <qjulia/camera.h>
 
-namespace qjulia::cmd {
+namespace qjulia::io {
 
-io::WriteRequest writeRequestFor(const Scene& scene) {
-    io::WriteRequest request;
+WriteRequest writeRequestFor(const Scene& scene) {
+    WriteRequest request;
     request.fullWidth = scene.image.width;
     request.fullHeight = scene.image.height;
     if (const auto& crop = scene.image.crop) {  // the EXR's data window
@@ -19,13 +19,13 @@ io::WriteRequest writeRequestFor(const Scene& scene) {
     request.bitDepth = scene.output.bitDepth;
     request.exposure = scene.render.exposure;
     request.filmic = scene.render.filmic;
-    io::ImageMetadata& m = request.metadata;
+    ImageMetadata& m = request.metadata;
     m.version = QJULIA_VERSION;
     m.sceneText = scene.renderedText;
-    m.sceneHash = io::hashText(scene.renderedText);
+    m.sceneHash = hashText(scene.renderedText);
 
     const Camera camera(scene.camera, scene.image.width, scene.image.height);
-    io::CameraMetadata c;
+    CameraMetadata c;
     c.worldToCamera = camera.worldToCamera();
     c.worldToNdc = camera.worldToNdc();
     c.orthographic = scene.camera.projection == Projection::Orthographic;
@@ -40,4 +40,4 @@ io::WriteRequest writeRequestFor(const Scene& scene) {
     return request;
 }
 
-}  // namespace qjulia::cmd
+}  // namespace qjulia::io
