@@ -2,6 +2,8 @@
 #include "src/io/image_writer.h"
 
 #include <fmt/format.h>
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -156,29 +158,37 @@ namespace {
 // The display image's samples of a band: exposed, tone-mapped and sRGB-encoded colour with
 // straight alpha, as PNG and TIFF define their alpha (the renderer's RGBA is premultiplied;
 // JPEG, without alpha, keeps the colour over black). 8 bits through the exact table, 16 through
-// the curve itself.
+// the curve itself. In blocks of pixels over the threads: for a preview or an explore frame it
+// costs as much as compressing them, and each pixel is on its own.
 template <typename Sample>
 void displaySamples(const util::Framebuffer& band, int channels, double exposure, bool useFilmic,
                     Sample* out) {
     const std::size_t pixels = std::size_t(band.width) * band.height;
     const SrgbBytes& srgb = srgbBytes();
     const bool straight = channels == 4;
-    for (std::size_t p = 0; p < pixels; ++p) {
-        const float alpha = std::clamp(band.rgba[4 * p + 3], 0.f, 1.f);
-        const float unpremultiply = straight && alpha > 0 && alpha < 1 ? 1 / alpha : 1;
-        for (int a = 0; a < 3; ++a) {
-            float c = band.rgba[4 * p + a] * unpremultiply * float(exposure);
-            if (useFilmic) c = filmic(c);
-            if constexpr (sizeof(Sample) == 1)
-                out[p * channels + a] = srgb(c);
-            else
-                out[p * channels + a] = Sample(std::lround(toSrgb(c) * 65535));
+    auto convert = [&](std::size_t begin, std::size_t end) {
+        for (std::size_t p = begin; p < end; ++p) {
+            const float alpha = std::clamp(band.rgba[4 * p + 3], 0.f, 1.f);
+            const float unpremultiply = straight && alpha > 0 && alpha < 1 ? 1 / alpha : 1;
+            for (int a = 0; a < 3; ++a) {
+                float c = band.rgba[4 * p + a] * unpremultiply * float(exposure);
+                if (useFilmic) c = filmic(c);
+                if constexpr (sizeof(Sample) == 1)
+                    out[p * channels + a] = srgb(c);
+                else
+                    out[p * channels + a] = Sample(std::lround(toSrgb(c) * 65535));
+            }
+            if (straight) {
+                constexpr float top = sizeof(Sample) == 1 ? 255.f : 65535.f;
+                out[p * channels + 3] = Sample(std::lround(alpha * top));
+            }
         }
-        if (straight) {
-            constexpr float top = sizeof(Sample) == 1 ? 255.f : 65535.f;
-            out[p * channels + 3] = Sample(std::lround(alpha * top));
-        }
-    }
+    };
+    constexpr std::size_t kBlock = 16384;
+    if (pixels <= kBlock) return convert(0, pixels);
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, pixels, kBlock),
+        [&](const tbb::blocked_range<std::size_t>& r) { convert(r.begin(), r.end()); });
 }
 
 }  // namespace
@@ -289,6 +299,7 @@ std::string encodePng(const WriteRequest& request) {
         spec.software = "qjulia " + request.metadata.version;
         spec.sceneHash = request.metadata.sceneHash;
         spec.sceneText = request.metadata.sceneText;
+        spec.fastest = true;
         const std::size_t samples = std::size_t(fb.width) * fb.height * 4;
         PngWriter png("the PNG reply", spec);
         if (request.bitDepth == 16) {

@@ -77,8 +77,9 @@ constexpr std::size_t kOiioModuleBytes = std::size_t(136) << 20;
 void writeImage(const std::string& path, const WriteRequest& request);
 
 // The whole framebuffer as a PNG in memory, through the same tone mapping and encoder as a .png
-// file, so its pixels are those of `qjulia render` to a .png: for replies of qjulia explore.
-// request.bitDepth 8 or 16; the scene text and hash are embedded as in a file.
+// file, so its pixels are those of `qjulia render` to a .png: for replies of qjulia explore,
+// compressed for speed (DisplayImageSpec::fastest). request.bitDepth 8 or 16; the scene text
+// and hash are embedded as in a file.
 std::string encodePng(const WriteRequest& request);
 
 // An image written band by band as it renders (scanline EXR, PNG, JPEG, TIFF), so memory stays

@@ -39,6 +39,9 @@ struct DisplayImageSpec {
     std::string sceneText;  // PNG embeds it (qjulia:scene)
     int frame = -1;         // qjulia:frame, or -1
     std::string label;      // qjulia:label, or empty
+    // PNG: compress for speed over size (explore's frames, sent over loopback or a tunnel
+    // many times a second) rather than for files.
+    bool fastest = false;
 };
 
 // Rows go in from the top; close() finishes the file. Each returns false when it fails, and

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <png.h>
 #include <qjulia/error.h>
+#include <zlib.h>
 
 #include <bit>
 #include <csetjmp>
@@ -101,10 +102,15 @@ PngWriter::PngWriter(const std::string& name, const DisplayImageSpec& spec)
     const int textCount = int(chunks.size());
     const png_uint_32 width = png_uint_32(spec.width), height = png_uint_32(spec.height);
     const int depth = spec.bitDepth;
+    const bool fastest = spec.fastest;
     if (!pngCall(png, [=] {
             png_set_write_fn(png, file, writeToFile, flushNothing);
             png_set_compression_level(png, 1);
             png_set_filter(png, 0, PNG_FILTER_UP);
+            if (fastest) {
+                png_set_compression_strategy(png, Z_RLE);
+                png_set_filter(png, 0, PNG_FILTER_SUB);
+            }
             png_set_IHDR(png, info, width, height, depth, colour, PNG_INTERLACE_NONE,
                          PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
             png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);

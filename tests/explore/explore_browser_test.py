@@ -5,20 +5,19 @@
 #   python3 explore_browser_test.py QJULIA SOURCE_DIR WORKDIR [SCREENSHOT.png]
 import base64
 import json
+import shlex
 import os
 import subprocess
 import sys
 import time
 
-from selenium import webdriver
-from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.common.action_chains import ActionChains
 from selenium.webdriver.common.by import By
 from selenium.webdriver.common.keys import Keys
 from selenium.webdriver.support.ui import Select
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from explore_support import Explore, check, fail, same_pixels  # noqa: E402
+from explore_support import Chromium, Explore, check, fail, same_pixels  # noqa: E402
 
 qjulia, source, work = sys.argv[1], sys.argv[2], os.path.abspath(sys.argv[3])
 screenshot = sys.argv[4] if len(sys.argv) > 4 else None
@@ -28,12 +27,9 @@ subprocess.run(["rm", "-rf", saves], check=True)
 os.makedirs(saves)
 
 server = Explore(qjulia, [os.path.join(source, "scenes/default.toml"), "--save-dir", saves])
-options = webdriver.ChromeOptions()
-options.binary_location = "/usr/bin/chromium"
-for flag in ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-             "--window-size=1100,620", "--user-data-dir=" + os.path.join(work, "profile")]:
-    options.add_argument(flag)
-driver = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=options)
+subprocess.run(["rm", "-rf", os.path.join(work, "profile")], check=True)
+browser = Chromium("1100,620", os.path.join(work, "profile"))
+driver = browser.driver
 driver.set_script_timeout(30)
 
 
@@ -103,6 +99,23 @@ try:
           json.dumps(json.loads(__import__("urllib.parse").parse.unquote(driver.current_url.split("#view=")[1]))),
           f"the view is in the URL: {driver.current_url}")
 
+    # ---- Keys zoom, the URL reopens the view ----------------------------------------------------
+    def distance():
+        return js("const m = qjuliaExplore.model; const p = m.get('camera.position'), "
+                  "t = m.get('camera.look_at'); return Math.hypot(p[0]-t[0], p[1]-t[1], p[2]-t[2]);")
+    far = distance()
+    stage.send_keys("+")
+    check(distance() < far * 0.95, f"'+' zooms in: {far} -> {distance()}")
+    stage.send_keys("-")
+    check(abs(distance() - far) < 1e-6 * far, f"'-' zooms back out: {far} -> {distance()}")
+    view_toml = js("return qjuliaExplore.model.toml()")
+    driver.get(driver.current_url)
+    wait_for("window.qjuliaExplore", "the page to start again")
+    check(js("return qjuliaExplore.model.toml()") == view_toml, "the URL reopens the same view")
+    stage = driver.find_element(By.ID, "stage")
+    Select(driver.find_element(By.ID, "refine-samples")).select_by_value("4")
+    refined(4)
+
     # ---- A slider changes c ----------------------------------------------------------------------
     cx = js("return qjuliaExplore.model.get('fractal.c')[1]")
     slider = driver.find_element(By.ID, "c-fractal-c1")
@@ -157,6 +170,14 @@ try:
     driver.find_element(By.ID, "copy-set").click()
     flags = driver.find_element(By.ID, "set-flags").get_attribute("value")
     check("--set 'camera.position=" in flags and "--set 'fractal.c=" in flags, f"--set flags: {flags}")
+    # The flags, on the opened scene, render the view.
+    flags_png = os.path.join(work, "flags-view.png")
+    subprocess.run([qjulia, "render", os.path.join(source, "scenes/default.toml"), *shlex.split(flags),
+                    "--width", str(view["width"]), "--height", str(view["height"]),
+                    "--spp", str(view["samples"]), "-o", flags_png, "-q"], check=True,
+                   stdout=subprocess.DEVNULL)
+    same, why = same_pixels(page_png, flags_png)
+    check(same, f"the opened scene with the --set flags differs from the view: {why}")
     # ---- A still of the view, with its progress, into the save folder ---------------------------
     driver.find_element(By.ID, "render-still").click()
     still = wait_for("window.qjuliaExplore.still", "the still", timeout=120)
@@ -172,5 +193,5 @@ try:
         driver.save_screenshot(screenshot)
     print("explore browser: all checks passed")
 finally:
-    driver.quit()
+    browser.quit()
     server.stop()

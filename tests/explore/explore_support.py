@@ -85,3 +85,53 @@ def workdir(name):
     shutil.rmtree(path, ignore_errors=True)
     os.makedirs(path)
     return os.path.abspath(path)
+
+
+class Chromium:
+    """Debian's headless Chromium, driven through chromedriver and Selenium, as `driver`.
+
+    The browser is started here with a DevTools port on 127.0.0.1, and chromedriver attaches to
+    it there, because both chromedriver and Selenium otherwise reach their peers by the name
+    "localhost", which a machine without /etc/hosts (a minimal Debian root) cannot resolve."""
+
+    def __init__(self, window_size, profile):
+        from selenium import webdriver
+        from selenium.webdriver.chrome.service import Service
+        from selenium.webdriver.common import utils
+
+        class LoopbackService(Service):
+            @property
+            def service_url(self):
+                return f"http://127.0.0.1:{self.port}"
+
+            def is_connectable(self):
+                return utils.is_connectable(self.port, "127.0.0.1")
+
+        port = utils.free_port()
+        self.browser = subprocess.Popen(
+            ["/usr/bin/chromium", "--headless=new", "--no-sandbox", "--disable-gpu",
+             "--disable-dev-shm-usage", f"--window-size={window_size}", "--no-first-run",
+             f"--user-data-dir={profile}", f"--remote-debugging-port={port}",
+             "--remote-debugging-address=127.0.0.1", "about:blank"],
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        for _ in range(200):
+            if utils.is_connectable(port, "127.0.0.1"):
+                break
+            time.sleep(0.05)
+        else:
+            self.browser.kill()
+            fail("chromium did not open its DevTools port")
+        options = webdriver.ChromeOptions()
+        options.debugger_address = f"127.0.0.1:{port}"
+        self.driver = webdriver.Chrome(service=LoopbackService("/usr/bin/chromedriver"),
+                                       options=options)
+
+    def quit(self):
+        try:
+            self.driver.quit()
+        finally:
+            self.browser.terminate()
+            try:
+                self.browser.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                self.browser.kill()

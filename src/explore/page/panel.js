@@ -90,7 +90,10 @@ export class Panel {
     if (key.startsWith('light.') && !Array.isArray(this.model.get('light')))
       this.model.set('light', [{ type: 'directional' }]);  // the default light, now explicit
     if (key === 'fractal.rotation_4d.plane' && value === 'none') {
-      this.model.remove('fractal.rotation_4d');
+      // No rotation. Where the opened scene has one, an angle of 0 says so in --set terms too.
+      if (this.model.base.fractal?.rotation_4d)
+        this.model.set('fractal.rotation_4d', { plane: 'xy', degrees: 0 });
+      else this.model.remove('fractal.rotation_4d');
       return;
     }
     if (key.startsWith('fractal.rotation_4d.')) {
