@@ -186,6 +186,18 @@ try:
     wait_for("document.getElementById('still-link')", "the still's link")
     same, why = same_pixels(still["path"], cli_png)
     check(same, f"the still differs from the view: {why}")
+    # A still of a size of its own.
+    js("window.qjuliaExplore.still = null")
+    driver.find_element(By.ID, "still-width").send_keys("200")
+    driver.find_element(By.ID, "still-height").send_keys("120")
+    driver.find_element(By.ID, "still-samples").send_keys("2")
+    driver.find_element(By.ID, "render-still").click()
+    still = wait_for("window.qjuliaExplore.still", "the second still", timeout=120)
+    sized_png = os.path.join(work, "cli-sized.png")
+    subprocess.run([qjulia, "render", saved["path"], "--width", "200", "--height", "120",
+                    "--spp", "2", "-o", sized_png, "-q"], check=True, stdout=subprocess.DEVNULL)
+    same, why = same_pixels(still["path"], sized_png)
+    check(same, f"the 200x120 still differs from qjulia render's: {why}")
 
     if screenshot:  # for the docs: the panel from its top, over a refined view
         js("document.getElementById('panel').scrollTop = 0")

@@ -93,7 +93,9 @@ async function start() {
       const shown = frames.shown;
       if (!shown) return;
       try {
-        const job = await api.startStill(shown.toml, name, format, sizeOf(shown));
+        const size = { ...sizeOf(shown) };
+        for (const [key, value] of Object.entries(panel.stillSize())) if (value) size[key] = value;
+        const job = await api.startStill(shown.toml, name, format, size);
         panel.progress.hidden = false;
         const poll = async () => {
           const s = await api.stillStatus(job.id);

@@ -168,6 +168,13 @@ export class Panel {
     const format = element('select', { id: 'still-format' });
     format.add(new Option('PNG', 'png'));
     format.add(new Option('EXR', 'exr'));
+    // The still's size: empty fields keep the view's.
+    const stillSize = ['width', 'height', 'samples'].map((what) => element('input', {
+      type: 'number', min: 1, id: `still-${what}`, placeholder: `view's ${what}`, title: `the still's ${what}`,
+    }));
+    details.append(element('div', { className: 'row wide' }, element('label', { textContent: 'still' }),
+      element('div', { className: 'row triple' }, ...stillSize)));
+    this.stillSize = () => Object.fromEntries(stillSize.map((input) => [input.id.slice(6), Number(input.value) || undefined]));
     const buttons = element('div', { className: 'buttons' });
     const save = element('button', { textContent: 'save scene', id: 'save' });
     save.addEventListener('click', () => this.actions.save(name.value));
