@@ -340,6 +340,68 @@ TEST(ThinLens, BlursWhatIsOffTheFocusPlaneOnly) {
     EXPECT_GT(sharpness(focused), sharpness(blurred));
 }
 
+// ---- Speckles on thin sheets ------------------------------------------------------------------
+
+// The fractal's pixels, in a crop of floor-sun where its sheets are thinner than a pixel, whose
+// brightness at 4 samples is off that of a 32-sample render by more than a fifth of the display
+// range, while at most two of their eight neighbours are off so: isolated outliers, the speckles
+// that sparkle as the view moves. Tone mapping is off, so luminance is linear.
+int isolatedOutliers(const Framebuffer& image, const Framebuffer& converged) {
+    const int w = image.width, h = image.height;
+    auto luminance = [](const Framebuffer& f, int p) {
+        return 0.2126 * f.rgba[4 * p] + 0.7152 * f.rgba[4 * p + 1] + 0.0722 * f.rgba[4 * p + 2];
+    };
+    // As the eye sees it: the sRGB-encoded luminance, off by more than a fifth of the range.
+    auto display = [](double linear) {
+        linear = std::clamp(linear, 0.0, 1.0);
+        return linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1 / 2.4) - 0.055;
+    };
+    std::vector<char> off(std::size_t(w) * h, 0);
+    for (int p = 0; p < w * h; ++p) {
+        if (image.id[p] != 1 || converged.id[p] != 1) continue;
+        off[p] = std::abs(display(luminance(image, p)) - display(luminance(converged, p))) > 0.2;
+    }
+    int isolated = 0;
+    for (int y = 1; y < h - 1; ++y)
+        for (int x = 1; x < w - 1; ++x) {
+            if (!off[y * w + x]) continue;
+            int neighbours = 0;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) neighbours += off[(y + dy) * w + x + dx];
+            isolated += neighbours - 1 <= 2;
+        }
+    return isolated;
+}
+
+TEST(Lighting, FewSpecklesOnThinSheets) {
+    const std::string file = std::string(QJULIA_SOURCE_DIR) + "/scenes/floor-sun.toml";
+    const std::vector<scene::Override> crop{{"image.width=480"},
+                                            {"image.height=270"},
+                                            {"image.crop=[170, 70, 310, 170]"},
+                                            {"render.tonemap=\"clamp\""},
+                                            {"render.exposure=1.0"}};
+    auto withSamples = [&](int samples) {
+        std::vector<scene::Override> o = crop;
+        o.push_back({"image.samples=" + std::to_string(samples)});
+        const Scene scene = scene::loadScene(file, o);
+        RenderOptions options;
+        options.allAovs = true;
+        options.crop = cropOf(scene);
+        RenderStats stats;
+        return renderScene(scene, options, stats);
+    };
+    const Framebuffer image = withSamples(4), converged = withSamples(32);
+    int fractalPixels = 0;
+    for (float id : converged.id) fractalPixels += id == 1;
+    const int speckles = isolatedOutliers(image, converged);
+    std::printf("speckles: %d of %d fractal pixels\n", speckles, fractalPixels);
+    EXPECT_GT(fractalPixels, 5000);
+    // Today's level (2.0%) with some room for the SIMD targets' rounding: a guard against a
+    // sampler or shading change that adds speckles. docs/performance.md, "Speckles on thin
+    // sheets", has where they come from.
+    EXPECT_LE(speckles, fractalPixels / 40);
+}
+
 // ---- Determinism and the two ways to the fractal ---------------------------------------------
 
 TEST(Lighting, BitIdenticalAtOneAndTwoThreadsWithEverythingOn) {
