@@ -72,7 +72,7 @@ std::vector<double> listParam(const httplib::Request& request, const std::string
 // scene's errors (with line, column and key), limits and parameters; 409 for a render a newer
 // frame superseded; 500 for failures of the machine.
 template <typename Handle>
-void answer(Server::State& s, httplib::Response& response, Handle handle) {
+void answer(httplib::Response& response, Handle handle) {
     try {
         handle();
     } catch (const SceneError& e) {
@@ -92,7 +92,6 @@ void answer(Server::State& s, httplib::Response& response, Handle handle) {
     } catch (const std::exception& e) {
         replyError(response, 500, "failure", e.what());
     }
-    (void)s;
 }
 
 // The request's scene: its body, at the size and samples its query asks for.
@@ -241,7 +240,7 @@ void addApiRoutes(Server::State& s) {
     using Handler = void (*)(Server::State&, const httplib::Request&, httplib::Response&);
     auto route = [&s](Handler handler) {
         return [&s, handler](const httplib::Request& request, httplib::Response& response) {
-            answer(s, response, [&] { handler(s, request, response); });
+            answer(response, [&] { handler(s, request, response); });
         };
     };
     s.http.Get("/api/scene", route(getScene));
