@@ -15,8 +15,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "src/io/write_request.h"
 #include "src/io/image_writer.h"
+#include "src/io/write_request.h"
 #include "src/render/renderer.h"
 #include "src/scene/scene_loader.h"
 #include "src/util/cryptomatte.h"

@@ -14,8 +14,8 @@
 #include "src/cmd/console.h"
 #include "src/cmd/memory.h"
 #include "src/cmd/signals.h"
-#include "src/io/write_request.h"
 #include "src/io/image_writer.h"
+#include "src/io/write_request.h"
 #include "src/render/renderer.h"
 
 namespace qjulia::cmd {

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "src/io/write_request.h"
 #include "src/io/image_writer.h"
+#include "src/io/write_request.h"
 
 namespace qjulia::cmd {
 

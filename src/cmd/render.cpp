@@ -14,9 +14,9 @@
 #include "src/cmd/input_errors.h"
 #include "src/cmd/memory.h"
 #include "src/cmd/signals.h"
-#include "src/io/write_request.h"
 #include "src/io/image_reader.h"
 #include "src/io/image_writer.h"
+#include "src/io/write_request.h"
 #include "src/render/renderer.h"
 #include "src/scene/scene_loader.h"
 
