@@ -139,9 +139,13 @@ TEST(EmbreeScene, RaysThatCannotReachASurfaceMissEveryOne) {
     EXPECT_TRUE(scene.mayReachSurface({1, 0.5, 3}, {0, 0, -1}, 1e30));
     EXPECT_FALSE(scene.mayReachSurface({1, 0.5, 4}, {0, 0, -1}, 2)) << "stops short of them";
 
-    // An infinite plane has no box: every ray may reach it. With no surface, none may.
+    // An infinite plane is reached by the rays that cross it. With no surface, none may.
     embree::Scene floor(device, {object(ObjectType::Plane)}, {});
-    EXPECT_TRUE(floor.mayReachSurface({0, 5, 0}, {0, 1, 0}, 1e30));
+    EXPECT_FALSE(floor.mayReachSurface({0, 5, 0}, {0, 1, 0}, 1e30));
+    EXPECT_TRUE(floor.mayReachSurface({0, 5, 0}, normalize(Vec3<double>{1, -1, 0}), 1e30));
+    EXPECT_FALSE(floor.mayReachSurface({0, 5, 0}, normalize(Vec3<double>{1, -1, 0}), 7))
+        << "stops short of it";
+    EXPECT_TRUE(floor.mayReachSurface({0, -1e-3, 0}, {0, 1, 0}, 1)) << "from below";
     embree::Scene empty(device, {}, {});
     EXPECT_FALSE(empty.mayReachSurface({0, 0, 5}, {0, 0, -1}, 1e30));
 }
@@ -271,6 +275,107 @@ class AnalyticSphere : public embree::UserGeometry {
   private:
     Vec3<double> centre_;
 };
+
+// A unit direction at angle theta from the unit axis, turned phi about it.
+Vec3<double> directionInCone(const Vec3<double>& axis, double theta, double phi) {
+    const Vec3<double> helper =
+        std::abs(axis.x) < 0.9 ? Vec3<double>{1, 0, 0} : Vec3<double>{0, 1, 0};
+    const Vec3<double> a = normalize(cross(helper, axis)), b = cross(axis, a);
+    return normalize(axis * std::cos(theta) +
+                     (a * std::cos(phi) + b * std::sin(phi)) * std::sin(theta));
+}
+
+// The direction of the cone nearest to `toward`: the axis turned toward it by at most halfAngle.
+Vec3<double> nearestInCone(const Vec3<double>& axis, double halfAngle, const Vec3<double>& toward) {
+    const Vec3<double> t = normalize(toward);
+    const double angle = std::acos(std::clamp(dot(axis, t), -1.0, 1.0));
+    const Vec3<double> side = t - axis * dot(axis, t);
+    if (length(side) < 1e-12) return angle < 1 ? axis : directionInCone(axis, halfAngle, 0);
+    const double turn = std::min(angle, halfAngle);
+    return normalize(axis * std::cos(turn) + normalize(side) * std::sin(turn));
+}
+
+bool occluded1(const embree::Scene& scene, const Vec3<double>& o, const Vec3<double>& d,
+               double tFar, unsigned mask) {
+    RTCRay ray{};
+    ray.org_x = float(o.x), ray.org_y = float(o.y), ray.org_z = float(o.z);
+    ray.dir_x = float(d.x), ray.dir_y = float(d.y), ray.dir_z = float(d.z);
+    ray.tnear = 0, ray.tfar = float(tFar), ray.mask = mask;
+    render::QueryContext context;
+    rtcOccluded1(scene.get(), &context.embree, &ray);
+    return ray.tfar < 0;
+}
+
+// The renderer casts no shadow or occlusion rays from a point whose cone of rays cannot reach
+// anything: no ray of such a cone may be blocked, rim and grazing rays included, for every kind
+// of shape and mask; and the test must still pass cones that do reach something.
+TEST(EmbreeScene, ConesThatCannotReachAnythingHoldNoBlockedRay) {
+    embree::Device device;
+    ObjectDesc floor = object(ObjectType::Plane);
+    floor.point = {0, -1, 0};
+    floor.normal = normalize(Vec3<double>{0.2, 1, -0.1});
+    ObjectDesc ball = object(ObjectType::Sphere);
+    ball.point = {1.5, 0, 0};
+    ball.radius = 0.3;
+    ObjectDesc box = object(ObjectType::Box);
+    box.point = {-1.5, 0, 0.5};
+    box.extent = {0.3, 0.4, 0.2};
+    const AnalyticSphere user({0, 1.5, -1});
+    const unsigned userMask = embree::userGeometryMask(0);
+    embree::Scene scene(device, {floor, ball, box}, {{&user, 9, userMask}});
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> u(0, 1);
+    const unsigned masks[] = {embree::kSurfaceMask, userMask, embree::kEverythingMask};
+    int culled = 0, reaching = 0;
+    for (int k = 0; k < 3000; ++k) {
+        const Vec3<double> o{u(rng) * 6 - 3, u(rng) * 4 - 1.5, u(rng) * 6 - 3};
+        const Vec3<double> axis =
+            directionInCone({0, 1, 0}, std::acos(1 - 2 * u(rng)), 2 * std::numbers::pi * u(rng));
+        const double halfAngles[] = {0, 0.035 * u(rng), 0.5 * u(rng), std::numbers::pi / 2,
+                                     std::numbers::pi * u(rng)};
+        const double halfAngle = halfAngles[k % 5];
+        const double tFar = k % 2 ? 1e30 : 0.05 + 2 * u(rng);
+        const unsigned mask = masks[k % 3];
+        const embree::RayCone cone = embree::RayCone::around(o, axis, halfAngle, tFar);
+        // The rays aimed as near each shape as the cone allows, then random ones.
+        bool anyBlocked = false;
+        for (const Vec3<double>& target : {ball.point, box.point, Vec3<double>{0, 1.5, -1}})
+            anyBlocked |=
+                occluded1(scene, o, nearestInCone(axis, halfAngle, target - o), tFar, mask);
+        const double height = dot(floor.normal, o - floor.point);
+        anyBlocked |= occluded1(
+            scene, o, nearestInCone(axis, halfAngle, floor.normal * (height > 0 ? -1 : 1)), tFar,
+            mask);
+        for (int j = 0; j < 48 && !anyBlocked; ++j) {
+            // Half the rays on the rim, where a padded test is tightest.
+            const double theta = j % 2 ? halfAngle : halfAngle * std::sqrt(u(rng));
+            anyBlocked = occluded1(
+                scene, o, directionInCone(axis, theta, 2 * std::numbers::pi * u(rng)), tFar, mask);
+        }
+        if (!scene.mayReach(cone, mask)) {
+            ++culled;
+            ASSERT_FALSE(anyBlocked) << "cone " << k;
+        }
+        reaching += anyBlocked;
+    }
+    EXPECT_GT(culled, 500);
+    EXPECT_GT(reaching, 500);
+
+    // A floor's shadow rays toward a sun above it, and its occlusion hemisphere with nothing else
+    // in reach: nothing to cast. Tilted toward the floor, or from below it: they reach it.
+    embree::Scene flat(device, {object(ObjectType::Plane)}, {});
+    const Vec3<double> onFloor{0, 1e-3, 0}, up{0, 1, 0};
+    const double sunRadius = 2 * std::numbers::pi / 180;
+    EXPECT_FALSE(flat.mayReach(
+        embree::RayCone::around(onFloor, directionInCone(up, 1.5, 0), sunRadius, 1e30),
+        embree::kSurfaceMask));
+    EXPECT_TRUE(flat.mayReach(
+        embree::RayCone::around(onFloor, directionInCone(up, 1.56, 0), sunRadius, 1e30),
+        embree::kSurfaceMask));
+    EXPECT_FALSE(flat.mayReach({onFloor, up, 0, 1, 0.4}, embree::kEverythingMask));
+    EXPECT_TRUE(flat.mayReach({-onFloor, up, 0, 1, 0.4}, embree::kSurfaceMask));
+    EXPECT_FALSE(flat.mayReach({-onFloor, up, 0, 1, 0.4}, userMask)) << "the mask leaves it out";
+}
 
 TEST(EmbreeUserGeometry, AnotherRoomsShapeIsIntersectedAndOccludesThroughTheHook) {
     embree::Device device;

@@ -208,9 +208,11 @@ Scene::Scene(Device& device, const std::vector<ObjectDesc>& objects,
             1e-5 * (1 + std::max({std::abs(surfaceLow_.x), std::abs(surfaceLow_.y),
                                   std::abs(surfaceLow_.z), std::abs(surfaceHigh_.x),
                                   std::abs(surfaceHigh_.y), std::abs(surfaceHigh_.z)}));
-        if (surfaces_ > 0 && !unboundedSurface_) {
+        if (surfaceLow_.x <= surfaceHigh_.x) {  // some surface besides infinite planes
             surfaceLow_ = surfaceLow_ - Vec3<double>{margin, margin, margin};
             surfaceHigh_ = surfaceHigh_ + Vec3<double>{margin, margin, margin};
+            surfaceCentre_ = (surfaceLow_ + surfaceHigh_) * 0.5;
+            surfaceRadius_ = length(surfaceHigh_ - surfaceLow_) * 0.5;
         }
         beforeCommit();
         rtcCommitScene(scene_);
@@ -246,8 +248,10 @@ void Scene::enclose(const Vec3<double>& p, double radius) {
 }
 
 bool Scene::mayReachSurface(const Vec3<double>& o, const Vec3<double>& d, double tFar) const {
-    if (surfaces_ == 0) return false;
-    if (unboundedSurface_) return true;
+    const RayCone ray = RayCone::ray(o, d, tFar);
+    for (const auto& plane : planes_)
+        if (reach::coneMayCrossPlane(ray, plane->point, plane->normal)) return true;
+    if (surfaceRadius_ < 0) return false;
     // The slab test: the stretch of each axis's slab the ray spends inside, intersected.
     double t0 = 0, t1 = tFar;
     for (int a = 0; a < 3; ++a) {
@@ -264,8 +268,20 @@ bool Scene::mayReachSurface(const Vec3<double>& o, const Vec3<double>& d, double
     return true;
 }
 
+bool Scene::mayReach(const RayCone& cone, unsigned mask) const {
+    if (mask & kSurfaceMask) {
+        for (const auto& plane : planes_)
+            if (reach::coneMayCrossPlane(cone, plane->point, plane->normal)) return true;
+        if (surfaceRadius_ >= 0 && reach::coneMayReachBall(cone, surfaceCentre_, surfaceRadius_))
+            return true;
+    }
+    for (const Ball& ball : userBalls_)
+        if ((ball.mask & mask) && reach::coneMayReachBall(cone, ball.centre, ball.radius))
+            return true;
+    return false;
+}
+
 void Scene::addPlane(const ObjectDesc& o, unsigned id) {
-    unboundedSurface_ = true;
     auto data = std::make_unique<PlaneData>();
     data->point = toWorld(o.transform, o.point);
     data->normal = normalize(rotate(o.transform.rotation, normalize(o.normal)));
@@ -321,8 +337,11 @@ void Scene::addSphere(const ObjectDesc& o, unsigned id) {
 }
 
 void Scene::addUserGeometry(const UserGeometryEntry& entry) {
-    if (entry.geometry->bounds().empty) return;  // nothing to hit
+    const Bounds bounds = entry.geometry->bounds();
+    if (bounds.empty) return;  // nothing to hit
     userGeometries_.push_back(entry);
+    userBalls_.push_back(
+        {(bounds.low + bounds.high) * 0.5, length(bounds.high - bounds.low) * 0.5, entry.mask});
     RTCGeometry g = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_USER);
     device_.check("rtcNewGeometry(user)");
     rtcSetGeometryUserPrimitiveCount(g, 1);

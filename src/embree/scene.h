@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "src/embree/device.h"
+#include "src/embree/reach.h"
 #include "src/embree/user_geometry.h"
 
 namespace qjulia::embree {
@@ -41,11 +42,18 @@ class Scene {
     bool hasSurfaces() const { return surfaces_ > 0; }
 
     // Whether the stretch [0, tFar] of the ray o + t d can reach a surface at all: false when it
-    // misses the box around every surface (a little enlarged for float rounding; an infinite
-    // plane has no box, and then every ray may). The renderer skips Embree for packets of rays
-    // that cannot: a call per packet was a large part of a frame for a scene with one small
+    // crosses no infinite plane (by the plane's equation) and misses the box around the other
+    // surfaces (a little enlarged for float rounding). The renderer skips Embree for packets of
+    // rays that cannot: a call per packet was a large part of a frame for a scene with one small
     // object off to the side, where nearly every ray misses it.
     bool mayReachSurface(const Vec3<double>& o, const Vec3<double>& d, double tFar) const;
+
+    // Whether some ray of the cone may reach a shape in `mask`: the surfaces (kSurfaceMask) by
+    // the infinite planes' equations and the sphere around the other surfaces' box, user
+    // geometries by the spheres around their bounds. False only when none can (reach.h), so the
+    // renderer casts no occlusion rays there: a floor's shadow rays toward a sun above it, or its
+    // occlusion rays where nothing is within their length.
+    bool mayReach(const RayCone& cone, unsigned mask) const;
 
   private:
     void addPlane(const ObjectDesc& object, unsigned id);
@@ -64,7 +72,16 @@ class Scene {
                              std::numeric_limits<double>::infinity(),
                              std::numeric_limits<double>::infinity()};
     Vec3<double> surfaceHigh_ = -surfaceLow_;
-    bool unboundedSurface_ = false;
+    // The sphere around that box, for cones; radius < 0 when no bounded surface exists.
+    Vec3<double> surfaceCentre_;
+    double surfaceRadius_ = -1;
+    // The spheres around the user geometries' bounds, with their masks, for cones.
+    struct Ball {
+        Vec3<double> centre;
+        double radius;
+        unsigned mask;
+    };
+    std::vector<Ball> userBalls_;
     // The analytic planes' parameters, which their callbacks read through user pointers.
     std::vector<std::unique_ptr<struct PlaneData>> planes_;
     // The user geometries' entries, which their callbacks read through user pointers.

@@ -61,33 +61,51 @@ void lightVisibility(const Context& c, const RaySet& r, const std::vector<Sample
     if (!hasSurfaces(c)) return;
     const bool soft = isSoft(light);
     const int samples = soft ? light.samples : 1;
+    // The cone of a directional light's rays is the same from every point.
+    const double sunRadius =
+        light.type == LightType::Directional ? lightAngularRadius(light, {}) : 0.0;
+    const double sunCos = std::cos(sunRadius), sunSin = std::sin(sunRadius);
     OcclusionRays& rays = scratch.occlusion;
     std::vector<uint32_t>& source = scratch.source;
     rays.clear();
     source.clear();
     for (std::size_t i = 0; i < n; ++i) {
         if (r.id[i] == 0 || visibility[i] == 0) continue;
+        const Vec3<double>& p = from.traced[i];
+        const LightSample centre = lightCentre(light, p);
+        const double far = std::isfinite(centre.distance) ? centre.distance : 1e30;
+        // Every ray toward the light lies in this cone: where no surface can cross it, none is
+        // cast, and the light is as visible as the fractals' shadows left it.
+        embree::RayCone cone = embree::RayCone::ray(p, centre.direction, far);
+        if (soft && light.type == LightType::Directional) {
+            cone.cosHalfAngle = sunCos, cone.sinHalfAngle = sunSin;
+        } else if (soft) {  // a disc of the light's radius, square to the centre's direction
+            cone.tFar = std::hypot(far, light.radius);
+            cone.cosHalfAngle = far / cone.tFar, cone.sinHalfAngle = light.radius / cone.tFar;
+        }
+        if (!c.embree->mayReach(cone, embree::kSurfaceMask)) continue;
         auto addRay = [&](const LightSample& toLight) {
-            const double far = std::isfinite(toLight.distance) ? toLight.distance : 1e30;
-            rays.add(from.traced[i], toLight.direction, far, r.footprint(i), embree::kSurfaceMask);
+            const double tFar = std::isfinite(toLight.distance) ? toLight.distance : 1e30;
+            rays.add(p, toLight.direction, tFar, r.footprint(i), embree::kSurfaceMask);
             source.push_back(uint32_t(i));
         };
         if (!soft) {  // one ray to the centre; no disc to sample (building its frame is not free)
-            addRay(lightCentre(light, from.traced[i]));
+            addRay(centre);
             continue;
         }
-        const LightDisc disc(light, from.traced[i]);
+        const LightDisc disc(light, p);
         for (int s = 0; s < samples; ++s) {
             double u, v;
             keys[r.owner[i]].uniform2(kLight + uint32_t(l), uint32_t(s), uint32_t(samples), u, v);
-            addRay(disc.sample(light, from.traced[i], u, v));
+            addRay(disc.sample(light, p, u, v));
         }
     }
     occludedEmbree(c, rays, /*surfacesOnly=*/true, stats);
-    std::vector<int>& open = scratch.open;
-    countOpenRays(rays, source, n, open);
+    std::vector<int>& blocked = scratch.blocked;
+    countBlockedRays(rays, source, n, blocked);
     for (std::size_t i = 0; i < n; ++i)
-        if (r.id[i] != 0 && visibility[i] > 0) visibility[i] *= float(open[i]) / samples;
+        if (r.id[i] != 0 && visibility[i] > 0)
+            visibility[i] *= float(samples - blocked[i]) / samples;
 }
 
 // A fractal's own crevices, from its estimate at five points along the normal: where the set is
@@ -148,6 +166,10 @@ void ambientOcclusion(const Context& c, const RaySet& r, const std::vector<Sampl
         if (r.id[i] == 0) continue;
         const FractalInstance* f = fractalOf(c, r.id[i]);
         const unsigned mask = f ? embree::kEverythingMask & ~f->mask : embree::kEverythingMask;
+        // The hemisphere's rays, each as long as the radius: none is cast where nothing is
+        // within reach of them.
+        const embree::RayCone hemisphere{from.traced[i], r.normal[i], 0, 1, settings.aoRadius};
+        if (!c.embree->mayReach(hemisphere, mask)) continue;
         Vec3<double> a, b;
         orthonormalFrame(r.normal[i], a, b);
         for (int s = 0; s < settings.aoSamples; ++s) {
@@ -160,10 +182,10 @@ void ambientOcclusion(const Context& c, const RaySet& r, const std::vector<Sampl
         }
     }
     occludedEmbree(c, rays, /*surfacesOnly=*/false, stats);
-    std::vector<int>& open = scratch.open;
-    countOpenRays(rays, source, n, open);
+    std::vector<int>& blocked = scratch.blocked;
+    countBlockedRays(rays, source, n, blocked);
     for (std::size_t i = 0; i < n; ++i)
-        if (r.id[i] != 0) ao[i] *= float(open[i]) / settings.aoSamples;
+        if (r.id[i] != 0) ao[i] *= float(settings.aoSamples - blocked[i]) / settings.aoSamples;
 }
 
 }  // namespace

@@ -119,12 +119,12 @@ struct StageScratch {
     std::vector<float> hx, hy, hz, de, smooth, trap, gx, gy, gz;
     std::vector<int32_t> iterations;
     // Shading: where rays leave, each light's visibility, Embree's occlusion rays (ray k serves
-    // hit source[k]) and how many got through per hit, the fractals' AO probes.
+    // hit source[k]) and how many were blocked per hit, the fractals' AO probes.
     LeavingPoints from;
     std::vector<std::vector<float>> visibility;
     OcclusionRays occlusion;
     std::vector<uint32_t> source;
-    std::vector<int> open;
+    std::vector<int> blocked;
     std::vector<uint32_t> probed;
     std::vector<float> px, py, pz, probeDistance;
 };

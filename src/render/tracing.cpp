@@ -150,10 +150,10 @@ void occludedEmbree(const Context& c, OcclusionRays& rays, bool surfacesOnly, Ke
     }
 }
 
-void countOpenRays(const OcclusionRays& rays, const std::vector<uint32_t>& source, std::size_t n,
-                   std::vector<int>& open) {
-    open.assign(n, 0);
-    for (std::size_t k = 0; k < source.size(); ++k) open[source[k]] += !rays.blocked[k];
+void countBlockedRays(const OcclusionRays& rays, const std::vector<uint32_t>& source, std::size_t n,
+                      std::vector<int>& blocked) {
+    blocked.assign(n, 0);
+    for (std::size_t k = 0; k < source.size(); ++k) blocked[source[k]] += rays.blocked[k];
 }
 
 }  // namespace qjulia::render

@@ -33,8 +33,9 @@ void traceEmbree(const Context& c, RaySet& r, unsigned mask, KernelStats& stats)
 // surfacesOnly: every ray's mask is kSurfaceMask, so a packet that cannot reach a surface is open.
 void occludedEmbree(const Context& c, OcclusionRays& rays, bool surfacesOnly, KernelStats& stats);
 
-// For each of n hits, how many of its occlusion rays (ray k serves hit source[k]) got through.
-void countOpenRays(const OcclusionRays& rays, const std::vector<uint32_t>& source, std::size_t n,
-                   std::vector<int>& open);
+// For each of n hits, how many of its occlusion rays (ray k serves hit source[k]) were blocked;
+// 0 for a hit that cast none (its rays could not reach anything: Scene::mayReach).
+void countBlockedRays(const OcclusionRays& rays, const std::vector<uint32_t>& source, std::size_t n,
+                      std::vector<int>& blocked);
 
 }  // namespace qjulia::render
