@@ -254,7 +254,8 @@ class AnalyticSphere : public embree::UserGeometry {
   public:
     explicit AnalyticSphere(Vec3<double> centre) : centre_(centre) {}
     embree::Bounds bounds() const override {
-        return {centre_ - Vec3<double>{1, 1, 1}, centre_ + Vec3<double>{1, 1, 1}, false};
+        return {centre_ - Vec3<double>{1, 1, 1}, centre_ + Vec3<double>{1, 1, 1}, false, centre_,
+                1};
     }
     void trace(const embree::RayPacket& rays, unsigned mask) const override {
         ++packets;
@@ -320,9 +321,20 @@ TEST(EmbreeScene, ConesThatCannotReachAnythingHoldNoBlockedRay) {
     ObjectDesc box = object(ObjectType::Box);
     box.point = {-1.5, 0, 0.5};
     box.extent = {0.3, 0.4, 0.2};
+    // Two user geometries: one gives its own ball, the other only its box.
     const AnalyticSphere user({0, 1.5, -1});
-    const unsigned userMask = embree::userGeometryMask(0);
-    embree::Scene scene(device, {floor, ball, box}, {{&user, 9, userMask}});
+    struct BoxOnly : AnalyticSphere {
+        using AnalyticSphere::AnalyticSphere;
+        embree::Bounds bounds() const override {
+            embree::Bounds b = AnalyticSphere::bounds();
+            b.ballRadius = -1;
+            return b;
+        }
+    } boxOnly({0.5, -0.3, 1.5});
+    const unsigned userMask = embree::userGeometryMask(0) | embree::userGeometryMask(1);
+    embree::Scene scene(
+        device, {floor, ball, box},
+        {{&user, 9, embree::userGeometryMask(0)}, {&boxOnly, 10, embree::userGeometryMask(1)}});
     std::mt19937 rng(23);
     std::uniform_real_distribution<double> u(0, 1);
     const unsigned masks[] = {embree::kSurfaceMask, userMask, embree::kEverythingMask};
@@ -339,7 +351,8 @@ TEST(EmbreeScene, ConesThatCannotReachAnythingHoldNoBlockedRay) {
         const embree::RayCone cone = embree::RayCone::around(o, axis, halfAngle, tFar);
         // The rays aimed as near each shape as the cone allows, then random ones.
         bool anyBlocked = false;
-        for (const Vec3<double>& target : {ball.point, box.point, Vec3<double>{0, 1.5, -1}})
+        for (const Vec3<double>& target :
+             {ball.point, box.point, Vec3<double>{0, 1.5, -1}, Vec3<double>{0.5, -0.3, 1.5}})
             anyBlocked |=
                 occluded1(scene, o, nearestInCone(axis, halfAngle, target - o), tFar, mask);
         const double height = dot(floor.normal, o - floor.point);
@@ -605,6 +618,16 @@ TEST(FractalUserGeometry, BoundsFollowTheTransform) {
     const double r = fractal.bounds.radius * 1.001 * 0.5;
     EXPECT_NEAR(bounds.lower_x, 10 + 0.5 * fractal.bounds.center.x - r, 1e-4);
     EXPECT_NEAR(bounds.upper_x, 10 + 0.5 * fractal.bounds.center.x + r, 1e-4);
+    // Its ball for cones is the clip sphere, moved and scaled the same way.
+    const embree::Bounds ball = object.bounds();
+    EXPECT_NEAR(ball.ballRadius, r, 1e-6);
+    EXPECT_NEAR(ball.ballCentre.x, 10 + 0.5 * fractal.bounds.center.x, 1e-6);
+    const Vec3<double> above = ball.ballCentre + Vec3<double>{0, r + 0.1, 0};
+    EXPECT_FALSE(scene.mayReach(embree::RayCone::around(above, {0, 1, 0}, 1.5, 1e30),
+                                embree::kEverythingMask));
+    EXPECT_TRUE(scene.mayReach({above, {0, -1, 0}, 0, 1, 0.2}, embree::kEverythingMask));
+    EXPECT_FALSE(scene.mayReach({above, {0, -1, 0}, 0, 1, 0.05}, embree::kEverythingMask))
+        << "too short";
     // A ray through the moved set hits it at half the distance it had from twice as far away in
     // the unmoved scene; the original place is empty.
     const render::FractalGeometry inPlace(marcher, fractal.bounds, {});

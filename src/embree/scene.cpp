@@ -340,8 +340,11 @@ void Scene::addUserGeometry(const UserGeometryEntry& entry) {
     const Bounds bounds = entry.geometry->bounds();
     if (bounds.empty) return;  // nothing to hit
     userGeometries_.push_back(entry);
-    userBalls_.push_back(
-        {(bounds.low + bounds.high) * 0.5, length(bounds.high - bounds.low) * 0.5, entry.mask});
+    if (bounds.ballRadius >= 0)
+        userBalls_.push_back({bounds.ballCentre, bounds.ballRadius, entry.mask});
+    else
+        userBalls_.push_back(
+            {(bounds.low + bounds.high) * 0.5, length(bounds.high - bounds.low) * 0.5, entry.mask});
     RTCGeometry g = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_USER);
     device_.check("rtcNewGeometry(user)");
     rtcSetGeometryUserPrimitiveCount(g, 1);

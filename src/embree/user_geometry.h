@@ -92,9 +92,13 @@ class RayPacket {
 // ----------------------------------------------------------------------------------------
 
 // World-space bounds; `empty` means there is nothing to hit, and the geometry is left out.
+// A shape may also give a ball around it tighter than the box's own (ballRadius >= 0), which
+// Scene::mayReach then tests instead.
 struct Bounds {
     Vec3<double> low, high;
     bool empty = false;
+    Vec3<double> ballCentre{0, 0, 0};
+    double ballRadius = -1;
 };
 
 // A shape Embree holds by its bounds and asks to intersect its rays. It must outlive the Scene

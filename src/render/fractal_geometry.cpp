@@ -12,7 +12,7 @@ embree::Bounds FractalGeometry::bounds() const {
         toWorld(transform_, Vec3<double>{bounds_.center.x, bounds_.center.y, bounds_.center.z});
     // Like the renderer's own clip: a little beyond the sphere, so grazing surfaces are kept.
     const double r = bounds_.radius * kSphereMargin * transform_.scale;
-    return {c - Vec3<double>{r, r, r}, c + Vec3<double>{r, r, r}, false};
+    return {c - Vec3<double>{r, r, r}, c + Vec3<double>{r, r, r}, false, c, r};
 }
 
 void FractalGeometry::trace(const embree::RayPacket& packet, unsigned mask) const {
