@@ -15,6 +15,22 @@ embree::Bounds FractalGeometry::bounds() const {
     return {c - Vec3<double>{r, r, r}, c + Vec3<double>{r, r, r}, false, c, r};
 }
 
+bool FractalGeometry::addRay(MarchRequest& request, const Vec3<double>& o, const Vec3<double>& d,
+                             float tnear, float tfar, float epsBase, float epsSlope,
+                             double& tPerObject) const {
+    const double speed = length(d);  // Embree rays need not have unit directions
+    if (!(speed > 0)) return false;
+    const double scale = transform_.scale / speed;
+    ObjectRay r;
+    if (!clip(o, d / speed, double(tfar) * speed, r)) return false;
+    const double t0 = std::max(r.t0, tnear / scale), t1 = r.t1;
+    if (!(t1 > t0)) return false;
+    // eps(t) = base + slope t in world distance is base / s + slope t' in object distance.
+    request.add(r.origin, r.direction, t0, t1, epsBase / transform_.scale, epsSlope);
+    tPerObject = scale;
+    return true;
+}
+
 void FractalGeometry::trace(const embree::RayPacket& packet, unsigned mask) const {
     const auto* context = reinterpret_cast<const QueryContext*>(packet.context());
     const unsigned n = packet.size();
@@ -25,37 +41,31 @@ void FractalGeometry::trace(const embree::RayPacket& packet, unsigned mask) cons
     thread_local MarchRequest request;
     thread_local MarchResult result;
     thread_local std::vector<unsigned> lane;
-    thread_local std::vector<double> worldPerObject;  // Embree t units per object distance
+    thread_local std::vector<double> tPerObject;
     request.clear();
     request.placeHits = !packet.anyHit();
     lane.clear();
-    worldPerObject.clear();
+    tPerObject.clear();
     for (unsigned i = 0; i < n; ++i) {
         if (!packet.active(i, mask)) continue;
-        const Vec3<double> d = packet.direction(i);
-        const double speed = length(d);  // Embree rays need not have unit directions
-        if (!(speed > 0)) continue;
-        const double scale = transform_.scale / speed;
-        ObjectRay r;
-        if (!clip(packet.origin(i), d / speed, double(packet.tfar(i)) * speed, r)) continue;
-        const double t0 = std::max(r.t0, packet.tnear(i) / scale), t1 = r.t1;
-        if (!(t1 > t0)) continue;
-        // eps(t) = base + slope t in world distance is base / s + slope t' in object distance.
         const unsigned id = packet.id(i);
         const float epsBase = context->laneEpsBase ? context->laneEpsBase[id] : context->epsBase;
         const float epsSlope =
             context->laneEpsSlope ? context->laneEpsSlope[id] : context->epsSlope;
-        request.add(r.origin, r.direction, t0, t1, epsBase / transform_.scale, epsSlope);
+        double factor;
+        if (!addRay(request, packet.origin(i), packet.direction(i), packet.tnear(i), packet.tfar(i),
+                    epsBase, epsSlope, factor))
+            continue;
         lane.push_back(i);
-        worldPerObject.push_back(scale);
+        tPerObject.push_back(factor);
     }
     if (lane.empty()) return;
     marcher_->march(request, result, context->stats);
     for (std::size_t k = 0; k < lane.size(); ++k) {
         if (!result.hit[k]) continue;
         const unsigned i = lane[k];
-        const float t = float(result.t[k] * worldPerObject[k]);
-        if (!(t <= packet.tfar(i))) continue;
+        if (!hitWithin(result.t[k], tPerObject[k], packet.tfar(i))) continue;
+        const float t = float(result.t[k] * tPerObject[k]);
         packet.recordHit(i, t, {0, 0, 0});
     }
 }

@@ -87,6 +87,17 @@ class FractalGeometry : public embree::UserGeometry {
         return clipToFractal(bounds_, transform_, o, d, tMax, out);
     }
 
+    // One ray as Embree hands it to trace(): origin and direction (of any length) from floats, t
+    // over [tnear, tfar] in the direction's units. Adds it to `request`, with the factor that
+    // turns the march's object distance back into t; false where it misses the bounding sphere.
+    // trace() and the renderer's own wavefronts of occlusion rays both use it, so they agree.
+    bool addRay(MarchRequest& request, const Vec3<double>& o, const Vec3<double>& d, float tnear,
+                float tfar, float epsBase, float epsSlope, double& tPerObject) const;
+    // Whether a marched hit at object distance tObject is within tfar.
+    static bool hitWithin(double tObject, double tPerObject, float tfar) {
+        return float(tObject * tPerObject) <= tfar;
+    }
+
     embree::Bounds bounds() const override;
     // Marches the packet's active rays in object space. An occlusion query marks the rays that
     // reach the set; an intersection query records the hits nearer than tfar, with a zero normal:

@@ -145,6 +145,46 @@ void fractalOcclusion(const Context& c, const FractalInstance& f, const RaySet& 
     }
 }
 
+// The fractals' share of the occlusion rays (ray k from hit source[k]) that Embree's surfaces left
+// open: for each fractal, those of other hits than its own, as one wavefront. Through Embree they
+// came to the fractal in packets of at most 16, which leave the kernel's refills nothing to
+// refill from. Each ray is rounded to floats as Embree would hand it over, so the answers are
+// the ones the user geometry gave.
+void fractalsBlockOcclusionRays(const Context& c, const RaySet& r,
+                                const std::vector<uint32_t>& source, OcclusionRays& rays,
+                                KernelStats& stats, StageScratch& scratch) {
+    MarchRequest& request = scratch.request;
+    MarchResult& result = scratch.result;
+    std::vector<uint32_t>& marched = scratch.marched;
+    std::vector<double>& tPerObject = scratch.tPerObject;
+    auto rounded = [](const Vec3<double>& v) {
+        return Vec3<double>{float(v.x), float(v.y), float(v.z)};
+    };
+    for (const auto& f : c.fractals) {
+        request.clear();
+        request.placeHits = false;
+        marched.clear();
+        tPerObject.clear();
+        for (std::size_t k = 0; k < source.size(); ++k) {
+            if (rays.blocked[k] || r.id[source[k]] == f->id) continue;
+            double factor;
+            if (!f->geometry.addRay(request, rounded(rays.origin[k]), rounded(rays.direction[k]), 0,
+                                    float(rays.tFar[k]), float(rays.epsBase[k]), 0, factor))
+                continue;
+            marched.push_back(uint32_t(k));
+            tPerObject.push_back(factor);
+        }
+        if (marched.empty()) continue;
+        f->marcher.march(request, result, &stats);
+        for (std::size_t j = 0; j < marched.size(); ++j) {
+            const uint32_t k = marched[j];
+            if (result.hit[j] &&
+                FractalGeometry::hitWithin(result.t[j], tPerObject[j], float(rays.tFar[k])))
+                rays.blocked[k] = 1;
+        }
+    }
+}
+
 // Ambient occlusion in [0, 1] (1 = open) for every hit.
 void ambientOcclusion(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys,
                       const LeavingPoints& from, std::vector<float>& ao, KernelStats& stats,
@@ -155,8 +195,8 @@ void ambientOcclusion(const Context& c, const RaySet& r, const std::vector<Sampl
     if (settings.aoSamples == 0) return;
     for (const auto& f : c.fractals) fractalOcclusion(c, *f, r, ao, stats, scratch);
 
-    // Hemisphere rays through Embree: a fractal's hits ask everything but that fractal (its
-    // probes covered it), surface hits ask everything, fractals included as user geometry.
+    // Hemisphere rays: a fractal's hits ask everything but that fractal (its probes covered it),
+    // surface hits ask everything; Embree for the surfaces, then the marcher for the fractals.
     if (!c.embree) return;
     OcclusionRays& rays = scratch.occlusion;
     std::vector<uint32_t>& source = scratch.source;
@@ -177,11 +217,12 @@ void ambientOcclusion(const Context& c, const RaySet& r, const std::vector<Sampl
             keys[r.owner[i]].uniform2(kAmbientOcclusion, uint32_t(s), uint32_t(settings.aoSamples),
                                       u, v);
             rays.add(from.traced[i], cosineHemisphere(r.normal[i], a, b, u, v), settings.aoRadius,
-                     r.footprint(i), mask);
+                     r.footprint(i), embree::kSurfaceMask);
             source.push_back(uint32_t(i));
         }
     }
-    occludedEmbree(c, rays, /*surfacesOnly=*/false, stats);
+    occludedEmbree(c, rays, /*surfacesOnly=*/true, stats);
+    fractalsBlockOcclusionRays(c, r, source, rays, stats, scratch);
     std::vector<int>& blocked = scratch.blocked;
     countBlockedRays(rays, source, n, blocked);
     for (std::size_t i = 0; i < n; ++i)

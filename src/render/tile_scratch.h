@@ -125,6 +125,7 @@ struct StageScratch {
     OcclusionRays occlusion;
     std::vector<uint32_t> source;
     std::vector<int> blocked;
+    std::vector<double> tPerObject;  // occlusion rays marched to a fractal: t per object distance
     std::vector<uint32_t> probed;
     std::vector<float> px, py, pz, probeDistance;
 };
