@@ -81,6 +81,16 @@ inline bool coneMayReachBall(const RayCone& cone, const Vec3<double>& centre, do
     return dot(cone.axis, toCentre) / distance >= cosSum - kDirectionSlack;
 }
 
+// Whether the stretch [0, tFar] of the ray o + t d (d unit) may enter the ball: the cheap test
+// for one ray, with no square root.
+inline bool segmentMayEnterBall(const Vec3<double>& o, const Vec3<double>& d, double tFar,
+                                const Vec3<double>& centre, double radius) {
+    const Vec3<double> toCentre = centre - o;
+    const double nearest = std::clamp(dot(toCentre, d), 0.0, tFar * (1 + kDirectionSlack));
+    const double padded = radius + positionSlack(o, centre) + kDirectionSlack * nearest;
+    return lengthSquared(toCentre - d * nearest) <= padded * padded;
+}
+
 }  // namespace reach
 
 }  // namespace qjulia::embree

@@ -161,12 +161,18 @@ void fractalsBlockOcclusionRays(const Context& c, const RaySet& r,
         return Vec3<double>{float(v.x), float(v.y), float(v.z)};
     };
     for (const auto& f : c.fractals) {
+        const embree::Bounds ball = f->geometry.bounds();
+        if (ball.empty) continue;
         request.clear();
         request.placeHits = false;
         marched.clear();
         tPerObject.clear();
         for (std::size_t k = 0; k < source.size(); ++k) {
             if (rays.blocked[k] || r.id[source[k]] == f->id) continue;
+            // Most rays near the set miss its sphere: a world-space test before the clip's.
+            if (!embree::reach::segmentMayEnterBall(rays.origin[k], rays.direction[k], rays.tFar[k],
+                                                    ball.ballCentre, ball.ballRadius))
+                continue;
             double factor;
             if (!f->geometry.addRay(request, rounded(rays.origin[k]), rounded(rays.direction[k]), 0,
                                     float(rays.tFar[k]), float(rays.epsBase[k]), 0, factor))
