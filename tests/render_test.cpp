@@ -481,6 +481,49 @@ aovs = ["samples"]
     for (float n : uniform.samples) EXPECT_EQ(n, 5.0f);
 }
 
+// Samples that agree in brightness may still have missed a sheet thinner than the pixel: a pixel
+// whose samples met different shapes, or one surface at different angles, takes at least twice
+// the minimum, however low its noise. With a threshold nothing fails, every pixel stops at 4 or 8.
+TEST(AdaptiveSampling, PixelsOverEdgesAndCreasesTakeTwiceTheMinimum) {
+    const Scene s = scene::parseScene(R"(
+[image]
+width = 64
+height = 48
+samples = 32
+min_samples = 4
+noise_threshold = 1.0
+[camera]
+position = [0.2, 0.9, 2.6]
+look_at = [0.0, -0.1, 0.0]
+fov = 40.0
+[fractal]
+c = [-0.2, 0.8, 0.0, 0.0]
+max_iterations = 12
+slice = { basis = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]] }
+transform = { axis = [1.0, 0.0, 0.0], degrees = 90.0 }
+[background]
+transparent = true
+[output]
+aovs = ["samples"]
+)",
+                                      "edges.toml");
+    const Framebuffer fb = testing::renderForTest(s, {.threads = 2});
+    int edges = 0, flat = 0, creased = 0;
+    for (std::size_t p = 0; p < std::size_t(fb.width) * fb.height; ++p) {
+        const float alpha = fb.rgba[4 * p + 3], taken = fb.samples[p];
+        ASSERT_TRUE(taken == 4 || taken == 8) << p << ": " << taken;
+        if (alpha > 0 && alpha < 1) {  // some samples hit the set and some missed
+            ASSERT_EQ(taken, 8) << p;
+            ++edges;
+        }
+        flat += taken == 4;
+        creased += alpha == 1 && taken == 8;  // all hit, at different angles
+    }
+    EXPECT_GT(edges, 100);
+    EXPECT_GT(flat, 800);  // the background, and the set's smooth faces
+    EXPECT_GT(creased, 500);
+}
+
 TEST(AdaptiveSampling, TheFewestSamplesDefaultToASixteenth) {
     ImageDesc image;
     image.samples = 256;

@@ -14,6 +14,9 @@ void PixelSums::clear(std::size_t pixels) {
     s.taken.assign(pixels, 0);
     s.lumaSum.assign(pixels, 0);
     s.lumaSquares.assign(pixels, 0);
+    s.hitNormalSum.assign(pixels, {0, 0, 0});
+    s.firstId.assign(pixels, 0);
+    s.mixedIds.assign(pixels, 0);
     if (!fb.normal.empty()) s.normalSum.assign(pixels, {0, 0, 0});
     if (!fb.albedo.empty()) s.albedoSum.assign(pixels, Color{0, 0, 0});
     if (!fb.shadow.empty()) s.shadowSum.assign(pixels, 0);
@@ -29,6 +32,9 @@ void PixelSums::add(std::size_t p, std::size_t i, const RaySet& rays, const Shad
     s.lumaSum[p] += luma;
     s.lumaSquares[p] += luma * luma;
     const int sample = s.taken[p]++;
+    if (sample == 0) s.firstId[p] = rays.id[i];
+    s.mixedIds[p] |= rays.id[i] != s.firstId[p];
+    if (rays.id[i] != 0) s.hitNormalSum[p] += rays.normal[i];
     if (!fb.cryptomatte.empty())
         s.sampleIds[p * std::size_t(samples) + std::size_t(sample)] = rays.id[i];
     if (rays.id[i] == 0) return;
@@ -38,12 +44,19 @@ void PixelSums::add(std::size_t p, std::size_t i, const RaySet& rays, const Shad
     if (!fb.ao.empty()) s.aoSum[p] += shaded.ao[i];
 }
 
-bool PixelSums::converged(std::size_t p, double threshold) const {
+bool PixelSums::converged(std::size_t p, double threshold, int shapesFrom) const {
     const double n = s.taken[p];
     if (n < 2) return false;
     const double mean = s.lumaSum[p] / n;
     const double variance = std::max(0.0, (s.lumaSquares[p] - n * mean * mean) / (n - 1));
-    return std::sqrt(variance / n) <= threshold * std::sqrt(std::max(mean, 1e-3));
+    if (!(std::sqrt(variance / n) <= threshold * std::sqrt(std::max(mean, 1e-3)))) return false;
+    if (n >= shapesFrom) return true;
+    // Samples that agree in brightness but met different shapes, or one surface at different
+    // angles (the normals' mean shorter than 0.99: spread over about 8 degrees), say the pixel
+    // holds detail they may have missed: a sheet thinner than the pixel whose few samples all
+    // fell on one side of it, a speckle.
+    if (s.mixedIds[p]) return false;
+    return s.firstId[p] == 0 || length(s.hitNormalSum[p]) >= 0.99 * n;
 }
 
 void PixelSums::store(const Context& c, std::size_t p, std::size_t o, Framebuffer& out) const {

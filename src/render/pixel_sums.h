@@ -22,8 +22,10 @@ struct PixelSums {
     void add(std::size_t p, std::size_t i, const RaySet& rays, const Shaded& shaded);
     // Whether pixel p's mean is good enough: the standard error of its mean luminance, over the
     // square root of that luminance (noise is about as visible as it is large against the square
-    // root of the signal, the measure Cycles' threshold is in), at most `threshold`.
-    bool converged(std::size_t p, double threshold) const;
+    // root of the signal, the measure Cycles' threshold is in), at most `threshold`; and, before
+    // `shapesFrom` samples, its samples all met the same object (or all missed) with normals
+    // alike.
+    bool converged(std::size_t p, double threshold, int shapesFrom) const;
     // The averages of pixel p into framebuffer pixel o.
     void store(const Context& c, std::size_t p, std::size_t o, Framebuffer& out) const;
 

@@ -192,12 +192,16 @@ void reflect(const Context& c, const RaySet& primary, const std::vector<SampleKe
 
 // ---- Primary rays ----------------------------------------------------------------------------
 
-// Sample s of every pixel of the tile, ray i for pixel i in raster order, with its key and image
-// coordinates.
-// `active`: the tile pixels (in raster order) that take sample s, ray k for pixel active[k]; null
-// for every pixel, ray i for pixel i.
+// The rays of one pass, with their keys and image coordinates: sample s of every pixel of the
+// tile, ray i for pixel i in raster order; or, with `batch`, ray k for the tile pixel (in raster
+// order) batch->pixel[k] and its sample batch->sample[k].
+struct SampleBatch {
+    const std::vector<uint32_t>& pixel;
+    const std::vector<uint32_t>& sample;
+};
+
 void primaryRays(const Context& c, int tx0, int ty0, int tx1, int ty1, int s,
-                 const std::vector<uint32_t>* active, RaySet& rays, std::vector<SampleKey>& keys,
+                 const SampleBatch* batch, RaySet& rays, std::vector<SampleKey>& keys,
                  std::vector<int>& rayX, std::vector<int>& rayY) {
     const Scene& scene = c.scene;
     const int samples = scene.image.samples;
@@ -205,7 +209,8 @@ void primaryRays(const Context& c, int tx0, int ty0, int tx1, int ty1, int s,
     const double pixelSize = c.camera.footprint(1.0);
     const double epsBase = perspective ? 0.0 : pixelSize, epsSlope = perspective ? pixelSize : 0.0;
     const int tileWidth = tx1 - tx0;
-    const std::size_t n = active ? active->size() : std::size_t(tileWidth) * std::size_t(ty1 - ty0);
+    const std::size_t n =
+        batch ? batch->pixel.size() : std::size_t(tileWidth) * std::size_t(ty1 - ty0);
     rays.reset(n);
     keys.clear();
     rayX.resize(n);
@@ -213,7 +218,7 @@ void primaryRays(const Context& c, int tx0, int ty0, int tx1, int ty1, int s,
     // One sample through a pinhole, the common case, in a loop of its own: the lens's and the
     // jitter's calls in the same loop made GCC keep each ray on the stack, and reloading it
     // stalled on store forwarding.
-    if (samples == 1 && !c.camera.hasLens() && !active) {
+    if (samples == 1 && !c.camera.hasLens() && !batch) {
         for (int y = ty0, i = 0; y < ty1; ++y)
             for (int x = tx0; x < tx1; ++x, ++i) {
                 const Ray ray = c.camera.ray(x + 0.5, y + 0.5);
@@ -225,10 +230,10 @@ void primaryRays(const Context& c, int tx0, int ty0, int tx1, int ty1, int s,
         return;
     }
     for (std::size_t i = 0; i < n; ++i) {
-        const std::size_t p = active ? (*active)[i] : i;
+        const std::size_t p = batch ? batch->pixel[i] : i;
         const int x = tx0 + int(p % std::size_t(tileWidth)),
                   y = ty0 + int(p / std::size_t(tileWidth));
-        const SampleKey key(scene.image.seed, x, y, s);
+        const SampleKey key(scene.image.seed, x, y, batch ? int(batch->sample[i]) : s);
         // The pixel's samples are its scrambled Sobol points: stratified at every power of
         // two, and well spread in between.
         double dx = 0.5, dy = 0.5;
@@ -273,23 +278,10 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
         beams[f].march(c.camera, scene.image.width, scene.image.height, c.fractals[f]->prepared,
                        c.fractals[f]->desc.transform, c.kernel, tx0, ty0, tx1, ty1, stats);
 
-    // Adaptive sampling: from minSamples on, only the pixels whose noise is still above the
-    // threshold take the next sample. Each pixel's decision rests on its own samples alone, so
-    // the image is the same for any tile, band, crop or thread count.
-    const double threshold = scene.image.noiseThreshold;
-    const int minSamples = threshold > 0 ? adaptiveMinSamples(scene.image) : samples;
-    std::vector<uint32_t>& active = scratch.active;
-    for (int s = 0; s < samples; ++s) {
-        if (c.cancel && c.cancel->load(std::memory_order_relaxed)) return;
-        const bool adapting = s >= minSamples;
-        if (adapting) {
-            active.clear();
-            for (std::size_t p = 0; p < std::size_t(tilePixels); ++p)
-                if (!sums.converged(p, threshold)) active.push_back(uint32_t(p));
-            if (active.empty()) break;
-        }
-        primaryRays(c, tx0, ty0, tx1, ty1, s, adapting ? &active : nullptr, rays, keys, rayX, rayY);
-
+    // One pass: its primary rays (primaryRays), traced, completed, shaded and summed into their
+    // pixels in the order of their samples.
+    auto pass = [&](int s, const SampleBatch* batch) {
+        primaryRays(c, tx0, ty0, tx1, ty1, s, batch, rays, keys, rayX, rayY);
         if (c.fractalThroughEmbree && c.embree) {
             traceEmbree(c, rays, embree::kEverythingMask, stats);
         } else {
@@ -299,14 +291,58 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
         completeHits(c, rays, stats, stage);
         shade(c, rays, keys, shaded, stats, stage, scene.background.transparent);
         reflect(c, rays, keys, shaded, stats, scratch);
-
         for (std::size_t i = 0; i < rays.size(); ++i) {
-            sums.add(adapting ? active[i] : i, i, rays, shaded);
-            if (s != 0) continue;
+            sums.add(batch ? batch->pixel[i] : i, i, rays, shaded);
+            if (batch || s != 0) continue;
             const std::size_t o =
                 std::size_t(rayY[i] - c.crop.y0) * fb.width + std::size_t(rayX[i] - c.crop.x0);
             storeFirstSample(rays, i, o, fb);
         }
+    };
+
+    // Every pixel takes the first minSamples samples, a pass each.
+    const double threshold = scene.image.noiseThreshold;
+    const int minSamples = threshold > 0 ? adaptiveMinSamples(scene.image) : samples;
+    for (int s = 0; s < minSamples; ++s) {
+        if (c.cancel && c.cancel->load(std::memory_order_relaxed)) return;
+        pass(s, nullptr);
+    }
+    // Adaptive sampling: at minSamples and at each doubling from there, the pixels whose noise is
+    // still above the threshold take as many samples again (up to `samples`). Each pixel's
+    // decision rests on its own samples alone, so the image is the same for any tile, band, crop
+    // or thread count. A pixel whose samples met different shapes, or one at different angles,
+    // takes at least twice the minimum (PixelSums::converged): that is where thin sheets hide.
+    // Deciding at doublings stops a pixel where its Sobol points are stratified
+    // (at powers of two from a power-of-two minimum), and a pass of several samples of each
+    // pixel still sampling keeps the marcher's wavefront full where one sample of a few pixels
+    // left it nearly empty.
+    std::vector<uint32_t>&batchPixel = scratch.rayPixel, &batchSample = scratch.raySample;
+    const std::size_t passRays = 4 * std::size_t(tilePixels);
+    for (int taken = minSamples; taken < samples;) {
+        const int more = std::min(taken, samples - taken);
+        batchPixel.clear();
+        batchSample.clear();
+        for (std::size_t p = 0; p < std::size_t(tilePixels); ++p) {
+            if (sums.converged(p, threshold, 2 * minSamples)) continue;
+            for (int k = 0; k < more; ++k) {
+                batchPixel.push_back(uint32_t(p));
+                batchSample.push_back(uint32_t(taken + k));
+            }
+        }
+        if (batchPixel.empty()) break;
+        // In passes of at most passRays rays: a pixel's samples stay in order across them.
+        std::vector<uint32_t>&chunkPixel = scratch.active, &chunkSample = scratch.activeSample;
+        for (std::size_t start = 0; start < batchPixel.size(); start += passRays) {
+            if (c.cancel && c.cancel->load(std::memory_order_relaxed)) return;
+            const std::size_t end = std::min(batchPixel.size(), start + passRays);
+            chunkPixel.assign(batchPixel.begin() + std::ptrdiff_t(start),
+                              batchPixel.begin() + std::ptrdiff_t(end));
+            chunkSample.assign(batchSample.begin() + std::ptrdiff_t(start),
+                               batchSample.begin() + std::ptrdiff_t(end));
+            const SampleBatch batch{chunkPixel, chunkSample};
+            pass(-1, &batch);
+        }
+        taken += more;
     }
     for (int y = ty0, p = 0; y < ty1; ++y)
         for (int x = tx0; x < tx1; ++x, ++p) {

@@ -147,10 +147,14 @@ struct TileScratch {
     std::vector<float> alphaSum, shadowSum, aoSum;
     std::vector<int> sampleIds;
     // Adaptive sampling: each pixel's samples so far, its luminance's sum and sum of squares, the
-    // pixels still sampling, and the pixel of each primary ray of a pass.
+    // sum of its hits' normals, the id its first sample hit and whether a later one hit another,
+    // and the pixel and sample of each primary ray still to take at one doubling, and of one pass.
     std::vector<int> taken;
     std::vector<double> lumaSum, lumaSquares;
-    std::vector<uint32_t> active, rayPixel;
+    std::vector<Vec3<double>> hitNormalSum;
+    std::vector<int> firstId;
+    std::vector<uint8_t> mixedIds;
+    std::vector<uint32_t> rayPixel, raySample, active, activeSample;
     // The primary rays' cones, one per fractal.
     std::vector<PrimaryBeams> beams;
     // The mirror bounce's rays, keys and shading.
