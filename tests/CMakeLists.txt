@@ -52,6 +52,12 @@ file(MAKE_DIRECTORY ${render_dir})
 file(WRITE ${render_dir}/bad_key.toml "[fractal]\nmax_iteration = 3\n")
 file(WRITE ${render_dir}/bad_value.toml "[image]\nwidth = 0\n")
 file(WRITE ${render_dir}/garbage.toml "= not toml [[[ \"unterminated")
+# A scene without `samples` samples adaptively, and the summary says how much it took.
+add_test(NAME cli.render_summary_reports_adaptive_samples
+         COMMAND qjulia render ${PROJECT_SOURCE_DIR}/scenes/julia-lace.toml
+                 -o ${render_dir}/adaptive.png --width 48 --height 32)
+set_tests_properties(cli.render_summary_reports_adaptive_samples PROPERTIES
+    PASS_REGULAR_EXPRESSION "48x32 \\(4-16 spp adaptive, [4-9]\\.[0-9] on average\\)")
 add_test(NAME cli.render_writes_exr_and_png
          COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:qjulia>
                  "-DARGS=render|${PROJECT_SOURCE_DIR}/scenes/default.toml|-o|${render_dir}/ok.exr|--preview|${render_dir}/ok.png|--width|32|--height|24|-q"

@@ -349,7 +349,7 @@ TEST(Compositing, MeshNormalsFromTheFileShadeSmoothly) {
     std::ofstream(dir / "flat.obj") << flat;
     auto distinctNormals = [&](const char* file) {
         const std::string text = fmt::format(
-            "[image]\nwidth = 40\nheight = 40\n[camera]\nposition = [1.5, 1.2, 3.0]\n"
+            "[image]\nwidth = 40\nheight = 40\nsamples = 1\n[camera]\nposition = [1.5, 1.2, 3.0]\n"
             "[fractal]\nc = [0, 0, 0, 0]\nslice = {{ origin = [0, 0, 0, 9] }}\n"
             "[[object]]\ntype = 'mesh'\npath = '{}'\n",
             (dir / file).string());

@@ -17,6 +17,7 @@ TEST(Exactness, OrthographicSilhouetteMatchesBruteForce) {
 [image]
 width = 48
 height = 48
+samples = 1
 [camera]
 projection = "orthographic"
 position = [0.3, 0.5, 3.0]

@@ -29,6 +29,7 @@ const char* kFractal = R"(
 [image]
 width = 64
 height = 64
+samples = 1
 [camera]
 position = [0.0, 3.0, 3.0]
 look_at = [0.0, -0.4, 0.0]
@@ -162,6 +163,7 @@ TEST(Shadows, TwoFractalsEachKeepTheirIdAndOneShadowsTheOther) {
 [image]
 width = 80
 height = 48
+samples = 1
 [camera]
 position = [0.0, 0.5, 5.0]
 fov = 45.0

@@ -23,6 +23,7 @@ Scene smallScene() {
 [image]
 width = 48
 height = 32
+samples = 1
 [fractal]
 slice = { basis = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]] }
 )",
@@ -567,6 +568,7 @@ TEST(FilteredChecker, NoMoireTowardTheHorizonAtOneSample) {
 [image]
 width = 96
 height = 48
+samples = 1
 [camera]
 position = [0.0, 0.6, 4.0]
 look_at = [0.0, 0.35, -20.0]

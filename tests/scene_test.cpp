@@ -33,11 +33,29 @@ TEST(SceneReader, DefaultsForAnEmptyFile) {
     const Scene s = parseScene("[image]\n", "empty.toml");
     EXPECT_EQ(s.image.width, 640);
     EXPECT_EQ(s.image.height, 360);
-    EXPECT_EQ(s.image.samples, 1);
+    EXPECT_EQ(s.image.samples, 16);  // adaptive: 4 to 16 a pixel
+    EXPECT_EQ(s.image.noiseThreshold, 0.1);
     EXPECT_EQ(s.fractal.params.formula, FractalFormula::Julia);
     EXPECT_EQ(s.fractal.params.maxIterations, 12);
     ASSERT_EQ(s.lights.size(), 1u);
     EXPECT_EQ(s.output.path, "out/render.exr");
+}
+
+// `samples` alone asks for that many in every pixel, as it always has; with noise_threshold, or
+// without either, sampling is adaptive.
+TEST(SceneReader, SamplesAloneAreUniformAndTheDefaultIsAdaptive) {
+    EXPECT_EQ(parseScene("[image]\n", "none.toml").image.noiseThreshold, 0.1);
+    const Scene given = parseScene("[image]\nsamples = 64\n", "given.toml");
+    EXPECT_EQ(given.image.samples, 64);
+    EXPECT_EQ(given.image.noiseThreshold, 0);
+    const Scene both = parseScene("[image]\nsamples = 64\nnoise_threshold = 0.02\n", "both.toml");
+    EXPECT_EQ(both.image.noiseThreshold, 0.02);
+    const Scene overridden = parseScene("[image]\n", "o.toml", {{"image.samples=8"}});
+    EXPECT_EQ(overridden.image.samples, 8);
+    EXPECT_EQ(overridden.image.noiseThreshold, 0) << "--spp and --set ask as the file does";
+    const Scene threshold = parseScene("[image]\nnoise_threshold = 0.05\n", "t.toml");
+    EXPECT_EQ(threshold.image.samples, 16);
+    EXPECT_EQ(threshold.image.noiseThreshold, 0.05);
 }
 
 TEST(SceneReader, ReadsEveryTable) {

@@ -25,12 +25,13 @@ namespace qjulia {
 struct ImageDesc {
     int width = 640;
     int height = 360;
-    int samples = 1;  // per pixel: the most a pixel gets; > 1 = anti-aliasing
+    int samples = 16;  // per pixel: the most a pixel gets; > 1 = anti-aliasing
     // Adaptive sampling, in Cycles' terms: a pixel stops once the estimated error of its mean
     // falls to noiseThreshold, after at least minSamples (0: a sixteenth of samples, at least 4).
-    // noiseThreshold 0 gives every pixel `samples`.
+    // noiseThreshold 0 gives every pixel `samples`. By default a pixel takes 4 to 16 samples; a
+    // scene file that gives `samples` without `noise_threshold` gets `samples` in every pixel.
     int minSamples = 0;
-    double noiseThreshold = 0;
+    double noiseThreshold = 0.1;
     uint64_t seed = 0;
     // Render only [x0, x1) x [y0, y1) of the image (the EXR's data window); none = all of it.
     std::optional<std::array<int, 4>> crop;

@@ -221,10 +221,18 @@ void printSummary(const RenderArgs& args, const Scene& scene, int width, int hei
     const double renderSeconds = times.stats.seconds - times.sinkSeconds;
     const double megapixels = double(width) * height * 1e-6;
     const int threadCount = workerThreads(args.threads);
+    // Under adaptive sampling, the range a pixel may take and what the pixels took on average.
+    const int fewest = adaptiveMinSamples(scene.image);
+    const std::string sampling =
+        scene.image.noiseThreshold > 0 && fewest < scene.image.samples
+            ? fmt::format("{}-{} spp adaptive, {:.1f} on average", fewest, scene.image.samples,
+                          double(times.stats.pixelSamples) /
+                              double(std::max<uint64_t>(1, times.stats.pixels)))
+            : fmt::format("{} spp", scene.image.samples);
     say(stdout,
-        "qjulia: {} {}x{} ({} spp) in {:.3f} s (+{:.3f} s writing): {:.2f} Mpixel/s, {:.2f} "
+        "qjulia: {} {}x{} ({}) in {:.3f} s (+{:.3f} s writing): {:.2f} Mpixel/s, {:.2f} "
         "Giter/s, kernel {}, {} threads\n",
-        scene.output.path, width, height, scene.image.samples, renderSeconds, times.writeSeconds,
+        scene.output.path, width, height, sampling, renderSeconds, times.writeSeconds,
         megapixels / renderSeconds,
         double(times.stats.kernel.usefulLaneIterations) * 1e-9 / renderSeconds,
         times.stats.kernelName, threadCount);

@@ -43,6 +43,7 @@ struct TileJob {
     const BandWork* work;
     int x0, y0, x1, y1;
     KernelStats stats;  // this tile's, summed by the caller after the loop
+    uint64_t samples;   // the samples its pixels took
 };
 
 void runTile(TileJob& job) {
@@ -50,7 +51,7 @@ void runTile(TileJob& job) {
     if (w.options->cancel && w.options->cancel->load()) return;
     // The worker's scratch: owned here, for the thread's lifetime, and passed down to every stage.
     thread_local TileScratch scratch;
-    renderTile(*w.context, job.x0, job.y0, job.x1, job.y1, *w.fb, job.stats, scratch);
+    job.samples = renderTile(*w.context, job.x0, job.y0, job.x1, job.y1, *w.fb, job.stats, scratch);
     const int finished = ++*w.done;
     if (w.options->progress) w.options->progress(finished, w.tiles);
 }
@@ -165,7 +166,7 @@ void allocateBand(const Scene& scene, const RenderOptions& options, Framebuffer&
 // loop body captures nothing: all it reads comes through the jobs, written before the loop (see
 // thread_edges.h).
 void renderBandTiles(const BandWork& work, const Crop& band, std::vector<TileJob>& jobs,
-                     KernelStats& stats) {
+                     RenderStats& stats) {
     const int tilesX = (band.width() + kTileSize - 1) / kTileSize;
     const int tilesY = (band.height() + kTileSize - 1) / kTileSize;
     jobs.resize(std::size_t(tilesX) * tilesY);
@@ -177,7 +178,8 @@ void renderBandTiles(const BandWork& work, const Crop& band, std::vector<TileJob
                    ty0,
                    std::min(tx0 + kTileSize, band.x1),
                    std::min(ty0 + kTileSize, band.y1),
-                   KernelStats{}};
+                   KernelStats{},
+                   0};
     }
     util::ParallelForEdges::beforeLoop();
     tbb::parallel_for(tbb::blocked_range<TileJob*>(jobs.data(), jobs.data() + jobs.size(), 1),
@@ -187,7 +189,11 @@ void renderBandTiles(const BandWork& work, const Crop& band, std::vector<TileJob
                           util::ParallelForEdges::bodyEnds();
                       });
     util::ParallelForEdges::afterLoop();
-    for (const TileJob& job : jobs) stats += job.stats;
+    for (const TileJob& job : jobs) {
+        stats.kernel += job.stats;
+        stats.pixelSamples += job.samples;
+    }
+    stats.pixels += uint64_t(band.width()) * uint64_t(band.height());
 }
 
 }  // namespace
@@ -227,7 +233,7 @@ void renderBands(const Scene& scene, const RenderOptions& options, RenderStats& 
                               band,
                               options.cancel};
         const BandWork work{&context, &fb, &options, &done, tiles};
-        renderBandTiles(work, band, jobs, stats.kernel);
+        renderBandTiles(work, band, jobs, stats);
         if (options.cancel && options.cancel->load()) throw Interrupted();
         sink(fb, bandY0 - crop.y0);
     }

@@ -65,6 +65,7 @@ struct RenderStats {
     double setupSeconds = 0;  // before the first pixel: fractals prepared, Embree scene built
     KernelStats kernel;
     std::string kernelName;
+    uint64_t pixels = 0, pixelSamples = 0;  // rendered, and the samples they took
 };
 
 // Framebuffer bytes per pixel for the scene's AOVs.

@@ -256,8 +256,8 @@ void primaryRays(const Context& c, int tx0, int ty0, int tx1, int ty1, int s,
 
 // ---- One tile --------------------------------------------------------------------------------
 
-void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffer& fb,
-                KernelStats& stats, TileScratch& scratch) {
+uint64_t renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffer& fb,
+                    KernelStats& stats, TileScratch& scratch) {
     const Scene& scene = c.scene;
     const int samples = scene.image.samples;
     const int tilePixels = (tx1 - tx0) * (ty1 - ty0);
@@ -304,7 +304,7 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
     const double threshold = scene.image.noiseThreshold;
     const int minSamples = threshold > 0 ? adaptiveMinSamples(scene.image) : samples;
     for (int s = 0; s < minSamples; ++s) {
-        if (c.cancel && c.cancel->load(std::memory_order_relaxed)) return;
+        if (c.cancel && c.cancel->load(std::memory_order_relaxed)) return 0;
         pass(s, nullptr);
     }
     // Adaptive sampling: at minSamples and at each doubling from there, the pixels whose noise is
@@ -333,7 +333,7 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
         // In passes of at most passRays rays: a pixel's samples stay in order across them.
         std::vector<uint32_t>&chunkPixel = scratch.active, &chunkSample = scratch.activeSample;
         for (std::size_t start = 0; start < batchPixel.size(); start += passRays) {
-            if (c.cancel && c.cancel->load(std::memory_order_relaxed)) return;
+            if (c.cancel && c.cancel->load(std::memory_order_relaxed)) return 0;
             const std::size_t end = std::min(batchPixel.size(), start + passRays);
             chunkPixel.assign(batchPixel.begin() + std::ptrdiff_t(start),
                               batchPixel.begin() + std::ptrdiff_t(end));
@@ -344,11 +344,14 @@ void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffe
         }
         taken += more;
     }
+    uint64_t taken = 0;
     for (int y = ty0, p = 0; y < ty1; ++y)
         for (int x = tx0; x < tx1; ++x, ++p) {
             const std::size_t o = std::size_t(y - c.crop.y0) * fb.width + (x - c.crop.x0);
             sums.store(c, std::size_t(p), o, fb);
+            taken += uint64_t(scratch.taken[std::size_t(p)]);
         }
+    return taken;
 }
 
 }  // namespace qjulia::render

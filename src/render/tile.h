@@ -76,8 +76,9 @@ inline bool hasSurfaces(const Context& c) { return c.embree && c.embree->hasSurf
 struct TileScratch;  // tile_scratch.h
 
 // Renders pixels [tx0, tx1) x [ty0, ty1) into fb (whose pixels are c.crop's) with the calling
-// thread's scratch, which holds nothing across calls that the tile reads.
-void renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffer& fb,
-                KernelStats& stats, TileScratch& scratch);
+// thread's scratch, which holds nothing across calls that the tile reads. Returns the samples
+// its pixels took (fewer than samples x pixels under adaptive sampling, 0 if cancelled).
+uint64_t renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Framebuffer& fb,
+                    KernelStats& stats, TileScratch& scratch);
 
 }  // namespace qjulia::render

@@ -68,6 +68,9 @@ void readImage(TableReader& t, ImageDesc& image) {
         t.fail(
             *n, "min_samples",
             "is more than samples (" + std::to_string(image.samples) + "), the most a pixel gets");
+    // `samples` alone asks for that many in every pixel; without it a pixel takes what adaptive
+    // sampling gives it, up to the default (ImageDesc).
+    if (t.node("samples") && !t.node("noise_threshold")) image.noiseThreshold = 0;
     image.noiseThreshold = t.numberWhere(
         "noise_threshold", image.noiseThreshold, [](double v) { return v >= 0 && v <= 1; },
         "must be in [0, 1]; 0 turns adaptive sampling off");
