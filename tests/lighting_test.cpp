@@ -382,9 +382,10 @@ TEST(Lighting, FewSpecklesOnThinSheets) {
                                             {"image.crop=[170, 70, 310, 170]"},
                                             {"render.tonemap=\"clamp\""},
                                             {"render.exposure=1.0"}};
-    auto withSamples = [&](int samples) {
+    auto withSamples = [&](int samples, const char* threshold = "0") {
         std::vector<scene::Override> o = crop;
         o.push_back({"image.samples=" + std::to_string(samples)});
+        o.push_back({std::string("image.noise_threshold=") + threshold});
         const Scene scene = scene::loadScene(file, o);
         RenderOptions options;
         options.allAovs = true;
@@ -393,15 +394,21 @@ TEST(Lighting, FewSpecklesOnThinSheets) {
         return renderScene(scene, options, stats);
     };
     const Framebuffer image = withSamples(4), converged = withSamples(32);
+    // The default sampling (a scene without `samples`): adaptive, 4 to 16 a pixel.
+    const Framebuffer adaptive = withSamples(16, "0.1");
     int fractalPixels = 0;
     for (float id : converged.id) fractalPixels += id == 1;
     const int speckles = isolatedOutliers(image, converged);
-    std::printf("speckles: %d of %d fractal pixels\n", speckles, fractalPixels);
+    const int adaptiveSpeckles = isolatedOutliers(adaptive, converged);
+    std::printf("speckles: %d at 4 samples, %d sampled by default, of %d fractal pixels\n",
+                speckles, adaptiveSpeckles, fractalPixels);
     EXPECT_GT(fractalPixels, 5000);
-    // Today's level (2.0%) with some room for the SIMD targets' rounding: a guard against a
-    // sampler or shading change that adds speckles. docs/performance.md, "Speckles on thin
-    // sheets", has where they come from.
+    // Four samples a pixel leave 2.0%: guarded, with some room for the SIMD targets' rounding,
+    // against a sampler or shading change that adds speckles. Adaptive sampling gives the pixels
+    // whose samples met sheets at different angles at least 8 samples, and leaves about a tenth
+    // of them (docs/performance.md, "Speckles on thin sheets").
     EXPECT_LE(speckles, fractalPixels / 40);
+    EXPECT_LE(adaptiveSpeckles, fractalPixels / 200);
 }
 
 // ---- Determinism and the two ways to the fractal ---------------------------------------------
