@@ -34,7 +34,9 @@ struct HitSet {
 
 const HitSet& hitSet() {
     static const HitSet set = [] {
-        Scene scene = scene::loadScene(std::string(QJULIA_SOURCE_DIR) + "/scenes/default.toml");
+        // One sample a pixel: P and N are then each pixel's one hit.
+        Scene scene = scene::loadScene(std::string(QJULIA_SOURCE_DIR) + "/scenes/default.toml",
+                                       {{"image.samples=1"}});
         scene.output.aovs = {"P", "N", "Z", "id"};
         render::RenderOptions options;
         options.allAovs = true;

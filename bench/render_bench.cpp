@@ -20,12 +20,16 @@ namespace {
 // How a benchmark's scene differs from its file.
 enum class Variant { AsIs, ThroughEmbree, WithUnseenSphere };
 
+// samples: per pixel, every pixel alike; 0 keeps the file's sampling.
 void registerRender(const std::string& name, const std::string& sceneFile, int width, int height,
-                    Variant variant) {
+                    Variant variant, int samples = 0) {
     benchmark::RegisterBenchmark(
         name.c_str(),
         [=](benchmark::State& state) {
-            Scene scene = scene::loadScene(std::string(QJULIA_SOURCE_DIR) + "/scenes/" + sceneFile);
+            std::vector<scene::Override> overrides;
+            if (samples > 0) overrides.push_back({"image.samples=" + std::to_string(samples)});
+            Scene scene = scene::loadScene(std::string(QJULIA_SOURCE_DIR) + "/scenes/" + sceneFile,
+                                           overrides);
             scene.image.width = width;
             scene.image.height = height;
             scene.output.aovs.clear();
@@ -62,15 +66,15 @@ void registerRender(const std::string& name, const std::string& sceneFile, int w
 void registerRenderBenchmarks() {
     for (const auto& [width, height] : {std::pair{640, 360}, std::pair{1920, 1080}}) {
         const std::string size = fmt::format("{}x{}", width, height);
-        registerRender("render/default/" + size, "default.toml", width, height, Variant::AsIs);
+        registerRender("render/default/" + size, "default.toml", width, height, Variant::AsIs, 1);
         // The same image two ways through Embree (docs/performance.md): with an unseen sphere,
         // so every primary and shadow ray is also traced against Embree's surfaces (what a
         // scene with objects pays), and with primary rays sent to the fractal as Embree user
         // geometry, in packets of 16, instead of the wavefront marcher.
         registerRender("render/default-plus-embree/" + size, "default.toml", width, height,
-                       Variant::WithUnseenSphere);
+                       Variant::WithUnseenSphere, 1);
         registerRender("render/default-through-embree/" + size, "default.toml", width, height,
-                       Variant::ThroughEmbree);
+                       Variant::ThroughEmbree, 1);
     }
     // The fractal beside a mesh on a floor: 4 samples, a soft light with 8 shadow rays, 4
     // ambient-occlusion rays per hit.

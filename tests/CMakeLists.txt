@@ -64,7 +64,7 @@ add_test(NAME cli.render_writes_exr_and_png
                  -DEXPECTED=0 -DMUST_EXIST=${render_dir}/ok.exr|${render_dir}/ok.png
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
 set_tests_properties(cli.render_writes_exr_and_png PROPERTIES FIXTURES_SETUP rendered_exr
-    PASS_REGULAR_EXPRESSION "32x24 \\(1 spp\\) in [0-9.]+ s \\(\\+[0-9.]+ s writing\\): [0-9.]+ Mpixel/s, [0-9.]+ Giter/s, kernel")
+    PASS_REGULAR_EXPRESSION "32x24 \\(4-16 spp adaptive, [0-9.]+ on average\\) in [0-9.]+ s \\(\\+[0-9.]+ s writing\\): [0-9.]+ Mpixel/s, [0-9.]+ Giter/s, kernel")
 foreach(case bad_key bad_value garbage)
     add_test(NAME cli.render_rejects_${case}
              COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:qjulia>
