@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <tuple>
 
 #include "src/render/beams.h"
@@ -196,8 +197,7 @@ void reflect(const Context& c, const RaySet& primary, const std::vector<SampleKe
 // tile, ray i for pixel i in raster order; or, with `batch`, ray k for the tile pixel (in raster
 // order) batch->pixel[k] and its sample batch->sample[k].
 struct SampleBatch {
-    const std::vector<uint32_t>& pixel;
-    const std::vector<uint32_t>& sample;
+    std::span<const uint32_t> pixel, sample;
 };
 
 void primaryRays(const Context& c, int tx0, int ty0, int tx1, int ty1, int s,
@@ -331,27 +331,23 @@ uint64_t renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Frameb
         }
         if (batchPixel.empty()) break;
         // In passes of at most passRays rays: a pixel's samples stay in order across them.
-        std::vector<uint32_t>&chunkPixel = scratch.active, &chunkSample = scratch.activeSample;
         for (std::size_t start = 0; start < batchPixel.size(); start += passRays) {
             if (c.cancel && c.cancel->load(std::memory_order_relaxed)) return 0;
-            const std::size_t end = std::min(batchPixel.size(), start + passRays);
-            chunkPixel.assign(batchPixel.begin() + std::ptrdiff_t(start),
-                              batchPixel.begin() + std::ptrdiff_t(end));
-            chunkSample.assign(batchSample.begin() + std::ptrdiff_t(start),
-                               batchSample.begin() + std::ptrdiff_t(end));
-            const SampleBatch batch{chunkPixel, chunkSample};
+            const std::size_t count = std::min(passRays, batchPixel.size() - start);
+            const SampleBatch batch{std::span(batchPixel).subspan(start, count),
+                                    std::span(batchSample).subspan(start, count)};
             pass(-1, &batch);
         }
         taken += more;
     }
-    uint64_t taken = 0;
+    uint64_t samplesTaken = 0;
     for (int y = ty0, p = 0; y < ty1; ++y)
         for (int x = tx0; x < tx1; ++x, ++p) {
             const std::size_t o = std::size_t(y - c.crop.y0) * fb.width + (x - c.crop.x0);
             sums.store(c, std::size_t(p), o, fb);
-            taken += uint64_t(scratch.taken[std::size_t(p)]);
+            samplesTaken += uint64_t(scratch.taken[std::size_t(p)]);
         }
-    return taken;
+    return samplesTaken;
 }
 
 }  // namespace qjulia::render

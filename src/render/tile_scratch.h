@@ -148,13 +148,13 @@ struct TileScratch {
     std::vector<int> sampleIds;
     // Adaptive sampling: each pixel's samples so far, its luminance's sum and sum of squares, the
     // sum of its hits' normals, the id its first sample hit and whether a later one hit another,
-    // and the pixel and sample of each primary ray still to take at one doubling, and of one pass.
+    // and the pixel and sample of each primary ray still to take at one doubling.
     std::vector<int> taken;
     std::vector<double> lumaSum, lumaSquares;
     std::vector<Vec3<double>> hitNormalSum;
     std::vector<int> firstId;
     std::vector<uint8_t> mixedIds;
-    std::vector<uint32_t> rayPixel, raySample, active, activeSample;
+    std::vector<uint32_t> rayPixel, raySample;
     // The primary rays' cones, one per fractal.
     std::vector<PrimaryBeams> beams;
     // The mirror bounce's rays, keys and shading.
