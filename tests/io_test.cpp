@@ -5,6 +5,7 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 #include <hwy/targets.h>
+#include <zlib.h>
 
 #include <bit>
 #include <cmath>
@@ -16,6 +17,7 @@
 #include "src/io/image_reader.h"
 #include "src/io/image_writer.h"
 #include "src/io/srgb.h"
+#include "src/io/zip_deflate.h"
 
 namespace qjulia::io {
 namespace {
@@ -399,6 +401,50 @@ TEST(SrgbBytes, EqualsTheRoundedCurveEverywhere) {
     EXPECT_EQ(table(std::numeric_limits<float>::quiet_NaN()), 0);
     EXPECT_EQ(table(std::numeric_limits<float>::infinity()), 255);
     EXPECT_EQ(table(-std::numeric_limits<float>::infinity()), 0);
+}
+
+// The process's compress2 is libdeflate's (so EXR's ZIP blocks are), and what it writes is a zlib
+// stream zlib decodes, at every level, for empty, tiny, repetitive and incompressible buffers; a
+// destination too small gets zlib's answer and nothing written past it.
+TEST(ZipDeflate, Compress2IsLibdeflateAndZlibReadsItBack) {
+    EXPECT_EQ(zipDeflater().rfind("libdeflate ", 0), 0u) << zipDeflater();
+    std::mt19937 random(5);
+    for (int trial = 0; trial < 60; ++trial) {
+        const std::size_t size = trial == 0 ? 0 : trial == 1 ? 1 : random() % 200000;
+        std::vector<Bytef> source(size);
+        const int kind = trial % 3;  // incompressible, runs, a float ramp's bytes
+        for (std::size_t i = 0; i < size; ++i)
+            source[i] = kind == 0 ? Bytef(random())
+                        : kind == 1
+                            ? Bytef((i / 97) % 5)
+                            : Bytef(std::bit_cast<uint32_t>(float(i) * 0.25f) >> (8 * (i % 4)));
+        for (int level : {Z_DEFAULT_COMPRESSION, 0, 1, 4, 6, 9}) {
+            std::vector<Bytef> packed(compressBound(uLong(size)) + 8, 0xab);
+            uLongf packedSize = uLongf(packed.size() - 8);
+            ASSERT_EQ(compress2(packed.data(), &packedSize, source.data(), uLong(size), level),
+                      Z_OK)
+                << size << " bytes at level " << level;
+            ASSERT_LE(packedSize, packed.size() - 8);
+            for (std::size_t i = packed.size() - 8; i < packed.size(); ++i)
+                ASSERT_EQ(packed[i], 0xab);
+            std::vector<Bytef> back(size + 1);
+            uLongf backSize = uLongf(back.size());
+            ASSERT_EQ(uncompress(back.data(), &backSize, packed.data(), packedSize), Z_OK)
+                << size << " bytes at level " << level;
+            ASSERT_EQ(backSize, size);
+            ASSERT_TRUE(std::equal(source.begin(), source.end(), back.begin()));
+            if (kind == 0 && size > 1000) {
+                std::vector<Bytef> small(size / 2 + 8, 0xcd);
+                uLongf smallSize = uLongf(size / 2);
+                EXPECT_EQ(compress2(small.data(), &smallSize, source.data(), uLong(size), level),
+                          Z_BUF_ERROR);
+                for (std::size_t i = size / 2; i < small.size(); ++i) ASSERT_EQ(small[i], 0xcd);
+            }
+        }
+    }
+    uLongf size = 64;
+    Bytef out[64], in[4] = {1, 2, 3, 4};
+    EXPECT_EQ(compress2(out, &size, in, 4, 10), Z_STREAM_ERROR);  // zlib's levels end at 9
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "src/cmd/console.h"
 #include "src/embree/device.h"
 #include "src/io/oiio_module.h"
+#include "src/io/zip_deflate.h"
 
 namespace qjulia::cmd {
 
@@ -47,8 +48,8 @@ int runInfo() {
     // Without loading it: loading OpenImageIO is most of a second (src/io/oiio_module.h).
     const std::string module = io::oiioModulePath();
     std::error_code error;
-    say(stdout, "OpenEXR {} for EXR, libpng {} for PNG\n", OPENEXR_VERSION_STRING,
-        PNG_LIBPNG_VER_STRING);
+    say(stdout, "OpenEXR {} for EXR (ZIP through {}), libpng {} for PNG\n", OPENEXR_VERSION_STRING,
+        io::zipDeflater(), PNG_LIBPNG_VER_STRING);
     say(stdout,
         "OpenImageIO {} for JPEG, TIFF and contact sheets, loaded when first used: {} ({})\n",
         QJULIA_OIIO_VERSION, module,

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "src/io/half_pack.h"
+#include "src/io/zip_deflate.h"
 #include "src/util/cryptomatte.h"
 
 namespace qjulia::io {
@@ -63,6 +64,13 @@ CompressionChoice compressionFor(const std::string& name) {
     else if (name != "zip")
         throw IoError(fmt::format("unknown EXR compression '{}'", name));
     return c;
+}
+
+// What each encoding thread's deflate compressor holds, for the methods that deflate.
+std::size_t deflaterBytes(const CompressionChoice& c) {
+    const bool deflates = c.method == Imf::ZIP_COMPRESSION || c.method == Imf::ZIPS_COMPRESSION ||
+                          c.method == Imf::DWAA_COMPRESSION || c.method == Imf::DWAB_COMPRESSION;
+    return deflates ? zipDeflaterBytes(c.zipLevel) : 0;
 }
 
 // Scan lines per block, as OpenEXR's compressors group them.
@@ -205,7 +213,7 @@ class StdioOutput final : public Imf::OStream {
 
 }  // namespace
 
-void encodeOnWritingThread() { encodeOnCaller.store(true); }
+void encodeOnWritingThread(bool on) { encodeOnCaller.store(on); }
 
 struct ExrWriter::State {
     std::string name;
@@ -309,13 +317,14 @@ void ExrWriter::finish() {
 }
 
 std::size_t exrWriterBytes(int width, int bandRows, const WriteRequest& request) {
-    const Imf::Compression method = compressionFor(request.compression).method;
+    const CompressionChoice compression = compressionFor(request.compression);
+    const Imf::Compression method = compression.method;
     const std::size_t block = std::size_t(linesPerBlock(method)) * std::size_t(width) *
                               fileBytesPerPixel(request.aovs, request.cryptomatteLevels);
     const int threads = exrThreads(width, request.aovs, request.cryptomatteLevels, method);
     const std::size_t lineBuffers = std::max(1, 2 * threads);
     return std::size_t(bandRows) * std::size_t(width) * 4 * sizeof(uint16_t) +
-           lineBuffers * 3 * block;
+           lineBuffers * 3 * block + std::size_t(std::max(1, threads)) * deflaterBytes(compression);
 }
 
 std::string exrScene(const std::string& path) {

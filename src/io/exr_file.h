@@ -40,7 +40,8 @@ class ExrWriter {
 
 // The bytes an EXR writer holds at once for a width-pixel crop with the request's AOVs, beside the
 // band's own buffers: the half RGBA of a band of `bandRows`, and OpenEXR's line buffers (each a
-// block of scan lines, raw and compressed, one pair per thread and then some).
+// block of scan lines, raw and compressed, one pair per thread and then some) with each thread's
+// deflate compressor.
 std::size_t exrWriterBytes(int width, int bandRows, const WriteRequest& request);
 
 // Whether `path` opens as an EXR and every line block reads back, with its qjulia attributes.
