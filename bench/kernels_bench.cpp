@@ -179,8 +179,10 @@ void printKernelSummary() {
     const auto plain = results.find("baseline/quadratic/f32/plain-scalar");
     fmt::print(stderr, "\nqjulia-bench kernel summary (grid {}^3, useful lane-iterations):\n",
                gridSize);
-    fmt::print(stderr, "{:<46} {:>10} {:>8} {:>10} {:>10}\n", "case", "Giter/s", "useful",
-               "vs scalar", "vs plain");
+    // "issued": lane slots per second, idle lanes included (Giter/s over the useful fraction),
+    // the rate a loop that counts every lane of every vector step would report.
+    fmt::print(stderr, "{:<46} {:>10} {:>8} {:>8} {:>10} {:>10}\n", "case", "Giter/s", "useful",
+               "issued", "vs scalar", "vs plain");
     for (const auto& [key, m] : results) {
         // The scalar reference of the same formula, precision and thread count; the baselines
         // are the standard case's.
@@ -201,8 +203,10 @@ void printKernelSummary() {
         };
         const bool standard = key.rfind("julia/quadratic/f32/", 0) == 0 ||
                               key.rfind("baseline/quadratic/f32/", 0) == 0;
-        fmt::print(stderr, "{:<46} {:>10.3f} {:>8.3f} {:>10} {:>10}\n", key, m.rate * 1e-9,
-                   m.usefulFraction, ratio(results.find(scalarKey)),
+        const std::string issued =
+            m.usefulFraction > 0 ? fmt::format("{:.3f}", m.rate * 1e-9 / m.usefulFraction) : "-";
+        fmt::print(stderr, "{:<46} {:>10.3f} {:>8.3f} {:>8} {:>10} {:>10}\n", key, m.rate * 1e-9,
+                   m.usefulFraction, issued, ratio(results.find(scalarKey)),
                    standard ? ratio(plain) : std::string("-"));
     }
 }
