@@ -167,20 +167,28 @@ TEST(DistanceEstimate, GradientMatchesCentralDifferences) {
     EXPECT_GT(grad[0], 0) << "outward: the DE grows away from the set";
 }
 
-// The common case (Julia, power 2, scalar derivative, float) takes its gradient from the SIMD
-// dual-number orbit: it must give the reference's bits, for points at every distance from the
-// set (inside, on the surface, far out), several constants, a tilted 4D slice, and batch sizes
-// that end in partial vectors.
+// The common cases (Julia and Mandelbrot, powers 2 and 3, scalar derivative, float) take their
+// gradient from the SIMD dual-number orbit: it must give the reference's bits, for points at every
+// distance from the set (inside, on the surface, far out), several constants and Mandelbrot
+// starts, a tilted 4D slice, and batch sizes that end in partial vectors.
 TEST(DistanceEstimate, SimdGradientIsTheReferenceGradient) {
     std::mt19937 random(1212);
     std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
     int escapedPoints = 0, insidePoints = 0;
     const Quaternion<float> constants[] = {
         {-0.2f, 0.8f, 0, 0}, {-0.291f, -0.399f, 0.339f, 0.437f}, {-1.0f, 0.2f, 0, 0}};
-    for (int variant = 0; variant < 6; ++variant) {
+    const Quaternion<float> starts[] = {{0, 0, 0, 0}, {0.1f, -0.2f, 0.05f, 0}, {0, 0, 0, 0.3f}};
+    for (int variant = 0; variant < 24; ++variant) {
         FractalParams<float> params;
-        params.c = constants[variant % 3];
-        params.maxIterations = variant < 3 ? 12 : 40;
+        params.power = variant < 12 ? 2.0f : 3.0f;
+        if (variant % 12 < 6) {
+            params.c = constants[variant % 3];
+        } else {
+            params.formula = FractalFormula::Mandelbrot;
+            params.z0 = starts[variant % 3];
+            params.bailout = 4.0f;
+        }
+        params.maxIterations = variant % 6 < 3 ? 12 : 40;
         if (variant % 2 == 1) {  // a tilted slice through w
             params.slice.origin = {0.1f, 0, 0, 0};
             params.slice.basis[0] = Quaternion<float>{0.6f, 0.8f, 0, 0};

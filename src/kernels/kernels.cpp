@@ -12,7 +12,7 @@
 
 #include "hwy/highway.h"
 #include "src/kernels/dual.h"
-#include "src/kernels/gradient_julia.h"
+#include "src/kernels/gradient_orbit.h"
 #include "src/kernels/reference.h"
 #include "src/kernels/simd.h"
 
@@ -153,7 +153,7 @@ void evaluateReference(const PreparedFractal<T>& f, const T* x, const T* y, cons
     }
 }
 
-// The common case's orbit comes from the SIMD dual loop, the estimate from it as the reference
+// The common cases' orbit comes from the SIMD dual loop, the estimate from it as the reference
 // computes it (Dual3): the same bits as iteratePoint, at a fraction of the cost.
 void gradientFromSimdOrbit(Kernel kernel, const PreparedFractal<float>& f, const float* x,
                            const float* y, const float* z, std::size_t count,
@@ -163,20 +163,23 @@ void gradientFromSimdOrbit(Kernel kernel, const PreparedFractal<float>& f, const
     thread_local std::vector<uint8_t> escaped;
     orbit.resize(8 * count);
     escaped.resize(count);
-    kernels::JuliaDualOrbit o;
+    kernels::DualOrbit o;
     for (int r = 0; r < 4; ++r) {
         o.r2[r] = orbit.data() + r * count;
-        o.derivative2[r] = orbit.data() + (4 + r) * count;
+        o.derivative[r] = orbit.data() + (4 + r) * count;
     }
     o.escaped = escaped.data();
-    kernels::iterateJuliaDual(kernel.target, f, x, y, z, count, o);
+    kernels::iterateDualOrbit(kernel.target, f, x, y, z, count, o);
+    const bool mandelbrot = f.params.formula == FractalFormula::Mandelbrot;
     const float inf = std::numeric_limits<float>::infinity();
     for (std::size_t i = 0; i < count; ++i) {
         Dual distance(0.0f);
         if (escaped[i]) {
             const Dual r2(o.r2[0][i], o.r2[1][i], o.r2[2][i], o.r2[3][i]);
-            const Dual derivativeSquared(o.derivative2[0][i], o.derivative2[1][i],
-                                         o.derivative2[2][i], o.derivative2[3][i]);
+            const Dual derivative(o.derivative[0][i], o.derivative[1][i], o.derivative[2][i],
+                                  o.derivative[3][i]);
+            // Mandelbrot's recurrence keeps |z'|, Julia's |z'|^2 (reference.h).
+            const Dual derivativeSquared = mandelbrot ? derivative * derivative : derivative;
             const Dual logR2 = log(r2);
             if (derivativeSquared.value < inf)
                 distance = Dual(0.25f) * sqrt(r2 / derivativeSquared) * logR2;
@@ -192,8 +195,8 @@ void evaluateGradient(const PreparedFractal<T>& f, const T* x, const T* y, const
                       std::size_t count, const DistanceOutputs<T>& out, Kernel kernel) {
     if constexpr (std::is_same_v<T, float>) {
         const FractalParams<float>& p = f.params;
-        if (kernel.target != Kernel::kScalar && p.formula == FractalFormula::Julia &&
-            p.power == 2 && p.derivative == DerivativeMode::Scalar) {
+        if (kernel.target != Kernel::kScalar && (p.power == 2 || p.power == 3) &&
+            p.derivative == DerivativeMode::Scalar) {
             gradientFromSimdOrbit(kernel, f, x, y, z, count, out);
             return;
         }

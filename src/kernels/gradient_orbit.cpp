@@ -1,18 +1,22 @@
-// src/kernels/gradient_julia.cpp: the orbit of quadratic Julia points in forward-mode dual
-// numbers, in Highway SIMD: the loop of the exact gradient (kernels.cpp, evaluateGradient).
+// src/kernels/gradient_orbit.cpp: the orbit of Julia and Mandelbrot points of power 2 and 3 in
+// forward-mode dual numbers, in Highway SIMD: the loop of the exact gradient (kernels.cpp,
+// evaluateGradient).
 //
-// For z <- z^2 + c with the scalar derivative |z'|^2 <- 4 |z|^2 |z'|^2 (Hart, Sandin & Kauffman
-// 1989; seed eq. 4 for the square), every quantity carries its partials with respect to the
-// scene point (x, y, z), as Dual3 does in reference.h: (a b)' = a' b + a b'. The loop runs each
-// lane until its orbit escapes or reaches maxIterations and records |z|^2 and |z'|^2 there; the
-// caller turns them into DE = 0.25 sqrt(r2 / dr) ln r2 and its gradient with Dual3 itself.
+// For z <- z^p + c (seed eq. 4 for the square, z^3 = z^2 z) with the scalar derivative of Hart,
+// Sandin & Kauffman 1989 (Julia: z_0 = q and |z'|^2 <- p^2 |z|^(2p-2) |z'|^2; Mandelbrot:
+// z_0 = z0, c = q and |z'| <- p |z|^(p-1) |z'| + 1), every quantity carries its partials with
+// respect to the scene point (x, y, z), as Dual3 does in reference.h: (a b)' = a' b + a b',
+// sqrt(a)' = a' / (2 sqrt(a)).
+// The loop runs each lane until its orbit escapes or reaches maxIterations and records |z|^2 and
+// the derivative there; the caller turns them into DE = 0.25 sqrt(r2 / |z'|^2) ln r2 and its
+// gradient with Dual3 itself.
 //
 // The operations are the reference's, one for one and in its order, and the file is compiled
 // without FP contraction: the gradient is bit-identical to the scalar dual-number loop, so the
 // kernel choice never changes a normal. Shape of Highway's hwy/examples/skeleton.cc.
 #undef HWY_TARGET_INCLUDE
-#define HWY_TARGET_INCLUDE "src/kernels/gradient_julia.cpp"
-#include "src/kernels/gradient_julia.h"
+#define HWY_TARGET_INCLUDE "src/kernels/gradient_orbit.cpp"
+#include "src/kernels/gradient_orbit.h"
 
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 #include "hwy/highway.h"
@@ -51,6 +55,14 @@ HWY_INLINE VDual<D> Mul(const VDual<D>& a, const VDual<D>& b) {
         r.d[i] = hn::Add(hn::Mul(a.d[i], b.value), hn::Mul(a.value, b.d[i]));
     return r;
 }
+// The reference's sqrt (dual.h): the derivative factor 0.5 / sqrt(a), and 0 where sqrt(a) is.
+template <class D>
+HWY_INLINE VDual<D> Sqrt(D d, const VDual<D>& a) {
+    const auto s = hn::Sqrt(a.value);
+    const auto zero = hn::Zero(d);
+    const auto factor = hn::IfThenElse(hn::Gt(s, zero), hn::Div(hn::Set(d, 0.5f), s), zero);
+    return {s, {hn::Mul(factor, a.d[0]), hn::Mul(factor, a.d[1]), hn::Mul(factor, a.d[2])}};
+}
 template <class D>
 HWY_INLINE VDual<D> Select(hn::Mask<D> m, const VDual<D>& a, const VDual<D>& b) {
     return {hn::IfThenElse(m, a.value, b.value),
@@ -58,19 +70,32 @@ HWY_INLINE VDual<D> Select(hn::Mask<D> m, const VDual<D>& a, const VDual<D>& b) 
              hn::IfThenElse(m, a.d[2], b.d[2])}};
 }
 
+// The quaternion product a b, each component's terms in the reference's order (reference.h).
+template <class D>
+HWY_INLINE void QuaternionMul(const VDual<D> a[4], const VDual<D> b[4], VDual<D> out[4]) {
+    out[0] = Sub(Sub(Sub(Mul(a[0], b[0]), Mul(a[1], b[1])), Mul(a[2], b[2])), Mul(a[3], b[3]));
+    out[1] = Sub(Add(Add(Mul(a[0], b[1]), Mul(a[1], b[0])), Mul(a[2], b[3])), Mul(a[3], b[2]));
+    out[2] = Add(Add(Sub(Mul(a[0], b[2]), Mul(a[1], b[3])), Mul(a[2], b[0])), Mul(a[3], b[1]));
+    out[3] = Add(Sub(Add(Mul(a[0], b[3]), Mul(a[1], b[2])), Mul(a[2], b[1])), Mul(a[3], b[0]));
+}
+
 // ---- Per target ------------------------------------------------------------------------------
 
-void IterateJuliaDual(const PreparedFractal<float>& f, const float* x, const float* y,
-                      const float* z, std::size_t count, const JuliaDualOrbit& out) {
+template <bool kMandelbrot, int kPower>
+void IterateDual(const PreparedFractal<float>& f, const float* x, const float* y, const float* z,
+                 std::size_t count, const DualOrbit& out) {
     using D = hn::ScalableTag<float>;
     const D d;
     constexpr std::size_t kMax = HWY_MAX_BYTES / sizeof(float);
     const std::size_t lanes = hn::Lanes(d);
     const Slice<float>& s = f.slice;
     const auto bailoutSquared = hn::Set(d, f.bailoutSquared);
-    const VDual<D> c[4] = {Constant(d, f.params.c.w), Constant(d, f.params.c.x),
-                           Constant(d, f.params.c.y), Constant(d, f.params.c.z)};
-    const VDual<D> four = Constant(d, 4.0f), one = Constant(d, 1.0f);
+    // Julia's constant c; Mandelbrot's constant is its first iterate z0.
+    const Quaternion<float>& fixed = kMandelbrot ? f.params.z0 : f.params.c;
+    const VDual<D> constant[4] = {Constant(d, fixed.w), Constant(d, fixed.x), Constant(d, fixed.y),
+                                  Constant(d, fixed.z)};
+    const VDual<D> one = Constant(d, 1.0f), two = Constant(d, 2.0f), three = Constant(d, 3.0f),
+                   four = Constant(d, 4.0f), nine = Constant(d, 9.0f);
     const int maxIterations = f.params.maxIterations;
 
     for (std::size_t i = 0; i < count; i += lanes) {
@@ -90,16 +115,21 @@ void IterateJuliaDual(const PreparedFractal<float>& f, const float* x, const flo
         p[0].value = hn::Load(d, px);
         p[1].value = hn::Load(d, py);
         p[2].value = hn::Load(d, pz);
-        // q = o + x e1 + y e2 + z e3, left to right as in reference.h.
-        VDual<D> zq[4];
+        // q = o + x e1 + y e2 + z e3, left to right as in reference.h: Julia's z_0, Mandelbrot's c.
+        VDual<D> q[4];
         const float* origin = &s.origin.w;
         for (int k = 0; k < 4; ++k) {
             const float b[3] = {(&s.basis[0].w)[k], (&s.basis[1].w)[k], (&s.basis[2].w)[k]};
-            zq[k] = Add(Add(Add(Constant(d, origin[k]), Mul(p[0], Constant(d, b[0]))),
-                            Mul(p[1], Constant(d, b[1]))),
-                        Mul(p[2], Constant(d, b[2])));
+            q[k] = Add(Add(Add(Constant(d, origin[k]), Mul(p[0], Constant(d, b[0]))),
+                           Mul(p[1], Constant(d, b[1]))),
+                       Mul(p[2], Constant(d, b[2])));
         }
-        VDual<D> dr = one;
+        VDual<D> zq[4], c[4];
+        for (int k = 0; k < 4; ++k) {
+            zq[k] = kMandelbrot ? constant[k] : q[k];
+            c[k] = kMandelbrot ? q[k] : constant[k];
+        }
+        VDual<D> dr = kMandelbrot ? Constant(d, 0.0f) : one;
         VDual<D> recordR2 = one, recordDr = one;
         auto done = hn::Not(hn::FirstN(d, valid));
         auto escaped = hn::Not(hn::FirstN(d, lanes));  // none
@@ -115,9 +145,23 @@ void IterateJuliaDual(const PreparedFractal<float>& f, const float* x, const flo
             done = hn::Or(done, finishes);
             if (hn::AllTrue(d, done)) break;
             const VDual<D> twoW = Add(zq[0], zq[0]);
-            const VDual<D> zp[4] = {Sub(Mul(zq[0], zq[0]), v2), Mul(twoW, zq[1]), Mul(twoW, zq[2]),
+            const VDual<D> z2[4] = {Sub(Mul(zq[0], zq[0]), v2), Mul(twoW, zq[1]), Mul(twoW, zq[2]),
                                     Mul(twoW, zq[3])};
-            dr = Mul(dr, Mul(four, r2));
+            VDual<D> zp[4];
+            if constexpr (kPower == 2) {
+                for (int k = 0; k < 4; ++k) zp[k] = z2[k];
+                if (kMandelbrot)
+                    dr = Mul(Mul(two, Sqrt(d, r2)), dr);
+                else
+                    dr = Mul(dr, Mul(four, r2));
+            } else {  // z^3 = z^2 z
+                QuaternionMul(z2, zq, zp);
+                if (kMandelbrot)
+                    dr = Mul(Mul(three, r2), dr);
+                else
+                    dr = Mul(dr, Mul(Mul(nine, r2), r2));
+            }
+            if (kMandelbrot) dr = Add(dr, one);
             for (int k = 0; k < 4; ++k) zq[k] = Add(zp[k], c[k]);
         }
         HWY_ALIGN float lanesOut[8][kMax];
@@ -131,11 +175,22 @@ void IterateJuliaDual(const PreparedFractal<float>& f, const float* x, const flo
         for (std::size_t j = 0; j < valid; ++j) {
             for (int r = 0; r < 4; ++r) {
                 out.r2[r][i + j] = lanesOut[r][j];
-                out.derivative2[r][i + j] = lanesOut[4 + r][j];
+                out.derivative[r][i + j] = lanesOut[4 + r][j];
             }
             out.escaped[i + j] = escapedLanes[j] != 0;
         }
     }
+}
+
+void IterateDualOrbit(const PreparedFractal<float>& f, const float* x, const float* y,
+                      const float* z, std::size_t count, const DualOrbit& out) {
+    const bool mandelbrot = f.params.formula == FractalFormula::Mandelbrot;
+    if (f.params.power == 3)
+        mandelbrot ? IterateDual<true, 3>(f, x, y, z, count, out)
+                   : IterateDual<false, 3>(f, x, y, z, count, out);
+    else
+        mandelbrot ? IterateDual<true, 2>(f, x, y, z, count, out)
+                   : IterateDual<false, 2>(f, x, y, z, count, out);
 }
 
 }  // namespace qjulia::kernels::HWY_NAMESPACE
@@ -148,12 +203,11 @@ HWY_AFTER_NAMESPACE();
 
 namespace qjulia::kernels {
 
-HWY_EXPORT(IterateJuliaDual);
+HWY_EXPORT(IterateDualOrbit);
 
-void iterateJuliaDual(int64_t target, const PreparedFractal<float>& fractal, const float* x,
-                      const float* y, const float* z, std::size_t count,
-                      const JuliaDualOrbit& out) {
-    QJULIA_DISPATCH(IterateJuliaDual, target)(fractal, x, y, z, count, out);
+void iterateDualOrbit(int64_t target, const PreparedFractal<float>& fractal, const float* x,
+                      const float* y, const float* z, std::size_t count, const DualOrbit& out) {
+    QJULIA_DISPATCH(IterateDualOrbit, target)(fractal, x, y, z, count, out);
 }
 
 }  // namespace qjulia::kernels
