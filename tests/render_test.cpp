@@ -4,12 +4,14 @@
 #include <oneapi/tbb/global_control.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <random>
 #include <vector>
 
 #include "src/render/march_update.h"
 #include "src/render/marcher.h"
+#include "src/render/ray_directions.h"
 #include "src/render/renderer.h"
 #include "src/render/shading.h"
 #include "src/scene/scene_loader.h"
@@ -379,6 +381,37 @@ TEST(MarchUpdate, MatchesTheRulesRayByRay) {
 
 namespace qjulia::render {
 namespace {
+
+// ---- Ray directions --------------------------------------------------------------------------
+
+// The primary rays' directions, made unit length a vector at a time, are normalize()'s bits on
+// every target, for lengths from tiny to large and counts that end in partial vectors.
+TEST(RayDirections, SimdNormalisationIsNormalizeBitForBit) {
+    std::vector<Kernel> kernels{Kernel::automatic(), Kernel::scalar()};
+    for (Kernel k : availableSimdKernels()) kernels.push_back(k);
+    std::mt19937 random(77);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0), exponent(-12.0, 12.0);
+    for (std::size_t n : {0u, 1u, 3u, 7u, 8u, 9u, 33u, 1000u}) {
+        std::vector<Vec3<double>> raw(n);
+        for (Vec3<double>& v : raw) {
+            const double scale = std::exp2(exponent(random));
+            do {
+                v = Vec3<double>{unit(random), unit(random), unit(random)} * scale;
+            } while (lengthSquared(v) == 0);
+        }
+        for (Kernel k : kernels) {
+            std::vector<Vec3<double>> directions = raw;
+            normalizeDirections(directions.data(), n, k.target);
+            for (std::size_t i = 0; i < n; ++i) {
+                const Vec3<double> expected = normalize(raw[i]);
+                for (int a = 0; a < 3; ++a)
+                    ASSERT_EQ(std::bit_cast<uint64_t>(directions[i][a]),
+                              std::bit_cast<uint64_t>(expected[a]))
+                        << kernelName(k) << ", " << n << " rays, ray " << i << " axis " << a;
+            }
+        }
+    }
+}
 
 // ---- Sample patterns -------------------------------------------------------------------------
 

@@ -64,10 +64,19 @@ class Camera {
 
     // The ray through image position (px, py), in pixels from the top-left corner.
     Ray ray(double px, double py) const {
+        Ray r = rayBeforeNormalising(px, py);
+        if (projection_ == Projection::Perspective) r.direction = normalize(r.direction);
+        return r;
+    }
+
+    // ray(px, py) with a perspective ray's direction not yet divided by its length, for callers
+    // that normalise many at once: normalize() of it gives ray()'s direction, bit for bit.
+    // Orthographic rays come out whole.
+    Ray rayBeforeNormalising(double px, double py) const {
         const double u = (px - 0.5 * width_) * pixelSize_;
         const double v = (0.5 * height_ - py) * pixelSize_;
         if (projection_ == Projection::Perspective)
-            return {position_, normalize(forward_ + right_ * u + up_ * v)};
+            return {position_, forward_ + right_ * u + up_ * v};
         return {position_ + right_ * u + up_ * v, forward_};
     }
 

@@ -14,6 +14,7 @@
 #include "src/render/beams.h"
 #include "src/render/lighting.h"
 #include "src/render/pixel_sums.h"
+#include "src/render/ray_directions.h"
 #include "src/render/shading.h"
 #include "src/render/tile_scratch.h"
 #include "src/render/tracing.h"
@@ -218,15 +219,18 @@ void primaryRays(const Context& c, int tx0, int ty0, int tx1, int ty1, int s,
     // One sample through a pinhole, the common case, in a loop of its own: the lens's and the
     // jitter's calls in the same loop made GCC keep each ray on the stack, and reloading it
     // stalled on store forwarding.
+    // A pinhole's perspective rays are made unit length together at the end (ray_directions.h).
+    const bool normaliseAfter = perspective && !c.camera.hasLens();
     if (samples == 1 && !c.camera.hasLens() && !batch) {
         for (int y = ty0, i = 0; y < ty1; ++y)
             for (int x = tx0; x < tx1; ++x, ++i) {
-                const Ray ray = c.camera.ray(x + 0.5, y + 0.5);
+                const Ray ray = c.camera.rayBeforeNormalising(x + 0.5, y + 0.5);
                 rays.set(std::size_t(i), ray.origin, ray.direction, epsBase, epsSlope, uint32_t(i));
                 keys.push_back(SampleKey(scene.image.seed, x, y, s));
                 rayX[std::size_t(i)] = x;
                 rayY[std::size_t(i)] = y;
             }
+        if (normaliseAfter) normalizeDirections(rays.direction.data(), n, c.kernel.target);
         return;
     }
     for (std::size_t i = 0; i < n; ++i) {
@@ -247,12 +251,13 @@ void primaryRays(const Context& c, int tx0, int ty0, int tx1, int ty1, int s,
         // Without a lens, the pinhole ray itself: the lens overload returns it through a copy
         // that the compiler staged on the stack, and reloading it stalled on store forwarding.
         const Ray ray = c.camera.hasLens() ? c.camera.ray(x + dx, y + dy, lensX, lensY)
-                                           : c.camera.ray(x + dx, y + dy);
+                                           : c.camera.rayBeforeNormalising(x + dx, y + dy);
         rays.set(i, ray.origin, ray.direction, epsBase, epsSlope, uint32_t(i));
         keys.push_back(key);
         rayX[i] = x;
         rayY[i] = y;
     }
+    if (normaliseAfter) normalizeDirections(rays.direction.data(), n, c.kernel.target);
 }
 
 }  // namespace
