@@ -19,6 +19,7 @@ void NormalizeDirections(Vec3<double>* directions, std::size_t count) {
     const std::size_t lanes = hn::Lanes(d);
     // Vec3<double> is three doubles and nothing else: the array is x, y, z interleaved.
     static_assert(sizeof(Vec3<double>) == 3 * sizeof(double));
+    if (count == 0) return;  // an empty vector's data() may be null
     double* xyz = &directions[0].x;
     std::size_t i = 0;
     for (; i + lanes <= count; i += lanes) {
