@@ -248,8 +248,8 @@ void primaryRays(const Context& c, int tx0, int ty0, int tx1, int ty1, int s,
             key.uniform2(kLens, 0, 1, u, v);
             diskPoint(u, v, lensX, lensY);
         }
-        // Without a lens, the pinhole ray itself: the lens overload returns it through a copy
-        // that the compiler staged on the stack, and reloading it stalled on store forwarding.
+        // Without a lens, the pinhole ray, normalised with the others below, and not through the
+        // lens overload, whose copy the compiler staged on the stack (a store-forwarding stall).
         const Ray ray = c.camera.hasLens() ? c.camera.ray(x + dx, y + dy, lensX, lensY)
                                            : c.camera.rayBeforeNormalising(x + dx, y + dy);
         rays.set(i, ray.origin, ray.direction, epsBase, epsSlope, uint32_t(i));
