@@ -152,6 +152,44 @@ TEST(Compositing, NormalsAndAlbedoAreAveragedDepthAndIdAreTheFirstSample) {
         }
 }
 
+// One sample a pixel is written straight into the framebuffer, except with Cryptomatte, whose
+// ranks need the sums: both ways give every other buffer the same bits.
+TEST(Compositing, OneSampleStraightToThePixelsIsWhatTheSumsGive) {
+    const std::vector<scene::Override> sets = {
+        {"image.samples=1"}, {"render.ao_samples=2"}, {"background.transparent=false"}};
+    const Framebuffer summed =
+        testing::renderForTest(sceneOf(kThreeObjects, sets), {.allAovs = true});
+    ASSERT_FALSE(summed.cryptomatte.empty());
+    std::vector<scene::Override> direct = sets;
+    direct.push_back(
+        {R"(output.aovs=["Z","N","P","iterations","steps","albedo","shadow","ao","uv","samples"])"});
+    const Framebuffer straight =
+        testing::renderForTest(sceneOf(kThreeObjects, direct), {.allAovs = false});
+    ASSERT_TRUE(straight.cryptomatte.empty());
+    auto bits = [](const util::PixelBuffer& b) {
+        std::vector<uint32_t> out(b.size());
+        std::memcpy(out.data(), b.data(), b.size() * sizeof(float));
+        return out;
+    };
+    EXPECT_EQ(bits(straight.rgba), bits(summed.rgba));
+    EXPECT_EQ(bits(straight.id), bits(summed.id));
+    for (const util::AovBuffer& aov : util::kAovBuffers) {
+        if (aov.buffer == &Framebuffer::cryptomatte) continue;
+        ASSERT_FALSE((straight.*aov.buffer).empty()) << aov.name;
+        EXPECT_EQ(bits(straight.*aov.buffer), bits(summed.*aov.buffer)) << aov.name;
+    }
+    // The scene exercises what is summed: shadowed and occluded hits, and misses.
+    int shadowed = 0, occluded = 0, misses = 0;
+    for (std::size_t p = 0; p < pixelsOf(straight); ++p) {
+        misses += straight.id[p] == 0;
+        shadowed += straight.id[p] != 0 && straight.shadow[p] < 0.5f;
+        occluded += straight.id[p] != 0 && straight.ao[p] < 1.0f;
+    }
+    EXPECT_GT(misses, 20);
+    EXPECT_GT(shadowed, 20);
+    EXPECT_GT(occluded, 20);
+}
+
 // ---- Cryptomatte -----------------------------------------------------------------------------
 
 TEST(Cryptomatte, HashesAreTheSpecificationsMurmurHash3) {

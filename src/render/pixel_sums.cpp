@@ -103,6 +103,25 @@ void PixelSums::storeMattes(const Context& c, std::size_t p, std::size_t o,
     }
 }
 
+void storeOnlySample(const RaySet& rays, const Shaded& shaded, std::size_t i, std::size_t o,
+                     Framebuffer& fb) {
+    // Each value as a sum from zero gives it: 0 + v (which turns -0 into +0), then float.
+    auto summed = [](auto v) { return float(decltype(v)(0) + v); };
+    const Color& color = shaded.color[i];
+    for (int a = 0; a < 3; ++a) fb.rgba[4 * o + a] = summed(color[a]);
+    fb.rgba[4 * o + 3] = summed(shaded.alpha[i]);
+    // A miss adds nothing to the sums of the surface AOVs.
+    const bool hit = rays.id[i] != 0;
+    for (int a = 0; a < 3; ++a) {
+        if (!fb.normal.empty()) fb.normal[3 * o + a] = hit ? summed(rays.normal[i][a]) : 0.0f;
+        if (!fb.albedo.empty()) fb.albedo[3 * o + a] = hit ? summed(rays.albedo[i][a]) : 0.0f;
+    }
+    if (!fb.shadow.empty()) fb.shadow[o] = hit ? summed(shaded.shadow[i]) : 0.0f;
+    if (!fb.ao.empty()) fb.ao[o] = hit ? summed(shaded.ao[i]) : 0.0f;
+    if (!fb.samples.empty()) fb.samples[o] = 1.0f;
+    storeFirstSample(rays, i, o, fb);
+}
+
 void storeFirstSample(const RaySet& rays, std::size_t i, std::size_t o, Framebuffer& fb) {
     const bool hit = rays.id[i] != 0;
     if (!fb.steps.empty()) fb.steps[o] = float(rays.steps[i]);

@@ -33,6 +33,12 @@ struct PixelSums {
     void storeMattes(const Context& c, std::size_t p, std::size_t o, Framebuffer& out) const;
 };
 
+// A pixel of one sample, straight into framebuffer pixel o: what PixelSums gives for one sample
+// (its averages are the sample's own values, bit for bit), without the sums. Not for Cryptomatte,
+// whose ranking needs the sums' ids.
+void storeOnlySample(const RaySet& rays, const Shaded& shaded, std::size_t i, std::size_t o,
+                     Framebuffer& fb);
+
 // What a pixel's first sample alone gives: every buffer, misses included, since they are not
 // zeroed beforehand (pixel_buffer.h). Ray i of the first pass, framebuffer pixel o.
 void storeFirstSample(const RaySet& rays, std::size_t i, std::size_t o, Framebuffer& fb);

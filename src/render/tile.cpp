@@ -275,8 +275,11 @@ uint64_t renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Frameb
     std::vector<SampleKey>& keys = scratch.keys;
     std::vector<int>&rayX = scratch.rayX, &rayY = scratch.rayY;
     StageScratch& stage = scratch.stages[0];
+    // One sample a pixel (Cryptomatte aside) goes straight into the framebuffer: its sums would
+    // be the sample itself, and keeping them was a twentieth of such a frame.
+    const bool onlySample = samples == 1 && fb.cryptomatte.empty();
     PixelSums sums{scratch, fb, samples};
-    sums.clear(std::size_t(tilePixels));
+    if (!onlySample) sums.clear(std::size_t(tilePixels));
 
     // The primary rays' cones: the same for every sample, since they bound whole pixels.
     std::vector<PrimaryBeams>& beams = scratch.beams;
@@ -299,12 +302,18 @@ uint64_t renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Frameb
         completeHits(c, rays, stats, stage);
         shade(c, rays, keys, shaded, stats, stage, scene.background.transparent);
         reflect(c, rays, keys, shaded, stats, scratch);
+        auto pixelOf = [&](std::size_t i) {
+            return std::size_t(rayY[i] - c.crop.y0) * fb.width + std::size_t(rayX[i] - c.crop.x0);
+        };
+        if (onlySample) {
+            for (std::size_t i = 0; i < rays.size(); ++i)
+                storeOnlySample(rays, shaded, i, pixelOf(i), fb);
+            return;
+        }
         for (std::size_t i = 0; i < rays.size(); ++i) {
             sums.add(batch ? batch->pixel[i] : i, i, rays, shaded);
             if (batch || s != 0) continue;
-            const std::size_t o =
-                std::size_t(rayY[i] - c.crop.y0) * fb.width + std::size_t(rayX[i] - c.crop.x0);
-            storeFirstSample(rays, i, o, fb);
+            storeFirstSample(rays, i, pixelOf(i), fb);
         }
     };
 
@@ -348,6 +357,7 @@ uint64_t renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Frameb
         }
         taken += more;
     }
+    if (onlySample) return uint64_t(tilePixels);
     uint64_t samplesTaken = 0;
     for (int y = ty0, p = 0; y < ty1; ++y)
         for (int x = tx0; x < tx1; ++x, ++p) {
