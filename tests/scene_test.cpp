@@ -121,6 +121,11 @@ TEST(SceneReader, UnknownKeySuggestsTheClosest) {
     EXPECT_NE(std::string(e.what()).find("did you mean 'max_iterations'"), std::string::npos)
         << e.what();
     EXPECT_NE(std::string(e.what()).find("test.toml:2:1"), std::string::npos) << e.what();
+    // The wrong case names the right key or value, even beside a one-letter name.
+    const SceneError aov = errorOf("[output]\naovs = [\"AO\"]\n");
+    EXPECT_NE(std::string(aov.what()).find("did you mean 'ao'"), std::string::npos) << aov.what();
+    EXPECT_EQ(closestMatch("z", {"N", "Z", "P"}), "Z");
+    EXPECT_EQ(closestMatch("Width", {"width", "height"}), "width");
     const SceneError table = errorOf("[camra]\nfov = 3\n");
     EXPECT_NE(std::string(table.what()).find("did you mean 'camera'"), std::string::npos)
         << table.what();

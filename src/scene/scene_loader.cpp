@@ -5,6 +5,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -40,6 +41,16 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
 }  // namespace
 
 std::string closestMatch(const std::string& word, const std::vector<std::string>& candidates) {
+    // A name in the wrong case ("AO" for "ao") is that name, however short: edit distance alone
+    // would rank a one-letter name ("Z") as near.
+    auto sameIgnoringCase = [&](const std::string& c) {
+        return std::equal(word.begin(), word.end(), c.begin(), c.end(), [](char a, char b) {
+            return std::tolower(static_cast<unsigned char>(a)) ==
+                   std::tolower(static_cast<unsigned char>(b));
+        });
+    };
+    for (const std::string& c : candidates)
+        if (sameIgnoringCase(c)) return c;
     std::string best;
     std::size_t bestDistance = std::max<std::size_t>(2, word.size() / 3) + 1;
     for (const std::string& c : candidates) {
