@@ -42,8 +42,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MURMURHASH REQUIRED IMPORTED_TARGET libmurmurhash)
 # qjulia explore's HTTP server; Debian ships cpp-httplib compiled, with a pkg-config file only.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-# libdeflate 1.14 ships a pkg-config file and no CMake package.
+# libdeflate 1.14 and ISA-L 2.30 ship pkg-config files and no CMake packages.
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+pkg_check_modules(ISAL REQUIRED IMPORTED_TARGET libisal)
 if(BUILD_TESTING)
     find_package(GTest REQUIRED)
 endif()

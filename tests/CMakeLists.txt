@@ -25,7 +25,8 @@ add_executable(qjulia_tests
     explore_test.cpp)
 target_include_directories(qjulia_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_tests PRIVATE qjulia_cmd qjulia_math GTest::gtest_main OpenImageIO::OpenImageIO
-                                           hwy::hwy TBB::tbb fmt::fmt nlohmann_json::nlohmann_json)
+                                           hwy::hwy TBB::tbb fmt::fmt nlohmann_json::nlohmann_json
+                                           PkgConfig::ISAL PkgConfig::LIBDEFLATE)
 target_compile_definitions(qjulia_tests PRIVATE QJULIA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ${QJULIA_HWY_DEFINITIONS})
 gtest_discover_tests(qjulia_tests DISCOVERY_TIMEOUT 60)
 

@@ -5,12 +5,15 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 #include <hwy/targets.h>
+#include <isa-l.h>
+#include <libdeflate.h>
 #include <zlib.h>
 
 #include <bit>
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <random>
 
 #include "src/io/half_pack.h"
@@ -403,11 +406,52 @@ TEST(SrgbBytes, EqualsTheRoundedCurveEverywhere) {
     EXPECT_EQ(table(-std::numeric_limits<float>::infinity()), 0);
 }
 
-// The process's compress2 is libdeflate's (so EXR's ZIP blocks are), and what it writes is a zlib
-// stream zlib decodes, at every level, for empty, tiny, repetitive and incompressible buffers; a
-// destination too small gets zlib's answer and nothing written past it.
-TEST(ZipDeflate, Compress2IsLibdeflateAndZlibReadsItBack) {
-    EXPECT_EQ(zipDeflater().rfind("libdeflate ", 0), 0u) << zipDeflater();
+// The process's compress2 is zip_deflate.cpp's (so EXR's ZIP blocks are): levels 1 to 4 give
+// igzip's bytes, 5 to 9 libdeflate's, each what that library gives called directly.
+TEST(ZipDeflate, Compress2IsIgzipAtTheFastLevelsAndLibdeflateAbove) {
+    EXPECT_EQ(zipDeflater().rfind("ISA-L igzip ", 0), 0u) << zipDeflater();
+    std::vector<Bytef> source(300000);
+    for (std::size_t i = 0; i < source.size(); ++i)
+        source[i] = Bytef(std::bit_cast<uint32_t>(std::sin(float(i) * 0.01f)) >> (8 * (i % 4)));
+    std::vector<Bytef> expected(compressBound(uLong(source.size()))), got(expected.size());
+    for (int level = 1; level <= 9; ++level) {
+        std::size_t expectedSize = 0;
+        if (level <= 4) {
+            const int igzipLevel = level == 1 ? 1 : 2;
+            std::vector<uint8_t> tables(igzipLevel == 1 ? ISAL_DEF_LVL1_DEFAULT
+                                                        : ISAL_DEF_LVL2_DEFAULT);
+            auto s = std::make_unique<isal_zstream>();
+            isal_deflate_stateless_init(s.get());
+            s->level = uint32_t(igzipLevel);
+            s->level_buf = tables.data();
+            s->level_buf_size = uint32_t(tables.size());
+            s->gzip_flag = IGZIP_ZLIB;
+            s->end_of_stream = 1;
+            s->next_in = source.data();
+            s->avail_in = uint32_t(source.size());
+            s->next_out = expected.data();
+            s->avail_out = uint32_t(expected.size());
+            ASSERT_EQ(isal_deflate_stateless(s.get()), COMP_OK);
+            expectedSize = s->total_out;
+        } else {
+            libdeflate_compressor* c = libdeflate_alloc_compressor(level);
+            expectedSize = libdeflate_zlib_compress(c, source.data(), source.size(),
+                                                    expected.data(), expected.size());
+            libdeflate_free_compressor(c);
+        }
+        uLongf gotSize = uLongf(got.size());
+        ASSERT_EQ(compress2(got.data(), &gotSize, source.data(), uLong(source.size()), level),
+                  Z_OK);
+        ASSERT_EQ(gotSize, expectedSize) << "level " << level;
+        EXPECT_TRUE(std::equal(got.begin(), got.begin() + long(gotSize), expected.begin()))
+            << "level " << level;
+    }
+}
+
+// What compress2 writes is a zlib stream zlib decodes, at every level, for empty, tiny,
+// repetitive and incompressible buffers; a destination too small gets zlib's answer and nothing
+// written past it.
+TEST(ZipDeflate, ZlibReadsBackWhatCompress2Writes) {
     std::mt19937 random(5);
     for (int trial = 0; trial < 60; ++trial) {
         const std::size_t size = trial == 0 ? 0 : trial == 1 ? 1 : random() % 200000;
@@ -418,7 +462,7 @@ TEST(ZipDeflate, Compress2IsLibdeflateAndZlibReadsItBack) {
                         : kind == 1
                             ? Bytef((i / 97) % 5)
                             : Bytef(std::bit_cast<uint32_t>(float(i) * 0.25f) >> (8 * (i % 4)));
-        for (int level : {Z_DEFAULT_COMPRESSION, 0, 1, 4, 6, 9}) {
+        for (int level : {Z_DEFAULT_COMPRESSION, 0, 1, 2, 3, 4, 5, 6, 9}) {
             std::vector<Bytef> packed(compressBound(uLong(size)) + 8, 0xab);
             uLongf packedSize = uLongf(packed.size() - 8);
             ASSERT_EQ(compress2(packed.data(), &packedSize, source.data(), uLong(size), level),
