@@ -4,8 +4,8 @@ qjulia_add_room(io
     SOURCES image_format.cpp image_writer.cpp exr_file.cpp half_pack.cpp image_reader.cpp srgb.cpp
             oiio_module.cpp png_file.cpp write_request.cpp zip_deflate.cpp
     ROOMS util
-    PRIVATE OpenEXR::OpenEXR PNG::PNG PkgConfig::LIBDEFLATE PkgConfig::ISAL ZLIB::ZLIB hwy::hwy fmt::fmt
-            nlohmann_json::nlohmann_json TBB::tbb
+    PRIVATE OpenEXR::OpenEXR PNG::PNG PkgConfig::ISAL PkgConfig::LIBDEFLATE ZLIB::ZLIB hwy::hwy
+            fmt::fmt nlohmann_json::nlohmann_json TBB::tbb
             ${CMAKE_DL_LIBS})
 # The float-to-half conversion is Highway, with the kernels' target list.
 set_source_files_properties(half_pack.cpp PROPERTIES

@@ -87,8 +87,9 @@ bool compressWithIgzip(Bytef* dest, uLongf* destLen, const Bytef* source, uLong 
     return true;
 }
 
-// What zlib's compress2 does, through its streaming deflate, for the levels libdeflate is not
-// asked to take. Buffers past 4 GiB go in pieces, since z_stream counts in 32 bits.
+// What zlib's compress2 does, through its streaming deflate, for the levels neither library is
+// asked to take and the buffers they decline. Buffers past 4 GiB go in pieces, since z_stream
+// counts in 32 bits.
 int compressWithZlib(Bytef* dest, uLongf* destLen, const Bytef* source, uLong sourceLen,
                      int level) {
     z_stream stream{};
