@@ -14,6 +14,8 @@
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenEXR/ImfThreading.h>
 #include <fmt/format.h>
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
 #include <qjulia/error.h>
 
 #include <algorithm>
@@ -28,6 +30,7 @@
 #include "src/io/half_pack.h"
 #include "src/io/zip_deflate.h"
 #include "src/util/cryptomatte.h"
+#include "src/util/pixel_buffer.h"
 
 namespace qjulia::io {
 
@@ -222,9 +225,9 @@ struct ExrWriter::State {
     std::vector<AovChannel> aovs;
     Imf::Compression compression = Imf::ZIP_COMPRESSION;
     int threads = 0;
-    // One band's RGBA. Not a vector: zeroing it first cost more than converting into it.
-    std::unique_ptr<uint16_t[]> halves;
-    std::size_t halvesSize = 0;
+    // One band's RGBA as halves: allocated unzeroed and in huge pages (pixel_buffer.h), since
+    // zeroing it or faulting it in 4 KiB at a time cost more than converting into it.
+    std::vector<uint16_t, util::PixelAllocator<uint16_t>> halves;
     Imath::Box2i dataWindow;
 };
 
@@ -278,17 +281,20 @@ ExrWriter::~ExrWriter() = default;
 void ExrWriter::write(const util::Framebuffer& band, int y, const std::atomic<int>* cancel) {
     State& s = *state_;
     const std::size_t pixels = std::size_t(band.width) * band.height;
-    if (s.halvesSize < 4 * pixels) {
-        s.halves.reset(new uint16_t[4 * pixels]);
-        s.halvesSize = 4 * pixels;
-    }
-    floatsToHalves(band.rgba.data(), 4 * pixels, s.halves.get());
+    if (s.halves.size() < 4 * pixels) s.halves.resize(4 * pixels);
+    // On every core: OpenEXR's threads compress nothing until the first rows are converted.
+    constexpr std::size_t kBlock = std::size_t(1) << 16;  // floats
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, 4 * pixels, kBlock),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          floatsToHalves(band.rgba.data() + r.begin(), r.size(),
+                                         s.halves.data() + r.begin());
+                      });
     // The band's rows as OpenEXR addresses them: data-window coordinates.
     const Imath::V2i origin(s.dataWindow.min.x, s.dataWindow.min.y + y);
     Imf::FrameBuffer frame;
     const char* rgba[] = {"R", "G", "B", "A"};
     for (int c = 0; c < 4; ++c)
-        frame.insert(rgba[c], Imf::Slice::Make(Imf::HALF, s.halves.get() + c, origin, band.width,
+        frame.insert(rgba[c], Imf::Slice::Make(Imf::HALF, s.halves.data() + c, origin, band.width,
                                                band.height, 4 * sizeof(uint16_t)));
     for (const AovChannel& c : s.aovs)
         frame.insert(c.name, Imf::Slice::Make(Imf::FLOAT, (band.*c.buffer).data() + c.offset,
