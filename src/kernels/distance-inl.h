@@ -36,6 +36,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include "hwy/contrib/math/math-inl.h"
@@ -416,9 +417,13 @@ HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const 
         if (inPlace) {
             const T* input[3] = {x + start, y + start, z + start};
             stream.wholeEnd = n / lanes * lanes;
-            for (int b = 0; b < 3; ++b) {
-                for (size_t j = 0; j < lanes; ++j)
-                    tail[b][j] = stream.wholeEnd + j < n ? input[b][stream.wholeEnd + j] : T(0);
+            // A vector store and a short copy: a lane-by-lane loop with a test per lane was a
+            // visible part of the renderer's many small calls.
+            if (const size_t rest = n - stream.wholeEnd; rest > 0) {
+                for (int b = 0; b < 3; ++b) {
+                    hn::Store(k.zero, d, tail[b]);
+                    std::memcpy(tail[b], input[b] + stream.wholeEnd, rest * sizeof(T));
+                }
             }
             for (int c = 0; c < 4; ++c) {
                 stream.q[c] = axisOf[c] < 0 ? nullptr : input[axisOf[c]];
@@ -428,9 +433,10 @@ HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const 
             MapToSlice(d, k, x + start, y + start, z + start, n, mapped);
         }
         RunChunk<C>(d, k, stream, loops);
-        // Finish reads whole vectors: give the lanes past the chunk's end defined values.
-        for (auto& r : records)
-            for (size_t j = n; j < n + hn::Lanes(d); ++j) r[j] = T(1);
+        // Finish reads whole vectors: give the lanes past the chunk's end defined values (the
+        // traps' records only where Finish reads them).
+        const size_t recordArrays = C::kTraps ? 8 : 3;
+        for (size_t r = 0; r < recordArrays; ++r) hn::StoreU(k.one, d, records[r] + n);
         DistanceOutputs<T> chunkOut = out;
         auto advance = [start](auto*& p) {
             if (p) p += start;
