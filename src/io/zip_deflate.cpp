@@ -12,7 +12,7 @@
 // Which deflater takes a level (the figures are in docs/performance.md):
 // - 1 to 4, the fast levels and EXR's default of 4: ISA-L's igzip (level 1 for 1, level 2 for
 //   2 to 4), hand-written SIMD that deflates EXR's blocks in under half libdeflate's time at
-//   level 4, for files 1-8% larger (about zlib level 1's size);
+//   level 4, for files 2-10% larger (about zlib level 1's size);
 // - 5 to 9: libdeflate at that level, which compresses whole buffers in about half zlib's time
 //   at the same level and size (OpenEXR 3.2 moved to it for that reason);
 // - 0 (stored), other levels, and a buffer that a library declines for want of space: zlib's
