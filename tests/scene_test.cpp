@@ -323,6 +323,11 @@ TEST(SceneObjects, RejectsWhatCannotBeRendered) {
     EXPECT_EQ(errorOf("[fractal]\nmaterial = { reflectivity = 0.5 }\n").key(),
               "fractal.material.reflectivity");
     EXPECT_EQ(errorOf("[[object]]\ntype = \"mesh\"\npath = \"x.stl\"\n").key(), "object.0.path");
+    // An empty path is an error at its key, not a filesystem exception from the scene's text.
+    const SceneError empty = errorOf("[[object]]\ntype = \"mesh\"\npath = \"\"\n");
+    EXPECT_EQ(empty.key(), "object.0.path");
+    EXPECT_EQ(empty.line(), 3);
+    EXPECT_NE(std::string(empty.what()).find("is empty"), std::string::npos) << empty.what();
 }
 
 TEST(SceneObjects, LightSizesBelongToTheirKind) {
@@ -392,22 +397,28 @@ TEST(SceneFuzz, CorpusAndRegressionsKeepTheReadersPromises) {
             bytes << in.rdbuf();
             const std::string text = bytes.str(), name = entry.path().string();
             ++inputs;
-            try {
-                fuzz::Invariants invariants;
-                invariants.scene(parseScene(text, name));
-                EXPECT_TRUE(invariants.hold()) << name << ": " << invariants.broken();
-                ++scenes;
-            } catch (const SceneError&) {
+            // Under its own path, and under the fuzz target's bare name, which puts the scene's
+            // folder (and so a relative mesh path's) in the working directory.
+            for (const std::string& as : {name, std::string("fuzz.toml")}) {
+                try {
+                    fuzz::Invariants invariants;
+                    invariants.scene(parseScene(text, as));
+                    EXPECT_TRUE(invariants.hold()) << name << ": " << invariants.broken();
+                    scenes += as == name;
+                } catch (const SceneError&) {
+                }
             }
-            try {
-                const Sequence sequence = parseSequence(text, name, {}, 8);
-                ASSERT_GE(sequence.count(), 1) << name;
-                fuzz::Invariants invariants;
-                invariants.scene(sceneFor(sequence, sequence.count() - 1));
-                EXPECT_TRUE(invariants.hold())
-                    << name << " (as a sequence): " << invariants.broken();
-                (void)sequence.label(sequence.count() / 2);
-            } catch (const SceneError&) {
+            for (const std::string& as : {name, std::string("fuzz.toml")}) {
+                try {
+                    const Sequence sequence = parseSequence(text, as, {}, 8);
+                    ASSERT_GE(sequence.count(), 1) << name;
+                    fuzz::Invariants invariants;
+                    invariants.scene(sceneFor(sequence, sequence.count() - 1));
+                    EXPECT_TRUE(invariants.hold())
+                        << name << " (as a sequence): " << invariants.broken();
+                    (void)sequence.label(sequence.count() / 2);
+                } catch (const SceneError&) {
+                }
             }
             for (auto parse : {parseObj, parsePly}) {
                 try {

@@ -283,6 +283,8 @@ void readObject(TableReader& t, ObjectDesc& o, const std::string& sceneFile,
             const toml::node* n = t.get("path");
             if (!n) t.failTable("a mesh needs path = \"file.obj\" (or .ply)");
             o.path = t.path("path", "");
+            if (o.path.empty())
+                t.fail(*n, "path", "is empty: name the mesh file, e.g. \"bunny.obj\"");
             const std::filesystem::path file = meshFile(o.path, sceneFile, access);
             if (access.confined && !insideFolder(file, access.folder))
                 t.fail(*n, "path", "a mesh must lie inside the scene's folder");
@@ -520,11 +522,12 @@ std::string renderedText(toml::table root, const std::string& sceneFile, const M
         for (toml::node& node : *objects) {
             toml::table* object = node.as_table();
             if (!object || (*object)["type"].value_or(std::string()) != "mesh") continue;
-            if (auto path = (*object)["path"].value<std::string>())
-                object->insert_or_assign(
-                    "path", std::filesystem::absolute(meshFile(*path, sceneFile, access))
-                                .lexically_normal()
-                                .string());
+            auto path = (*object)["path"].value<std::string>();
+            if (!path || path->empty()) continue;  // readObject says what is wrong with it
+            std::error_code error;
+            const std::filesystem::path file =
+                std::filesystem::absolute(meshFile(*path, sceneFile, access), error);
+            if (!error) object->insert_or_assign("path", file.lexically_normal().string());
         }
     std::ostringstream text;
     text << toml::toml_formatter(root) << "\n";
