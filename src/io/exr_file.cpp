@@ -14,8 +14,6 @@
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenEXR/ImfThreading.h>
 #include <fmt/format.h>
-#include <oneapi/tbb/blocked_range.h>
-#include <oneapi/tbb/parallel_for.h>
 #include <qjulia/error.h>
 
 #include <algorithm>
@@ -282,13 +280,7 @@ void ExrWriter::write(const util::Framebuffer& band, int y, const std::atomic<in
     State& s = *state_;
     const std::size_t pixels = std::size_t(band.width) * band.height;
     if (s.halves.size() < 4 * pixels) s.halves.resize(4 * pixels);
-    // On every core: OpenEXR's threads compress nothing until the first rows are converted.
-    constexpr std::size_t kBlock = std::size_t(1) << 16;  // floats
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, 4 * pixels, kBlock),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                          floatsToHalves(band.rgba.data() + r.begin(), r.size(),
-                                         s.halves.data() + r.begin());
-                      });
+    floatsToHalves(band.rgba.data(), 4 * pixels, s.halves.data());
     // The band's rows as OpenEXR addresses them: data-window coordinates.
     const Imath::V2i origin(s.dataWindow.min.x, s.dataWindow.min.y + y);
     Imf::FrameBuffer frame;
