@@ -9,6 +9,7 @@ add_executable(qjulia_tests
     kernels_test.cpp
     kernels_de_test.cpp
     scene_test.cpp
+    scene_fuzz_test.cpp
     beams_test.cpp
     render_test.cpp
     io_test.cpp
