@@ -15,7 +15,7 @@ cmake --install "$build" --prefix "$work/prefix" >"$work/install.log"
 for file in bin/qjulia include/qjulia/quaternion.h include/qjulia/kernels.h \
             lib/cmake/qjulia/qjuliaConfig.cmake share/man/man1/qjulia.1 \
             share/qjulia/scenes/default.toml share/doc/qjulia/LICENSE \
-            lib/qjulia/libqjulia_oiio.so; do
+            lib/qjulia/libqjulia_oiio.so lib/qjulia/libqjulia_http.so; do
     if [ ! -e "$work/prefix/$file" ]; then
         echo "install_test: $file is not installed" >&2
         exit 1
@@ -25,6 +25,12 @@ done
 "$work/prefix/bin/qjulia" render "$work/prefix/share/qjulia/scenes/default.toml" \
     -o "$work/default.png" --width 32 --height 18 -q >/dev/null
 [ -s "$work/default.png" ] || { echo "install_test: the installed qjulia rendered nothing" >&2; exit 1; }
+# The installed binary finds both modules in lib/qjulia.
+"$work/prefix/bin/qjulia" info >"$work/info.txt"
+for module in libqjulia_oiio.so libqjulia_http.so; do
+    grep -q "$work/prefix/lib/qjulia/$module (present)" "$work/info.txt" ||
+        { echo "install_test: the installed qjulia does not find $module: $(cat "$work/info.txt")" >&2; exit 1; }
+done
 # A JPEG goes through the OpenImageIO module, which the installed binary finds in lib/qjulia.
 "$work/prefix/bin/qjulia" render "$work/prefix/share/qjulia/scenes/default.toml" \
     -o "$work/default.jpg" --width 32 --height 18 -q >/dev/null

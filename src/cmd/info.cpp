@@ -12,6 +12,7 @@
 #include "src/cmd/commands.h"
 #include "src/cmd/console.h"
 #include "src/embree/device.h"
+#include "src/explore/http.h"
 #include "src/io/oiio_module.h"
 #include "src/io/zip_deflate.h"
 
@@ -54,6 +55,9 @@ int runInfo() {
         "OpenImageIO {} for JPEG, TIFF and contact sheets, loaded when first used: {} ({})\n",
         QJULIA_OIIO_VERSION, module,
         std::filesystem::is_regular_file(module, error) ? "present" : "missing");
+    const std::string http = explore::httpModulePath();
+    say(stdout, "cpp-httplib for qjulia explore, loaded when first used: {} ({})\n", http,
+        std::filesystem::is_regular_file(http, error) ? "present" : "missing");
     say(stdout, "oneTBB {} (interface {}), {} hardware threads\n", TBB_runtime_version(),
         TBB_runtime_interface_version(), tbb::info::default_concurrency());
     return kOk;

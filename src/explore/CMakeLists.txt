@@ -20,9 +20,15 @@ add_custom_command(OUTPUT ${embedded}
     VERBATIM)
 qjulia_add_room(explore
     SOURCES server.cpp api.cpp guard.cpp request_scene.cpp renders.cpp stills.cpp saves.cpp
-            c_plane.cpp page.cpp ${embedded}
+            c_plane.cpp page.cpp http_module.cpp ${embedded}
     ROOMS util kernels scene render io
-    PUBLIC PkgConfig::HTTPLIB
     PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+# The HTTP server module (http.h): cpp-httplib, with the OpenSSL and Brotli libraries Debian built
+# it with, loaded by `qjulia explore` alone. Beside the executable, like the OpenImageIO module.
+add_library(qjulia_http MODULE http/module.cpp)
+target_include_directories(qjulia_http PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(qjulia_http PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
+set_target_properties(qjulia_http PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+add_dependencies(qjulia_explore qjulia_http)
 set_property(SOURCE api.cpp APPEND PROPERTY COMPILE_DEFINITIONS
              QJULIA_VERSION="${PROJECT_VERSION}")

@@ -25,10 +25,10 @@ class BadParameter : public std::invalid_argument {
     using std::invalid_argument::invalid_argument;
 };
 
-double numberParam(const httplib::Request& request, const std::string& name, double fallback,
+double numberParam(const HttpRequest& request, const std::string& name, double fallback,
                    double least, double most) {
-    if (!request.has_param(name.c_str())) return fallback;
-    const std::string text = request.get_param_value(name.c_str());
+    if (!request.hasParam(name)) return fallback;
+    const std::string text = request.param(name);
     double value = 0;
     const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
     if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
@@ -38,7 +38,7 @@ double numberParam(const httplib::Request& request, const std::string& name, dou
     return value;
 }
 
-int intParam(const httplib::Request& request, const std::string& name, int fallback, int least,
+int intParam(const HttpRequest& request, const std::string& name, int fallback, int least,
              int most) {
     const double value = numberParam(request, name, fallback, least, most);
     if (value != std::floor(value))
@@ -47,10 +47,10 @@ int intParam(const httplib::Request& request, const std::string& name, int fallb
 }
 
 // n comma-separated numbers.
-std::vector<double> listParam(const httplib::Request& request, const std::string& name,
+std::vector<double> listParam(const HttpRequest& request, const std::string& name,
                               std::vector<double> fallback) {
-    if (!request.has_param(name.c_str())) return fallback;
-    const std::string text = request.get_param_value(name.c_str());
+    if (!request.hasParam(name)) return fallback;
+    const std::string text = request.param(name);
     std::vector<double> values;
     std::stringstream stream(text);
     std::string item;
@@ -72,15 +72,15 @@ std::vector<double> listParam(const httplib::Request& request, const std::string
 // scene's errors (with line, column and key), limits and parameters; 409 for a render a newer
 // frame superseded; 500 for failures of the machine.
 template <typename Handle>
-void answer(httplib::Response& response, Handle handle) {
+void answer(HttpResponse& response, Handle handle) {
     try {
         handle();
     } catch (const SceneError& e) {
         nlohmann::json body{{"error", "scene"},     {"message", e.message()}, {"line", e.line()},
                             {"column", e.column()}, {"key", e.key()},         {"file", e.file()},
                             {"text", e.what()}};
-        response.status = 400;
-        response.set_content(body.dump(), "application/json");
+        response.setStatus(400);
+        response.setContent(body.dump(), "application/json");
     } catch (const LimitError& e) {
         replyError(response, 400, "limit", e.what(), e.key());
     } catch (const MathError& e) {
@@ -91,20 +91,22 @@ void answer(httplib::Response& response, Handle handle) {
         replyError(response, 409, "superseded", "a newer frame of this view replaced it");
     } catch (const std::exception& e) {
         replyError(response, 500, "failure", e.what());
+    } catch (...) {  // nothing may escape into the HTTP module (http.h)
+        replyError(response, 500, "failure", "unknown error");
     }
 }
 
 // The request's scene: its body, at the size and samples its query asks for.
-Scene sceneOfRequest(Server::State& s, const httplib::Request& request) {
+Scene sceneOfRequest(Server::State& s, const HttpRequest& request) {
     RequestSize size;
     const Limits& limits = s.options.limits;
     size.width = intParam(request, "width", 0, 1, 65535);
     size.height = intParam(request, "height", 0, 1, 65535);
     size.samples = intParam(request, "samples", 0, 1, limits.maxSamples);
-    return requestScene(request.body, "request", s.sceneFolder, size, limits);
+    return requestScene(request.body(), "request", s.sceneFolder, size, limits);
 }
 
-void getScene(Server::State& s, const httplib::Request&, httplib::Response& response) {
+void getScene(Server::State& s, const HttpRequest&, HttpResponse& response) {
     const Limits& l = s.options.limits;
     nlohmann::json body{
         {"name", s.sceneName},
@@ -117,35 +119,35 @@ void getScene(Server::State& s, const httplib::Request&, httplib::Response& resp
           {"maxMapSize", l.maxMapSize}}},
         {"saveDir", std::filesystem::absolute(s.options.saveDir).lexically_normal().string()},
         {"version", QJULIA_VERSION}};
-    response.set_content(body.dump(), "application/json");
+    response.setContent(body.dump(), "application/json");
 }
 
-void postRender(Server::State& s, const httplib::Request& request, httplib::Response& response) {
+void postRender(Server::State& s, const HttpRequest& request, HttpResponse& response) {
     const Scene scene = sceneOfRequest(s, request);
-    const std::string view = request.get_param_value("view");
+    const std::string view = request.param("view");
     if (view.size() > 64) throw BadParameter("view: at most 64 characters");
     const auto start = std::chrono::steady_clock::now();
     const RenderedImage image = s.renders.render(scene, view);
     const double total =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    response.set_header("X-Qjulia-Render-Seconds", fmt::format("{:.6f}", image.renderSeconds));
-    response.set_header("X-Qjulia-Setup-Seconds", fmt::format("{:.6f}", image.setupSeconds));
-    response.set_header("X-Qjulia-Encode-Seconds", fmt::format("{:.6f}", image.encodeSeconds));
-    response.set_header("X-Qjulia-Kernel", image.kernel);
-    response.set_header("X-Qjulia-Size", fmt::format("{}x{}x{}", scene.image.width,
-                                                     scene.image.height, scene.image.samples));
-    response.set_header(
+    response.setHeader("X-Qjulia-Render-Seconds", fmt::format("{:.6f}", image.renderSeconds));
+    response.setHeader("X-Qjulia-Setup-Seconds", fmt::format("{:.6f}", image.setupSeconds));
+    response.setHeader("X-Qjulia-Encode-Seconds", fmt::format("{:.6f}", image.encodeSeconds));
+    response.setHeader("X-Qjulia-Kernel", image.kernel);
+    response.setHeader("X-Qjulia-Size", fmt::format("{}x{}x{}", scene.image.width,
+                                                    scene.image.height, scene.image.samples));
+    response.setHeader(
         "Server-Timing",
         fmt::format("render;dur={:.3f}, encode;dur={:.3f}, total;dur={:.3f}",
                     image.renderSeconds * 1e3, image.encodeSeconds * 1e3, total * 1e3));
-    response.set_content(image.png, "image/png");
+    response.setContent(image.png, "image/png");
 }
 
-void getCPlane(Server::State& s, const httplib::Request& request, httplib::Response& response) {
+void getCPlane(Server::State& s, const HttpRequest& request, HttpResponse& response) {
     CPlaneView view;
     const std::vector<double> c = listParam(request, "c", {-0.2, 0.8, 0, 0});
     view.c = {c[0], c[1], c[2], c[3]};
-    const std::string plane = request.has_param("plane") ? request.get_param_value("plane") : "wx";
+    const std::string plane = request.hasParam("plane") ? request.param("plane") : "wx";
     if (!parsePlane(plane, view.axisA, view.axisB))
         throw BadParameter(fmt::format("plane={}: two different axes of w, x, y, z, as wx", plane));
     const std::vector<double> center = listParam(request, "center", {0, 0});
@@ -160,27 +162,26 @@ void getCPlane(Server::State& s, const httplib::Request& request, httplib::Respo
     io::WriteRequest write;
     write.framebuffer = &image;
     write.metadata.version = QJULIA_VERSION;
-    response.set_content(io::encodePng(write), "image/png");
+    response.setContent(io::encodePng(write), "image/png");
 }
 
-void postSave(Server::State& s, const httplib::Request& request, httplib::Response& response) {
+void postSave(Server::State& s, const HttpRequest& request, HttpResponse& response) {
     const Scene scene = sceneOfRequest(s, request);  // only a scene that renders is saved
     const std::string path =
-        saveText(s.options.saveDir, request.get_param_value("name"), ".toml", scene.renderedText);
+        saveText(s.options.saveDir, request.param("name"), ".toml", scene.renderedText);
     nlohmann::json body{{"path", std::filesystem::absolute(path).lexically_normal().string()},
                         {"file", std::filesystem::path(path).filename().string()}};
-    response.set_content(body.dump(), "application/json");
+    response.setContent(body.dump(), "application/json");
 }
 
-void postStill(Server::State& s, const httplib::Request& request, httplib::Response& response) {
+void postStill(Server::State& s, const HttpRequest& request, HttpResponse& response) {
     Scene scene = sceneOfRequest(s, request);
-    const std::string format =
-        request.has_param("format") ? request.get_param_value("format") : "png";
+    const std::string format = request.hasParam("format") ? request.param("format") : "png";
     if (format != "png" && format != "exr")
         throw BadParameter(fmt::format("format={}: png or exr", format));
     const std::string extension = "." + format;
-    const std::string path = freshPath(
-        s.options.saveDir, sanitizedStem(request.get_param_value("name"), extension), extension);
+    const std::string path =
+        freshPath(s.options.saveDir, sanitizedStem(request.param("name"), extension), extension);
     scene.output.path = path;
     int id = 0;
     try {
@@ -190,10 +191,10 @@ void postStill(Server::State& s, const httplib::Request& request, httplib::Respo
         return;
     }
     nlohmann::json body{{"id", id}, {"path", path}};
-    response.set_content(body.dump(), "application/json");
+    response.setContent(body.dump(), "application/json");
 }
 
-void getStill(Server::State& s, const httplib::Request& request, httplib::Response& response) {
+void getStill(Server::State& s, const HttpRequest& request, HttpResponse& response) {
     StillStatus status;
     if (!s.stills.status(intParam(request, "id", 0, 0, 1 << 30), status)) {
         replyError(response, 404, "not found", "no such still");
@@ -202,21 +203,20 @@ void getStill(Server::State& s, const httplib::Request& request, httplib::Respon
     nlohmann::json body{{"state", status.state}, {"tilesDone", status.tilesDone},
                         {"tiles", status.tiles}, {"seconds", status.seconds},
                         {"path", status.path},   {"error", status.error}};
-    response.set_content(body.dump(), "application/json");
+    response.setContent(body.dump(), "application/json");
 }
 
-void postStillCancel(Server::State& s, const httplib::Request& request,
-                     httplib::Response& response) {
+void postStillCancel(Server::State& s, const HttpRequest& request, HttpResponse& response) {
     if (!s.stills.cancel(intParam(request, "id", 0, 0, 1 << 30))) {
         replyError(response, 404, "not found", "no such still");
         return;
     }
-    response.set_content("{}", "application/json");
+    response.setContent("{}", "application/json");
 }
 
 // The finished still's file: the only file the server reads besides the opened scene and its
 // meshes, and one it wrote itself.
-void getStillFile(Server::State& s, const httplib::Request& request, httplib::Response& response) {
+void getStillFile(Server::State& s, const HttpRequest& request, HttpResponse& response) {
     StillStatus status;
     if (!s.stills.status(intParam(request, "id", 0, 0, 1 << 30), status) ||
         status.state != "done") {
@@ -228,29 +228,30 @@ void getStillFile(Server::State& s, const httplib::Request& request, httplib::Re
     bytes << in.rdbuf();
     if (!in) throw IoError("cannot read " + status.path);
     const bool exr = status.path.size() > 4 && status.path.substr(status.path.size() - 4) == ".exr";
-    response.set_header("Content-Disposition",
-                        fmt::format("attachment; filename=\"{}\"",
-                                    std::filesystem::path(status.path).filename().string()));
-    response.set_content(bytes.str(), exr ? "image/x-exr" : "image/png");
+    response.setHeader("Content-Disposition",
+                       fmt::format("attachment; filename=\"{}\"",
+                                   std::filesystem::path(status.path).filename().string()));
+    response.setContent(bytes.str(), exr ? "image/x-exr" : "image/png");
 }
 
 }  // namespace
 
 void addApiRoutes(Server::State& s) {
-    using Handler = void (*)(Server::State&, const httplib::Request&, httplib::Response&);
+    using Handler = void (*)(Server::State&, const HttpRequest&, HttpResponse&);
     auto route = [&s](Handler handler) {
-        return [&s, handler](const httplib::Request& request, httplib::Response& response) {
+        return [&s, handler](const HttpRequest& request, HttpResponse& response) {
             answer(response, [&] { handler(s, request, response); });
         };
     };
-    s.http.Get("/api/scene", route(getScene));
-    s.http.Post("/api/render", route(postRender));
-    s.http.Get("/api/cplane", route(getCPlane));
-    s.http.Post("/api/save", route(postSave));
-    s.http.Post("/api/still", route(postStill));
-    s.http.Get("/api/still", route(getStill));
-    s.http.Post("/api/still/cancel", route(postStillCancel));
-    s.http.Get("/api/still/file", route(getStillFile));
+    HttpServer& http = *s.http;
+    http.get("/api/scene", route(getScene));
+    http.post("/api/render", route(postRender));
+    http.get("/api/cplane", route(getCPlane));
+    http.post("/api/save", route(postSave));
+    http.post("/api/still", route(postStill));
+    http.get("/api/still", route(getStill));
+    http.post("/api/still/cancel", route(postStillCancel));
+    http.get("/api/still/file", route(getStillFile));
 }
 
 }  // namespace qjulia::explore

@@ -3,7 +3,6 @@
 
 #include <fmt/format.h>
 #include <qjulia/error.h>
-#include <sys/socket.h>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -30,54 +29,99 @@ std::string cookieName(int port) { return fmt::format("qjulia_explore_{}", port)
 // Refuses requests from anywhere but the page of this server, and without the token. The page's
 // own files (its modules) may also show the token by the cookie the page sets, since a browser
 // fetches them without our headers.
-httplib::Server::HandlerResponse guard(Server::State& s, const httplib::Request& request,
-                                       httplib::Response& response) {
-    const std::string refusal =
-        hostOrOriginRefusal(s.hosts, request.get_header_value("Host"),
-                            request.get_header_value("Origin"), request.has_header("Origin"));
+// True when it refused the request (and answered it).
+bool refuse(Server::State& s, const HttpRequest& request, HttpResponse& response) {
+    const std::string refusal = hostOrOriginRefusal(
+        s.hosts, request.header("Host"), request.header("Origin"), request.hasHeader("Origin"));
     if (!refusal.empty()) {
         replyError(response, 403, "forbidden", refusal);
-        return httplib::Server::HandlerResponse::Handled;
+        return true;
     }
-    std::string token = request.get_param_value("token");
-    if (token.empty()) token = bearerToken(request.get_header_value("Authorization"));
-    if (token.empty() && request.path.rfind("/page/", 0) == 0)
-        token = cookieValue(request.get_header_value("Cookie"), cookieName(s.port));
+    std::string token = request.param("token");
+    if (token.empty()) token = bearerToken(request.header("Authorization"));
+    if (token.empty() && request.path().rfind("/page/", 0) == 0)
+        token = cookieValue(request.header("Cookie"), cookieName(s.port));
     if (!sameToken(token, s.token)) {
         replyError(response, 403, "forbidden",
                    token.empty() ? "this server needs its token: open the URL it printed"
                                  : "wrong token: open the URL the server printed");
-        return httplib::Server::HandlerResponse::Handled;
+        return true;
     }
-    return httplib::Server::HandlerResponse::Unhandled;
+    return false;
 }
 
-void servePageFile(Server::State& s, const std::string& name, httplib::Response& response) {
+void servePageFile(Server::State& s, const std::string& name, HttpResponse& response) {
     const std::string_view content = pageFile(name);
     if (content.data() == nullptr) {
         replyError(response, 404, "not found", "no page file " + name);
         return;
     }
-    response.set_header("Content-Security-Policy",
-                        "default-src 'self'; img-src 'self' blob: data:; script-src 'self'; "
-                        "style-src 'self'; connect-src 'self'; frame-ancestors 'none'; "
-                        "base-uri 'none'; form-action 'none'");
+    response.setHeader("Content-Security-Policy",
+                       "default-src 'self'; img-src 'self' blob: data:; script-src 'self'; "
+                       "style-src 'self'; connect-src 'self'; frame-ancestors 'none'; "
+                       "base-uri 'none'; form-action 'none'");
     if (name == "index.html")  // the modules' fetches show the token by this cookie
-        response.set_header("Set-Cookie", fmt::format("{}={}; Path=/page/; HttpOnly; "
-                                                      "SameSite=Strict",
-                                                      cookieName(s.port), s.token));
-    response.set_content(std::string(content), pageContentType(name).c_str());
+        response.setHeader("Set-Cookie", fmt::format("{}={}; Path=/page/; HttpOnly; "
+                                                     "SameSite=Strict",
+                                                     cookieName(s.port), s.token));
+    response.setContent(std::string(content), pageContentType(name));
 }
 
 }  // namespace
 
-void replyError(httplib::Response& response, int status, const std::string& kind,
+void replyError(HttpResponse& response, int status, const std::string& kind,
                 const std::string& message, const std::string& key) {
     nlohmann::json body{{"error", kind}, {"message", message}};
     if (!key.empty()) body["key"] = key;
-    response.status = status;
-    response.set_content(body.dump(), "application/json");
+    response.setStatus(status);
+    response.setContent(body.dump(), "application/json");
 }
+
+namespace {
+
+// The server's routes and guard, on a server of the HTTP module.
+void serveOn(Server::State& s, const HttpModule& module) {
+    HttpSettings settings;
+    settings.threads = kThreads;
+    settings.maxBodyBytes = kMaxBodyBytes;
+    settings.readTimeoutSeconds = kReadTimeoutSeconds;
+    settings.writeTimeoutSeconds = kWriteTimeoutSeconds;
+    settings.keepAliveSeconds = kKeepAliveSeconds;
+    settings.defaultHeaders = {{"Cache-Control", "no-store"},
+                               {"X-Content-Type-Options", "nosniff"},
+                               {"Referrer-Policy", "no-referrer"},
+                               {"X-Frame-Options", "DENY"}};
+    s.http = module.createServer(settings);
+    if (!s.http) throw IoError("the HTTP server module could not create a server");
+    HttpServer& http = *s.http;
+    // The handlers catch what they throw: nothing may escape into the module (http.h).
+    http.guard([&s](const HttpRequest& request, HttpResponse& response) {
+        try {
+            return refuse(s, request, response);
+        } catch (...) {
+            replyError(response, 500, "internal", "the request could not be checked");
+            return true;
+        }
+    });
+    http.get("/", [&s](const HttpRequest&, HttpResponse& response) {
+        try {
+            servePageFile(s, "index.html", response);
+        } catch (...) {
+            replyError(response, 500, "internal", "the page could not be served");
+        }
+    });
+    http.get(R"(/page/([a-z_]+\.(js|css)))",
+             [&s](const HttpRequest& request, HttpResponse& response) {
+                 try {
+                     servePageFile(s, request.match(1), response);
+                 } catch (...) {
+                     replyError(response, 500, "internal", "the page could not be served");
+                 }
+             });
+    addApiRoutes(s);
+}
+
+}  // namespace
 
 Server::Server(ServerOptions options) : state_(std::make_unique<State>()) {
     State& s = *state_;
@@ -99,56 +143,14 @@ Server::Server(ServerOptions options) : state_(std::make_unique<State>()) {
         checkLimits(opened, s.options.limits);
         s.sceneText = opened.renderedText;
     }
-
-    httplib::Server& http = s.http;
-    http.new_task_queue = [] { return new httplib::ThreadPool(kThreads); };
-    // SO_REUSEADDR alone: cpp-httplib's default adds SO_REUSEPORT, which lets a second server
-    // share a port in use, taking half of its connections, instead of failing to start.
-    http.set_socket_options([](socket_t socket) {
-        int yes = 1;
-        ::setsockopt(socket, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
-    });
-    http.set_payload_max_length(kMaxBodyBytes);
-    http.set_read_timeout(kReadTimeoutSeconds, 0);
-    http.set_write_timeout(kWriteTimeoutSeconds, 0);
-    http.set_keep_alive_timeout(kKeepAliveSeconds);
-    http.set_default_headers({{"Cache-Control", "no-store"},
-                              {"X-Content-Type-Options", "nosniff"},
-                              {"Referrer-Policy", "no-referrer"},
-                              {"X-Frame-Options", "DENY"}});
-    http.set_pre_routing_handler(
-        [&s](const httplib::Request& request, httplib::Response& response) {
-            return guard(s, request, response);
-        });
-    http.set_exception_handler(
-        [](const httplib::Request&, httplib::Response& response, std::exception_ptr error) {
-            std::string what = "internal error";
-            try {
-                std::rethrow_exception(error);
-            } catch (const std::exception& e) {
-                what = e.what();
-            } catch (...) {
-            }
-            replyError(response, 500, "internal", what);
-        });
-    http.Get("/", [&s](const httplib::Request&, httplib::Response& response) {
-        servePageFile(s, "index.html", response);
-    });
-    http.Get(R"(/page/([a-z_]+\.(js|css)))",
-             [&s](const httplib::Request& request, httplib::Response& response) {
-                 servePageFile(s, request.matches[1], response);
-             });
-    addApiRoutes(s);
 }
 
 Server::~Server() { stop(); }
 
 int Server::bind() {
     State& s = *state_;
-    const int port =
-        s.options.port == 0
-            ? s.http.bind_to_any_port(s.options.bind)
-            : (s.http.bind_to_port(s.options.bind, s.options.port) ? s.options.port : -1);
+    if (!s.http) serveOn(s, httpModule());
+    const int port = s.http->bind(s.options.bind, s.options.port);
     if (port <= 0)
         throw IoError(
             fmt::format("cannot listen on {}:{}: the address is in use or not this "
@@ -167,12 +169,14 @@ std::string Server::url() const {
     return fmt::format("http://{}:{}/?token={}", host, s.port, s.token);
 }
 
-void Server::run() { state_->http.listen_after_bind(); }
+void Server::run() {
+    if (state_->http) state_->http->listen();
+}
 
 void Server::stop() {
     state_->renders.cancelAll();
     state_->stills.cancelAll();
-    state_->http.stop();
+    if (state_->http) state_->http->stop();
 }
 
 }  // namespace qjulia::explore

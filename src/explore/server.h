@@ -4,7 +4,8 @@
 // API the page uses, documented in docs/explore.md: renders of scenes as PNG, the map of c,
 // saved scenes and full-quality stills. Every request must name the server's own Host (and
 // Origin, when it has one) and carry the token (guard.h); bodies are at most 1 MiB and each
-// request's work is bounded (request_scene.h). Built on cpp-httplib, whose thread pool lets a
+// request's work is bounded (request_scene.h). Built on cpp-httplib (in the HTTP module, http.h),
+// whose thread pool lets a
 // slow client hold only its own thread, for at most the read and write timeouts.
 #pragma once
 
@@ -38,7 +39,8 @@ class Server {
     Server(const Server&) = delete;
     Server& operator=(const Server&) = delete;
 
-    // Binds the port (the one chosen, for port 0, is returned). Throws IoError when it cannot.
+    // Loads the HTTP module (http.h) and binds the port (the one chosen, for port 0, is
+    // returned). Throws IoError when it cannot do either.
     int bind();
     // http://HOST:PORT/?token=TOKEN, HOST as a browser on this machine reaches it.
     std::string url() const;

@@ -1,11 +1,11 @@
 // src/explore/server_state.h: what the server's handlers share. Internal to src/explore.
 #pragma once
 
-#include <httplib.h>
-
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "src/explore/http.h"
 #include "src/explore/renders.h"
 #include "src/explore/server.h"
 #include "src/explore/stills.h"
@@ -19,8 +19,8 @@ struct Server::State {
     std::string sceneFolder;  // where meshes may come from
     std::string sceneText;    // the opened scene as rendered (scene_loader.h)
     int port = 0;
-    std::vector<std::string> hosts;  // allowed Host values
-    httplib::Server http;
+    std::vector<std::string> hosts;    // allowed Host values
+    std::unique_ptr<HttpServer> http;  // from the HTTP module (http.h)
     Renders renders;
     Stills stills;
 };
@@ -29,7 +29,7 @@ struct Server::State {
 void addApiRoutes(Server::State& state);
 
 // A JSON error reply.
-void replyError(httplib::Response& response, int status, const std::string& kind,
+void replyError(HttpResponse& response, int status, const std::string& kind,
                 const std::string& message, const std::string& key = "");
 
 }  // namespace qjulia::explore

@@ -5,19 +5,13 @@ qjulia_add_room(io
             oiio_module.cpp png_file.cpp write_request.cpp zip_deflate.cpp
     ROOMS util
     PRIVATE OpenEXR::OpenEXR PNG::PNG PkgConfig::ISAL PkgConfig::LIBDEFLATE ZLIB::ZLIB hwy::hwy
-            fmt::fmt nlohmann_json::nlohmann_json TBB::tbb
-            ${CMAKE_DL_LIBS})
+            fmt::fmt nlohmann_json::nlohmann_json TBB::tbb)
 # The float-to-half conversion is Highway, with the kernels' target list.
 set_source_files_properties(half_pack.cpp PROPERTIES
     COMPILE_OPTIONS "-ffp-contract=off" COMPILE_DEFINITIONS "${QJULIA_HWY_DEFINITIONS}")
 
 # The OpenImageIO module (oiio_module.h): loaded with dlopen by the first command that needs it,
 # found beside the executable in the build folder and in lib/qjulia when installed.
-include(GNUInstallDirs)
-file(RELATIVE_PATH QJULIA_OIIO_MODULE_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}
-     ${CMAKE_INSTALL_FULL_LIBDIR}/qjulia)
-set_property(SOURCE oiio_module.cpp APPEND PROPERTY COMPILE_DEFINITIONS
-             QJULIA_OIIO_MODULE_FROM_BIN="${QJULIA_OIIO_MODULE_FROM_BIN}")
 add_library(qjulia_oiio MODULE oiio/module.cpp oiio/display_writer.cpp oiio/contact_sheet.cpp)
 target_include_directories(qjulia_oiio PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qjulia_oiio PRIVATE qjulia_math OpenImageIO::OpenImageIO)

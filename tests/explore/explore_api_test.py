@@ -1,6 +1,7 @@
 # tests/explore/explore_api_test.py: qjulia explore's HTTP API with a real HTTP client: the
 # guards (token, Host, Origin, body size, limits, mesh paths), renders equal to qjulia render,
-# saves, stills, the c-plane map, several clients at once, superseded frames, and SIGINT.
+# saves, stills, the c-plane map, several clients at once, superseded frames, and SIGINT; and the
+# HTTP module it loads (present, and missing).
 #   python3 explore_api_test.py QJULIA SOURCE_DIR WORKDIR
 import json
 import os
@@ -40,6 +41,29 @@ with open(scene_path, "w") as f:
     f.write(mesh_scene)
 with open(os.path.join(source, "scenes/default.toml")) as f:
     default_scene = f.read()
+
+# ---- The HTTP module ---------------------------------------------------------------------------
+# The binary does not link cpp-httplib (nor the OpenSSL and Brotli libraries it brings): explore
+# loads it as a module. Without the module, explore fails with exit 1 and says where it looked,
+# while a render does not need it.
+linked = subprocess.run(["ldd", qjulia], capture_output=True, text=True, check=True).stdout
+for library in ["httplib", "libssl", "libcrypto", "brotli"]:
+    check(library not in linked, f"qjulia links {library}: {linked}")
+missing = dict(os.environ, QJULIA_HTTP_MODULE=os.path.join(work, "no-such-module.so"))
+result = subprocess.run([qjulia, "explore", "--port", "0"], env=missing, capture_output=True,
+                        text=True, timeout=60)
+check(result.returncode == 1, f"explore without the module: exit {result.returncode}")
+check("HTTP server module" in result.stderr and "QJULIA_HTTP_MODULE" in result.stderr
+      and "no-such-module.so" in result.stderr,
+      f"explore without the module says why: {result.stderr!r}")
+check(result.stdout == "", f"explore without the module printed a URL: {result.stdout!r}")
+result = subprocess.run([qjulia, "render", os.path.join(source, "scenes/default.toml"), "-o",
+                         os.path.join(work, "no-module.exr"), "--width", "16", "--height", "9",
+                         "-q"], env=missing, capture_output=True, text=True, timeout=60)
+check(result.returncode == 0, f"a render without the HTTP module: {result.stderr!r}")
+info = subprocess.run([qjulia, "info"], env=missing, capture_output=True, text=True,
+                      timeout=60).stdout
+check("no-such-module.so (missing)" in info, f"info names the missing module: {info!r}")
 
 server = Explore(qjulia, [scene_path, "--save-dir", saves])
 print(f"server on port {server.port}")
