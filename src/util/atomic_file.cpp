@@ -24,9 +24,11 @@ constexpr int kSlots = 64;
 enum SlotState : int { kFree = 0, kFilling = 1, kLive = 2 };
 struct Slot {
     std::atomic<int> state{kFree};
-    char path[4096];
+    char path[4096] = {};
 };
-Slot slots[kSlots];
+// Constant-initialised, so zero pages of .bss until a file is written: a constructor at start-up
+// wrote every slot's state and faulted in 64 pages before main.
+constinit Slot slots[kSlots];
 static_assert(std::atomic<int>::is_always_lock_free, "read from a signal handler");
 
 int registerTemporary(const std::string& path) {
