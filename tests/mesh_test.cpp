@@ -245,6 +245,22 @@ TEST(MeshReader, PlyNormalsAndTextureCoordinates) {
     EXPECT_EQ(m.uvs[2], (std::array<float, 2>{0.0f, 1.0f}));
 }
 
+// An element without properties holds nothing, whatever its count: a fuzzed header with one of
+// 9 million items (and one of 10^9 here) kept the reader looping over empty items.
+TEST(MeshReader, PlyElementsWithoutPropertiesAreEmpty) {
+    for (const bool binary : {false, true}) {
+        std::string ply = binary ? binaryPly(false)
+                                 : header("ascii") +
+                                       "0 0 0 255\n2 0 0 255\n2 2 0 255\n0 2 0 255\n"
+                                       "4 0 1 2 3\n3 0 2 1\n";
+        const std::size_t end = ply.find("end_header");
+        ply.insert(end, "element nothing 1000000000\n");
+        const TriangleMesh m = parsePly(ply, "quad.ply");
+        EXPECT_EQ(m.positions.size(), 4u) << (binary ? "binary" : "ascii");
+        EXPECT_EQ(m.triangles.size(), 3u);
+    }
+}
+
 TEST(MeshReader, PlyErrors) {
     MeshError e = plyError("plx\n");
     EXPECT_EQ(e.line(), 1);

@@ -278,6 +278,14 @@ bool plyType(std::string_view word, int& size, bool& isFloat, bool& isSigned) {
 }
 
 // Reads the values of a PLY body, ASCII or binary, one at a time.
+// Which item of which element a value belongs to, for messages. Spelt out only when one is
+// needed: a string per item cost an allocation per vertex and face.
+struct PlyItem {
+    const std::string& element;
+    std::size_t item;
+    std::string text() const { return element + " " + std::to_string(item); }
+};
+
 class PlyReader {
   public:
     PlyReader(std::string_view body, PlyFormat format, const std::string& name, int firstLine)
@@ -287,15 +295,15 @@ class PlyReader {
     bool ascii() const { return format_ == PlyFormat::Ascii; }
 
     // One value of the given type, as a double.
-    double value(int size, bool isFloat, bool isSigned, const std::string& where) {
+    double value(int size, bool isFloat, bool isSigned, const PlyItem& where) {
         if (ascii()) {
             const std::string_view word = nextWord(where);
             double v = 0;
             if (!parseNumber(word, v) || !std::isfinite(v))
-                fail(fmt::format("{}: '{}' is not a finite number", where, printable(word)));
+                fail(fmt::format("{}: '{}' is not a finite number", where.text(), printable(word)));
             return v;
         }
-        if (remaining() < std::size_t(size)) fail(where + ": the file ends here");
+        if (remaining() < std::size_t(size)) fail(where.text() + ": the file ends here");
         unsigned char bytes[8];
         std::memcpy(bytes, body_.data() + pos_, size);
         pos_ += size;
@@ -329,14 +337,14 @@ class PlyReader {
                 std::memcpy(&v, bytes, 8);
                 break;
         }
-        if (!std::isfinite(v)) fail(where + ": not a finite number");
+        if (!std::isfinite(v)) fail(where.text() + ": not a finite number");
         return v;
     }
     // ASCII elements end with their line.
-    void endItem(const std::string& where) {
+    void endItem(const PlyItem& where) {
         if (!ascii()) return;
         if (!words_.empty() && wordIndex_ < words_.size())
-            fail(where + ": extra values on the line");
+            fail(where.text() + ": extra values on the line");
         words_.clear();
         wordIndex_ = 0;
     }
@@ -345,10 +353,10 @@ class PlyReader {
     }
 
   private:
-    std::string_view nextWord(const std::string& where) {
+    std::string_view nextWord(const PlyItem& where) {
         while (wordIndex_ >= words_.size()) {
             std::string_view line;
-            if (!nextLine(body_, pos_, line)) fail(where + ": the file ends here");
+            if (!nextLine(body_, pos_, line)) fail(where.text() + ": the file ends here");
             ++line_;
             words_ = splitWords(line);
             wordIndex_ = 0;
@@ -502,23 +510,23 @@ struct PlyPolygons {
 
 // One list property of an item; a face's index list is kept in `polygons`.
 void readPlyList(PlyReader& reader, const PlyProperty& prop, bool isIndexList,
-                 std::size_t vertexCount, const std::string& where, PlyPolygons& polygons,
+                 std::size_t vertexCount, const PlyItem& where, PlyPolygons& polygons,
                  std::vector<uint32_t>& polygon) {
     const double n = reader.value(prop.countSize, false, prop.countSigned, where);
     if (n < 0 || n > 1e6 || n != std::floor(n))
-        reader.fail(where + ": a list of " + std::to_string(n) + " values");
+        reader.fail(where.text() + ": a list of " + std::to_string(n) + " values");
     polygon.clear();
     for (std::size_t j = 0; j < std::size_t(n); ++j) {
         const double v = reader.value(prop.size, prop.isFloat, prop.isSigned, where);
         if (!isIndexList) continue;
         if (v < 0 || v >= double(vertexCount))
             // (As a double: an index like 2e77 does not fit any integer type.)
-            reader.fail(fmt::format("{}: vertex {:.15g} does not exist ({} vertices)", where, v,
-                                    vertexCount));
+            reader.fail(fmt::format("{}: vertex {:.15g} does not exist ({} vertices)", where.text(),
+                                    v, vertexCount));
         polygon.push_back(uint32_t(v));
     }
     if (!isIndexList) return;
-    if (polygon.size() < 3) reader.fail(where + ": a face needs three vertices");
+    if (polygon.size() < 3) reader.fail(where.text() + ": a face needs three vertices");
     polygons.corners.insert(polygons.corners.end(), polygon.begin(), polygon.end());
     polygons.sizes.push_back(uint32_t(polygon.size()));
 }
@@ -527,6 +535,9 @@ void readPlyList(PlyReader& reader, const PlyProperty& prop, bool isIndexList,
 // faces' indices are kept.
 void readPlyElement(PlyReader& reader, const PlyElement& element, const PlyMeshLayout& layout,
                     TriangleMesh& mesh, PlyPolygons& polygons) {
+    // An element without properties holds nothing in the body, however many items it counts
+    // (a corrupt count of billions once kept the reader looping over them).
+    if (element.properties.empty()) return;
     // A corrupt count must not allocate: each item takes at least a byte per property.
     std::size_t minimum = 0;
     for (const PlyProperty& p : element.properties)
@@ -537,7 +548,7 @@ void readPlyElement(PlyReader& reader, const PlyElement& element, const PlyMeshL
     const bool isVertex = &element == layout.vertex, isFace = &element == layout.face;
     std::vector<uint32_t> polygon;
     for (std::size_t item = 0; item < element.count; ++item) {
-        const std::string where = element.name + " " + std::to_string(item);
+        const PlyItem where{element.name, item};
         float p[3] = {0, 0, 0}, n[3] = {0, 0, 0};
         std::array<float, 2> uv{0, 0};
         for (std::size_t k = 0; k < element.properties.size(); ++k) {
@@ -558,12 +569,12 @@ void readPlyElement(PlyReader& reader, const PlyElement& element, const PlyMeshL
         }
         if (isVertex) {
             if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-                reader.fail(where + ": the position does not fit a float");
+                reader.fail(where.text() + ": the position does not fit a float");
             mesh.positions.push_back({p[0], p[1], p[2]});
             if (layout.hasNormals()) mesh.normals.push_back(unitOrZero({n[0], n[1], n[2]}));
             if (layout.hasUvs()) {
                 if (!std::isfinite(uv[0]) || !std::isfinite(uv[1]))
-                    reader.fail(where + ": the texture coordinate does not fit a float");
+                    reader.fail(where.text() + ": the texture coordinate does not fit a float");
                 mesh.uvs.push_back(uv);
             }
         }
