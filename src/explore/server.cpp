@@ -28,8 +28,7 @@ std::string cookieName(int port) { return fmt::format("qjulia_explore_{}", port)
 
 // Refuses requests from anywhere but the page of this server, and without the token. The page's
 // own files (its modules) may also show the token by the cookie the page sets, since a browser
-// fetches them without our headers.
-// True when it refused the request (and answered it).
+// fetches them without our headers. True when it refused the request (and answered it).
 bool refuse(Server::State& s, const HttpRequest& request, HttpResponse& response) {
     const std::string refusal = hostOrOriginRefusal(
         s.hosts, request.header("Host"), request.header("Origin"), request.hasHeader("Origin"));

@@ -536,7 +536,7 @@ void readPlyList(PlyReader& reader, const PlyProperty& prop, bool isIndexList,
 void readPlyElement(PlyReader& reader, const PlyElement& element, const PlyMeshLayout& layout,
                     TriangleMesh& mesh, PlyPolygons& polygons) {
     // An element without properties holds nothing in the body, however many items it counts
-    // (a corrupt count of billions once kept the reader looping over them).
+    // (a corrupt count of millions once kept the reader looping over them).
     if (element.properties.empty()) return;
     // A corrupt count must not allocate: each item takes at least a byte per property.
     std::size_t minimum = 0;
