@@ -37,6 +37,13 @@ set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "^${PROJECT_
 add_test(NAME cli.info COMMAND qjulia info)
 set_tests_properties(cli.info PROPERTIES
     PASS_REGULAR_EXPRESSION "qjulia ${PROJECT_VERSION}.*SIMD targets.*Kernels: scalar auto.*Embree 3\\.[0-9]+\\.[0-9]+.*OpenImageIO 2\\.[0-9]+.*oneTBB")
+# libhwy's static initialiser calls hwy::platform::TimerResolution, and the binary's own
+# definition (src/cmd/hwy_timer.cpp) must be what it reaches: the dynamic linker says which. (A
+# later libhwy that no longer makes the call fails this test; the file can go then.)
+add_test(NAME cli.hwy_timer_calibration_skipped
+         COMMAND ${CMAKE_COMMAND} -E env LD_DEBUG=bindings $<TARGET_FILE:qjulia> --version)
+set_tests_properties(cli.hwy_timer_calibration_skipped PROPERTIES PASS_REGULAR_EXPRESSION
+    "libhwy[^\n]* to [^\n]*qjulia \\[0\\]: normal symbol `_ZN3hwy8platform15TimerResolutionEv'")
 add_test(NAME cli.no_subcommand
          COMMAND ${CMAKE_COMMAND} -DCOMMAND=$<TARGET_FILE:qjulia> -DEXPECTED=2
                  "-DSTDERR_REGEX=A subcommand is required.*--help"

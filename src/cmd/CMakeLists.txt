@@ -1,5 +1,5 @@
 # cmd: the qjulia command line: flags, library calls, exit codes. A library of its own, so that
-# tests reach its helpers (byte sizes, signals); main.cpp alone makes the binary.
+# tests reach its helpers (byte sizes, signals); main.cpp and hwy_timer.cpp make the binary.
 qjulia_add_room(cmd
     SOURCES info.cpp render.cpp animate.cpp animate_plan.cpp animate_run.cpp signals.cpp
             memory.cpp explore.cpp
@@ -7,6 +7,6 @@ qjulia_add_room(cmd
     PRIVATE CLI11::CLI11 fmt::fmt hwy::hwy OpenEXR::OpenEXRConfig)
 target_compile_definitions(qjulia_cmd PRIVATE QJULIA_VERSION="${PROJECT_VERSION}"
                                               QJULIA_OIIO_VERSION="${OpenImageIO_VERSION}")
-add_executable(qjulia main.cpp)
+add_executable(qjulia main.cpp hwy_timer.cpp)
 target_compile_definitions(qjulia PRIVATE QJULIA_VERSION="${PROJECT_VERSION}")
-target_link_libraries(qjulia PRIVATE qjulia_cmd CLI11::CLI11 fmt::fmt)
+target_link_libraries(qjulia PRIVATE qjulia_cmd CLI11::CLI11 fmt::fmt hwy::hwy)
