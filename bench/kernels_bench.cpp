@@ -1,6 +1,7 @@
 // bench/kernels_bench.cpp: distance-estimate kernels, one case per formula, precision, kernel
 // and thread count, named julia/<formula>/<f32|f64>/<kernel>. The rate counter iters/s counts
-// useful lane-iterations (f applications some point needed), not issued lane slots.
+// useful lane-iterations (f applications some point needed), not issued lane slots. The
+// calls/<formula>/f32/auto/<points> cases time one call on a small batch, as the renderer makes.
 //
 // Points fill the bounding sphere on a regular grid, ordered in 4x2x2 bricks of neighbours as a
 // renderer's packets of rays would be.
@@ -118,6 +119,29 @@ void kernelCase(benchmark::State& state, std::string formula, Kernel kernel) {
     state.SetItemsProcessed(int64_t(stats.points));
 }
 
+// The renderer's calls: a march round is one call, and a wavefront's last rounds carry only its
+// slowest rays, so most calls are small and each pays the kernel's fixed set-up. The standard
+// point set, evaluated `batch` points per call; the time is per call.
+void smallCallsCase(benchmark::State& state, Kernel kernel) {
+    const std::size_t batch = std::size_t(state.range(0));
+    const PreparedFractal<float> f = prepareFractal(formulaParams<float>("quadratic"));
+    const Points<float> points = brickOrderedPoints(f, 32);
+    const std::size_t n = points.x.size() / batch * batch;
+    std::vector<float> distance(batch);
+    std::vector<int32_t> iterations(batch);
+    DistanceOutputs<float> out;
+    out.distance = distance.data();
+    out.iterations = iterations.data();
+    std::size_t start = 0;
+    for (auto _ : state) {
+        evaluateDistance(f, points.x.data() + start, points.y.data() + start,
+                         points.z.data() + start, batch, out, kernel);
+        benchmark::DoNotOptimize(distance.data());
+        start = start + 2 * batch > n ? 0 : start + batch;
+    }
+    state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(batch));
+}
+
 template <typename T>
 void registerPrecision(const char* precision) {
     const int allThreads = tbb::info::default_concurrency();
@@ -150,6 +174,13 @@ void setGridSize(int n) {
 void registerKernelBenchmarks() {
     registerPrecision<float>("f32");
     registerPrecision<double>("f64");
+    benchmark::RegisterBenchmark("calls/quadratic/f32/auto", smallCallsCase, Kernel::automatic())
+        ->Arg(1)
+        ->Arg(13)
+        ->Arg(64)
+        ->Arg(250)
+        ->Arg(1024)
+        ->Unit(benchmark::kNanosecond);
 }
 
 SummaryReporter::SummaryReporter() : display_(benchmark::CreateDefaultDisplayReporter()) {}
