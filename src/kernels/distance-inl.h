@@ -226,10 +226,11 @@ HWY_INLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>& s
         for (int i = 0; i < 5; ++i) g.trap[i] = k.infinity;
     g.iterations = k.zero;
     g.steps = 0;
+    g.nextEvent = NextEvent<C>(k, 0);
     g.first = stream.next;
     stream.next += count;
-    g.live = hn::FirstN(d, count);  // lanes past the stream's end are empty
-    Test<C>(d, k, g);               // z_0, which may already lie outside the bailout
+    g.live = hn::FirstN(d, count);        // lanes past the stream's end are empty
+    Test<C>(g, ThresholdAfter(d, k, 0));  // z_0, which may already lie outside the bailout
 }
 
 // ---- The loop --------------------------------------------------------------------------------
@@ -288,6 +289,7 @@ HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& chunk, uint64_
         for (int i = 0; i < 5; ++i) g.trap[i] = g.recordTrap[i] = k.infinity;
         g.recordDerivative2 = g.iterations = k.zero;
         g.steps = 0;
+        g.nextEvent = NextEvent<C>(k, 0);
         g.live = hn::FirstN(d, 0);
         g.first = stream.count;  // the padding
     };
@@ -322,10 +324,10 @@ HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& chunk, uint64_
             refillIfDue(g3);
         }
         if (stream.next >= stream.count) break;
-        Step<C>(d, k, g0);
-        Step<C>(d, k, g1);
-        Step<C>(d, k, g2);
-        Step<C>(d, k, g3);
+        StepGroup<C>(d, k, g0);
+        StepGroup<C>(d, k, g1);
+        StepGroup<C>(d, k, g2);
+        StepGroup<C>(d, k, g3);
         groupSteps += 4;
     }
     // The drain: with no points left to hand out, only the groups with live lanes step. Stepping
@@ -333,7 +335,7 @@ HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& chunk, uint64_
     // (a third of its kernel calls have under 64 points) was most of a call.
     auto stepIfLive = [&](LaneGroup<D>& g) {
         if (hn::AllFalse(d, g.live)) return false;
-        Step<C>(d, k, g);
+        StepGroup<C>(d, k, g);
         ++groupSteps;
         return true;
     };

@@ -56,6 +56,11 @@ struct Config {
     // multiplies, as with a quaternion z' or z^3, which keep the chain of four
     // (docs/performance.md).
     static constexpr bool kPairwiseNorm = kPower_ == 2 && !kQuaternionDerivative_;
+    // Steps in two forms, the common one and the special ones (NextEvent), where that pays:
+    // Julia sets 1-8% faster (the standard case most); Mandelbrot's per-lane c already spills
+    // four groups' state, and two copies of its step made it 5% slower, so each of its steps
+    // tests for both events.
+    static constexpr bool kCommonSteps = !kMandelbrot_;
     static constexpr bool kMandelbrot = kMandelbrot_;
     static constexpr int kPower = kPower_;
     static constexpr bool kQuaternionDerivative = kQuaternionDerivative_;
@@ -131,6 +136,8 @@ struct LaneGroup {
     // lane's record as it finishes (exact in T up to 10^7).
     V iterations;
     size_t steps;  // the group's updates since its lanes were filled: the same for every lane
+    // The first count of updates after `steps` whose step is not the common one (NextEvent).
+    size_t nextEvent;
     // What finished lanes left behind, until they are written out.
     V recordDerivative2;  // only with a quaternion z' (kFrozenDerivative)
     V recordTrap[5];
@@ -246,9 +253,10 @@ HWY_INLINE V VectorNormSquared(const V z[4]) {
 // the bailout and the group has steps left. Lanes that finish keep their records in place
 // (|z|^2, |z'| and n are frozen; a quaternion z' and the traps leave records here); they iterate
 // on harmlessly until the whole group is refilled. Whether a lane escaped is told later by its
-// recorded |z|^2 against the bailout.
+// recorded |z|^2 against the bailout. `threshold` is the bailout's square, or on the group's last
+// step -1, which no |z|^2 is within: the iteration limit folded into the compare.
 template <class C, class D>
-HWY_INLINE void Test(D d, const Constants<D>& k, LaneGroup<D>& g) {
+HWY_INLINE void Test(LaneGroup<D>& g, hn::Vec<D> threshold) {
     using V = hn::Vec<D>;
     const auto live = g.live;
     // |z|^2 into the live lanes. AVX-512 merges it there in each operation, others blend once.
@@ -272,9 +280,6 @@ HWY_INLINE void Test(D d, const Constants<D>& k, LaneGroup<D>& g) {
         g.trap[0] = hn::Min(g.trap[0], g.r2);
         for (int i = 0; i < 4; ++i) g.trap[i + 1] = hn::Min(g.trap[i + 1], hn::Abs(g.z[i]));
     }
-    // The iteration limit is folded into the compare: on the group's last step the threshold is
-    // -1, which no |z|^2 is within (a mask merged into every test, or a branch, cost more).
-    const V threshold = hn::Set(d, k.stayThreshold[g.steps == k.maxIterations]);
     g.live = LessEqualWhere(live, g.r2, threshold);
     if constexpr (!C::kFrozenDerivative || C::kTraps) {
         const auto newlyDone = hn::AndNot(g.live, live);
@@ -288,10 +293,28 @@ HWY_INLINE void Test(D d, const Constants<D>& k, LaneGroup<D>& g) {
     }
 }
 
+// The threshold of Test after `steps` updates (Constants::stayThreshold).
+template <class D>
+HWY_INLINE hn::Vec<D> ThresholdAfter(D d, const Constants<D>& k, size_t steps) {
+    return hn::Set(d, k.stayThreshold[steps == k.maxIterations]);
+}
+
+// The first count of updates after `steps` whose step is special: the group's last one (its
+// threshold is -1), or with kDeferredFour one that takes 4^16 back. Every other step compares
+// with the bailout in a register and tests no counter: looking the threshold up and testing for
+// the rescale on every step took six of a step's 27 or so instructions (docs/performance.md).
+template <class C, class D>
+HWY_INLINE size_t NextEvent(const Constants<D>& k, size_t steps) {
+    size_t next = k.maxIterations;
+    if constexpr (C::kDeferredFour) next = HWY_MIN(next, (steps / 16 + 1) * 16);
+    return next;
+}
+
 // One step of every lane of g: z <- z^p + c and the derivative, then the escape test of the new
 // z. Updating first means a group stops on the step that finds its last escape, instead of
 // paying one more update after it (z_0 is tested when the lanes are filled).
-template <class C, class D>
+// kSpecial: the step that brings the group to g.nextEvent updates (StepGroup picks it).
+template <class C, bool kSpecial, class D>
 HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g) {
     using V = hn::Vec<D>;
     const V r2 = g.r2;
@@ -312,8 +335,10 @@ HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g) {
             const auto live = g.live;
             g.dz[0] = MulWhere(live, g.dz[0], r2, g.dz[0]);
             // Live lanes have had g.steps + 1 updates after this one: 16 of them take 4^16 back.
-            if (HWY_UNLIKELY(((g.steps + 1) & 15) == 0))
-                g.dz[0] = MulWhere(live, g.dz[0], k.fourToThe16, g.dz[0]);
+            if constexpr (kSpecial) {
+                if (((g.steps + 1) & 15) == 0)
+                    g.dz[0] = MulWhere(live, g.dz[0], k.fourToThe16, g.dz[0]);
+            }
         }
         zp[0] = hn::MulAdd(twoW, g.z[0], hn::Sub(c[0], r2));
         for (int i = 1; i < 4; ++i) zp[i] = hn::MulAdd(twoW, g.z[i], c[i]);
@@ -365,7 +390,25 @@ HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g) {
     // step counter to compare.
     g.iterations = AddWhere(g.live, g.iterations, k.one, g.iterations);
     g.steps += 1;
-    Test<C>(d, k, g);
+    if constexpr (kSpecial) {
+        if constexpr (C::kCommonSteps) g.nextEvent = NextEvent<C>(k, g.steps);
+        Test<C>(g, ThresholdAfter(d, k, g.steps));
+    } else {
+        Test<C>(g, k.bailoutSquared);
+    }
+}
+
+// One step of g, the common one or, when it reaches g.nextEvent, the special one. The branch is
+// taken once in 16 steps at most, and predicted.
+template <class C, class D>
+HWY_INLINE void StepGroup(D d, const Constants<D>& k, LaneGroup<D>& g) {
+    if constexpr (!C::kCommonSteps) {
+        Step<C, true>(d, k, g);  // every step tests for both events
+    } else if (HWY_UNLIKELY(g.steps + 1 == g.nextEvent)) {
+        Step<C, true>(d, k, g);
+    } else {
+        Step<C, false>(d, k, g);
+    }
 }
 
 }  // namespace qjulia::kernels::HWY_NAMESPACE
