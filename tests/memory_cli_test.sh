@@ -42,6 +42,12 @@ bounded "$qjulia" render "$scenes/default.toml" --width 2400 --height 1800 -o st
 bounded "$qjulia" render "$scenes/mesh-beside.toml" --width 640 --height 360 -o mesh.tif
 bounded "$qjulia" render "$scenes/floor-sun.toml" --width 1200 --height 400 --spp 4 -o sun.exr
 bounded "$qjulia" animate "$scenes/animation/rotation-4d.toml" --frames 0-3 -o "seq/f_####.exr"
+# A PNG holds colour alone: the scene's AOVs are neither rendered nor counted.
+with_aovs=$(estimate_mib "$qjulia" render "$scenes/default.toml" --width 1920 --height 1080 -o c.png)
+without=$(estimate_mib "$qjulia" render "$scenes/default.toml" --width 1920 --height 1080 \
+    --set 'output.aovs=[]' -o c.png)
+[ "$with_aovs" -eq "$without" ] ||
+    fail "a 1080p PNG needs $with_aovs MiB with the scene's AOVs listed, $without MiB without"
 # The adversarial case: its old estimate (288 MiB) let it peak at 755 MB.
 code=0
 "$qjulia" render "$scenes/default.toml" --width 65535 --height 64 --memory-limit 200M -q \

@@ -111,9 +111,11 @@ Plan makePlan(const AnimateArgs& args) {
         (void)prepareFractal(scene.fractal.params);
         io::checkImageSize(plan.pattern->pattern(), scene.image.width, scene.image.height);
         io::checkBitDepth(plan.pattern->pattern(), scene.output.bitDepth);
+        render::RenderOptions options;
+        options.sceneAovs = io::holdsAovs(io::formatForPath(plan.pattern->pattern()));
         const double planned =
-            plannedBytes(scene, render::RenderOptions{}, scene.image.width, scene.image.height,
-                         scene.image.height, 3, {plan.pattern->pattern()}, threads);
+            plannedBytes(scene, options, scene.image.width, scene.image.height, scene.image.height,
+                         3, {plan.pattern->pattern()}, threads);
         if (planned > double(limit))
             throw qjulia::UsageError(fmt::format(
                 "frame {} ({}x{}) needs about {} of memory, over the memory limit of {}; raise "

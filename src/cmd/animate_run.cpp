@@ -141,6 +141,7 @@ class SequenceRun {
         render::RenderOptions options;
         options.kernel = plan_.kernel;
         options.crop = render::cropOf(*frame.scene);
+        options.sceneAovs = io::holdsAovs(io::formatForPath(plan_.pattern->pattern()));
         options.cancel = &installStopSignals();
         auto stats = std::make_shared<render::RenderStats>();
         frame.pixels = std::make_shared<const render::Framebuffer>(

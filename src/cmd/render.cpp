@@ -114,6 +114,8 @@ int readRender(const RenderArgs& args, Scene& scene, render::RenderOptions& opti
     });
     if (input != kOk) return input;
     options.crop = render::cropOf(scene);
+    // The preview is colour alone, so only the output decides.
+    options.sceneAovs = io::holdsAovs(io::formatForPath(scene.output.path));
     // A format's own limits are bad input too, found before any work.
     const int width = options.crop.width() > 0 ? options.crop.width() : scene.image.width;
     const int height = options.crop.height() > 0 ? options.crop.height() : scene.image.height;

@@ -52,6 +52,7 @@ RenderedImage Renders::render(const Scene& scene, const std::string& view) {
 
     render::RenderOptions options;
     options.cancel = flag.get();
+    options.sceneAovs = false;  // the view is a PNG
     render::RenderStats stats;
     util::Framebuffer framebuffer = render::renderScene(scene, options, stats);
     if (flag->load()) throw Interrupted();

@@ -38,6 +38,7 @@ void Stills::run(std::shared_ptr<Job> job, Scene scene, std::string path) {
     try {
         render::RenderOptions options;
         options.cancel = &job->cancel;
+        options.sceneAovs = io::holdsAovs(io::formatForPath(path));
         options.progress = [&](int done, int total) {
             job->tilesDone = done;
             job->tiles = total;

@@ -11,6 +11,10 @@ enum class ImageFormat { Exr, Png, Jpeg, Tiff };
 // for anything else.
 ImageFormat formatForPath(const std::string& path);
 
+// Whether files of the format store the scene's AOVs: EXR, as extra channels; the others hold
+// colour alone.
+inline bool holdsAovs(ImageFormat format) { return format == ImageFormat::Exr; }
+
 // Throws UsageError (bad input) when a width x height image cannot be written in the format
 // `path` asks for: JPEG stops at 65500 pixels a side (libjpeg's limit).
 void checkImageSize(const std::string& path, int width, int height);

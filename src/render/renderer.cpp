@@ -82,7 +82,8 @@ namespace {
 
 bool wantsAov(const Scene& scene, const RenderOptions& options, std::string_view name) {
     const auto& aovs = scene.output.aovs;
-    return options.allAovs || std::find(aovs.begin(), aovs.end(), name) != aovs.end();
+    return options.allAovs ||
+           (options.sceneAovs && std::find(aovs.begin(), aovs.end(), name) != aovs.end());
 }
 
 }  // namespace

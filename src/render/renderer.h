@@ -41,6 +41,10 @@ struct RenderOptions {
     Crop crop;  // empty (the default) means the whole image
     // Fill every AOV buffer, not only those the scene's [output] aovs name.
     bool allAovs = false;
+    // Fill the buffers of the AOVs the scene's [output] aovs name. Off for files that hold colour
+    // alone (io::holdsAovs: PNG, JPEG, TIFF), whose renders fill only RGBA and id: a 1080p
+    // frame's AOV buffers are tens of megabytes that would be faulted in and written for nothing.
+    bool sceneAovs = true;
     // Called after each tile with (tiles done, tiles in all), from any thread.
     std::function<void(int, int)> progress;
     // When it becomes non-zero (a signal handler sets it), the workers stop within a tile's
