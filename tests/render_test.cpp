@@ -109,7 +109,7 @@ TEST(Renderer, BandsRenderTheSamePixels) {
 }
 
 // A file that holds colour alone (PNG, JPEG, TIFF) gets a render without the scene's AOVs: the
-// same colour and ids, no AOV buffers, and a smaller memory estimate.
+// same colour, no AOV buffers (nor ids), and a smaller memory estimate.
 TEST(Renderer, ColourOnlyRendersFillNoAovs) {
     Scene s = smallScene();
     s.output.aovs = {"Z", "N", "P", "iterations", "steps", "albedo", "shadow", "samples"};
@@ -121,10 +121,10 @@ TEST(Renderer, ColourOnlyRendersFillNoAovs) {
     ASSERT_FALSE(full.depth.empty());
     ASSERT_FALSE(full.albedo.empty());
     EXPECT_EQ(colour.rgba, full.rgba);
-    EXPECT_EQ(colour.id, full.id);
+    EXPECT_TRUE(colour.id.empty());
     for (const util::AovBuffer& aov : util::kAovBuffers)
         EXPECT_TRUE((colour.*aov.buffer).empty()) << aov.name;
-    EXPECT_EQ(bytesPerPixel(s, colourOnly), 5 * sizeof(float)) << "RGBA and id";
+    EXPECT_EQ(bytesPerPixel(s, colourOnly), 4 * sizeof(float)) << "RGBA alone";
     EXPECT_GT(bytesPerPixel(s, withAovs), bytesPerPixel(s, colourOnly));
     colourOnly.allAovs = true;  // all of them still means all
     EXPECT_FALSE(renderScene(s, colourOnly, stats).normal.empty());

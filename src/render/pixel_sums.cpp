@@ -125,7 +125,7 @@ void storeOnlySample(const RaySet& rays, const Shaded& shaded, std::size_t i, st
 void storeFirstSample(const RaySet& rays, std::size_t i, std::size_t o, Framebuffer& fb) {
     const bool hit = rays.id[i] != 0;
     if (!fb.steps.empty()) fb.steps[o] = float(rays.steps[i]);
-    fb.id[o] = float(rays.id[i]);
+    if (!fb.id.empty()) fb.id[o] = float(rays.id[i]);
     if (!fb.depth.empty()) fb.depth[o] = hit ? float(rays.t[i]) : util::kMissDepth;
     for (int a = 0; a < 3; ++a)
         if (!fb.position.empty()) fb.position[3 * o + a] = hit ? float(rays.point[i][a]) : 0;

@@ -89,7 +89,8 @@ bool wantsAov(const Scene& scene, const RenderOptions& options, std::string_view
 }  // namespace
 
 std::size_t bytesPerPixel(const Scene& scene, const RenderOptions& options) {
-    std::size_t floats = 4 + 1;  // RGBA, id
+    std::size_t floats = 4;                                 // RGBA
+    if (options.allAovs || options.sceneAovs) floats += 1;  // id
     for (const util::AovBuffer& aov : util::kAovBuffers)
         if (wantsAov(scene, options, aov.name))
             floats += util::aovFloats(aov, scene.output.cryptomatteLevels);
@@ -153,7 +154,10 @@ void setUp(const Scene& scene, const RenderOptions& options, SceneSetup& setup) 
 void allocateBand(const Scene& scene, const RenderOptions& options, Framebuffer& fb) {
     const std::size_t pixels = std::size_t(fb.width) * fb.height;
     util::resizeUninitialised(fb.rgba, 4 * pixels);
-    util::resizeUninitialised(fb.id, pixels);
+    if (options.allAovs || options.sceneAovs)
+        util::resizeUninitialised(fb.id, pixels);
+    else
+        fb.id.clear();
     for (const util::AovBuffer& aov : util::kAovBuffers) {
         if (wantsAov(scene, options, aov.name))
             util::resizeUninitialised(

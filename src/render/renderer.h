@@ -42,7 +42,7 @@ struct RenderOptions {
     // Fill every AOV buffer, not only those the scene's [output] aovs name.
     bool allAovs = false;
     // Fill the buffers of the AOVs the scene's [output] aovs name. Off for files that hold colour
-    // alone (io::holdsAovs: PNG, JPEG, TIFF), whose renders fill only RGBA and id: a 1080p
+    // alone (io::holdsAovs: PNG, JPEG, TIFF), whose renders fill only RGBA (not even id): a 1080p
     // frame's AOV buffers are tens of megabytes that would be faulted in and written for nothing.
     bool sceneAovs = true;
     // Called after each tile with (tiles done, tiles in all), from any thread.

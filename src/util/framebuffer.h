@@ -16,6 +16,9 @@ namespace qjulia::util {
 // asked for are empty; every other one holds one value (or 3, or 4) per pixel, all written by
 // the tiles.
 //
+// A colour-only render (RenderOptions::sceneAovs off, for files that hold no AOVs) fills RGBA
+// alone, and id is empty too.
+//
 // Filtered over the pixel's samples (averaged, misses counting as 0): RGBA, N, albedo, shadow, ao
 // and the Cryptomatte coverages. From the first sample alone, since an average of depths or ids
 // is no surface at all: Z, P, id, iterations, steps, uv.
@@ -41,8 +44,8 @@ struct Framebuffer {
 constexpr float kMissDepth = 1e10f;
 
 // The AOVs with a buffer of their own, as the scene names them (qjulia::knownAovs() less `id`,
-// which every render fills), with the floats each holds per pixel; 0 for Cryptomatte's, whose
-// size is its levels (aovFloats).
+// which every render but a colour-only one fills), with the floats each holds per pixel; 0 for
+// Cryptomatte's, whose size is its levels (aovFloats).
 struct AovBuffer {
     std::string_view name;
     PixelBuffer Framebuffer::*buffer;
