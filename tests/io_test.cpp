@@ -220,6 +220,54 @@ TEST(ImageStream, BandsMakeTheSameFileAsAWholeWrite) {
     EXPECT_EQ(pixels(whole), pixels(banded));
 }
 
+// Display images go out in slices of rows, each converted while the one before is encoded: a
+// band of several slices, written whole or as two bands, has every pixel where it belongs.
+TEST(ImageStream, DisplayRowsCrossSlicesInOrder) {
+    constexpr int kWidth = 37, kHeight = 150;  // slices of 64 rows: 64, 64 and 22
+    util::Framebuffer fb = smallFramebuffer(kWidth, kHeight);
+    for (std::size_t p = 0; p < std::size_t(kWidth) * kHeight; ++p)
+        for (int a = 0; a < 3; ++a) fb.rgba[4 * p + a] = float((p * 3 + a) % 251) / 250;
+    WriteRequest r;
+    r.framebuffer = &fb;
+    r.fullWidth = kWidth;
+    r.fullHeight = kHeight;
+    for (const int depth : {8, 16})
+        for (const bool banded : {false, true})
+            for (const char* name : {"slices.png", "slices.tif"}) {
+                SCOPED_TRACE(std::string(name) + (banded ? " in two bands" : " whole") + " at " +
+                             std::to_string(depth));
+                r.bitDepth = depth;
+                const std::string path = scratch(std::to_string(depth) + name).string();
+                if (!banded) {
+                    writeImage(path, r);
+                } else {
+                    ImageStream stream(path, r, kWidth, kHeight);
+                    for (const auto& [y0, rows] : {std::pair{0, 100}, std::pair{100, 50}}) {
+                        util::Framebuffer band;
+                        band.width = kWidth;
+                        band.height = rows;
+                        band.rgba.assign(fb.rgba.begin() + std::size_t(y0) * kWidth * 4,
+                                         fb.rgba.begin() + std::size_t(y0 + rows) * kWidth * 4);
+                        stream.write(band, y0);
+                    }
+                    stream.commit();
+                }
+                auto in = OIIO::ImageInput::open(path);
+                ASSERT_TRUE(in);
+                std::vector<uint16_t> px(std::size_t(kWidth) * kHeight * 4);
+                ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT16, px.data()));
+                int wrong = 0;
+                for (std::size_t p = 0; p < std::size_t(kWidth) * kHeight; ++p)
+                    for (int a = 0; a < 3; ++a) {
+                        const float c = fb.rgba[4 * p + a];
+                        const long expected = depth == 8 ? std::lround(toSrgb(c) * 255) * 257
+                                                         : std::lround(toSrgb(c) * 65535);
+                        wrong += px[4 * p + a] != expected;
+                    }
+                EXPECT_EQ(wrong, 0);
+            }
+}
+
 TEST(ImageStream, AnAbandonedStreamLeavesNothingAndKeepsTheOldFile) {
     const util::Framebuffer fb = smallFramebuffer(4, 4);
     WriteRequest r;

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_group.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -158,66 +159,89 @@ namespace {
 // The display image's samples of a band: exposed, tone-mapped and sRGB-encoded colour with
 // straight alpha, as PNG and TIFF define their alpha (the renderer's RGBA is premultiplied;
 // JPEG, without alpha, keeps the colour over black). 8 bits through the exact table, 16 through
-// the curve itself. In blocks of pixels over the threads: for a preview or an explore frame it
-// costs as much as compressing them, and each pixel is on its own.
+// the curve itself. Pixels [begin, end) of the band, into out[0, (end - begin) * channels).
+template <typename Sample>
+void displayPixels(const util::Framebuffer& band, int channels, double exposure, bool useFilmic,
+                   std::size_t begin, std::size_t end, Sample* out) {
+    const SrgbBytes& srgb = srgbBytes();
+    const bool straight = channels == 4;
+    out -= begin * channels;
+    for (std::size_t p = begin; p < end; ++p) {
+        const float alpha = std::clamp(band.rgba[4 * p + 3], 0.f, 1.f);
+        const float unpremultiply = straight && alpha > 0 && alpha < 1 ? 1 / alpha : 1;
+        for (int a = 0; a < 3; ++a) {
+            float c = band.rgba[4 * p + a] * unpremultiply * float(exposure);
+            if (useFilmic) c = filmic(c);
+            if constexpr (sizeof(Sample) == 1)
+                out[p * channels + a] = srgb(c);
+            else
+                out[p * channels + a] = Sample(std::lround(toSrgb(c) * 65535));
+        }
+        if (straight) {
+            constexpr float top = sizeof(Sample) == 1 ? 255.f : 65535.f;
+            out[p * channels + 3] = Sample(std::lround(alpha * top));
+        }
+    }
+}
+
+// The whole band's display samples, in blocks of pixels over the threads: for an explore frame
+// it costs as much as compressing them, and each pixel is on its own.
 template <typename Sample>
 void displaySamples(const util::Framebuffer& band, int channels, double exposure, bool useFilmic,
                     Sample* out) {
     const std::size_t pixels = std::size_t(band.width) * band.height;
-    const SrgbBytes& srgb = srgbBytes();
-    const bool straight = channels == 4;
-    auto convert = [&](std::size_t begin, std::size_t end) {
-        for (std::size_t p = begin; p < end; ++p) {
-            const float alpha = std::clamp(band.rgba[4 * p + 3], 0.f, 1.f);
-            const float unpremultiply = straight && alpha > 0 && alpha < 1 ? 1 / alpha : 1;
-            for (int a = 0; a < 3; ++a) {
-                float c = band.rgba[4 * p + a] * unpremultiply * float(exposure);
-                if (useFilmic) c = filmic(c);
-                if constexpr (sizeof(Sample) == 1)
-                    out[p * channels + a] = srgb(c);
-                else
-                    out[p * channels + a] = Sample(std::lround(toSrgb(c) * 65535));
-            }
-            if (straight) {
-                constexpr float top = sizeof(Sample) == 1 ? 255.f : 65535.f;
-                out[p * channels + 3] = Sample(std::lround(alpha * top));
-            }
-        }
-    };
     constexpr std::size_t kBlock = 16384;
-    if (pixels <= kBlock) return convert(0, pixels);
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, pixels, kBlock),
-        [&](const tbb::blocked_range<std::size_t>& r) { convert(r.begin(), r.end()); });
+    if (pixels <= kBlock) return displayPixels(band, channels, exposure, useFilmic, 0, pixels, out);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pixels, kBlock),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          displayPixels(band, channels, exposure, useFilmic, r.begin(), r.end(),
+                                        out + r.begin() * channels);
+                      });
 }
 
 }  // namespace
 
+// The band goes out in slices of kSliceRows rows through two slice buffers: while this thread
+// hands one slice to the encoder (serial: zlib's stream, libjpeg's), a task converts the next
+// into the other, so the conversion hides behind the encoding on another core, and no buffer
+// of the whole band's bytes is faulted in.
 void ImageStream::write(const util::Framebuffer& band, int y) {
     if (state_->exr) return state_->exr->write(band, y, cancel_);
-    const std::size_t pixels = std::size_t(band.width) * band.height;
     const int channels = state_->channels;
     const std::size_t sampleBytes = std::size_t(state_->bytesPerSample);
-    if (state_->bytesSize < pixels * channels * sampleBytes) {
-        state_->bytes.reset(new unsigned char[pixels * channels * sampleBytes]);
-        state_->bytesSize = pixels * channels * sampleBytes;
-    }
-    unsigned char* bytes = state_->bytes.get();
-    if (sampleBytes == 1)
-        displaySamples(band, channels, exposure_, filmic_, bytes);
-    else
-        displaySamples(band, channels, exposure_, filmic_, reinterpret_cast<uint16_t*>(bytes));
     const std::size_t rowBytes = std::size_t(band.width) * channels * sampleBytes;
-    for (int row = 0; row < band.height; row += kSliceRows) {
+    const std::size_t sliceBytes = rowBytes * std::size_t(std::min(kSliceRows, band.height));
+    const std::size_t bytes = (band.height > kSliceRows ? 2 : 1) * sliceBytes;
+    if (state_->bytesSize < bytes) {
+        state_->bytes.reset(new unsigned char[bytes]);
+        state_->bytesSize = bytes;
+    }
+    unsigned char* const slices[2] = {state_->bytes.get(), state_->bytes.get() + sliceBytes};
+    auto convert = [&](int row, unsigned char* to) {
+        const std::size_t begin = std::size_t(row) * band.width;
+        const std::size_t end = std::size_t(std::min(row + kSliceRows, band.height)) * band.width;
+        if (sampleBytes == 1)
+            displayPixels(band, channels, exposure_, filmic_, begin, end, to);
+        else
+            displayPixels(band, channels, exposure_, filmic_, begin, end,
+                          reinterpret_cast<uint16_t*>(to));
+    };
+    // Its destructor waits for a conversion still running when the encoder throws.
+    tbb::task_group next;
+    convert(0, slices[0]);
+    for (int row = 0, current = 0; row < band.height; row += kSliceRows, current ^= 1) {
         if (cancel_ && cancel_->load()) throw Interrupted();
         const int rows = std::min(kSliceRows, band.height - row);
-        const unsigned char* slice = bytes + std::size_t(row) * rowBytes;
+        if (row + rows < band.height)
+            next.run([&convert, row, rows, to = slices[current ^ 1]] { convert(row + rows, to); });
+        const unsigned char* slice = slices[current];
         if (state_->png) {
             state_->png->writeRows(rows, slice);
-            continue;
+        } else {
+            errno = 0;
+            if (!state_->display->writeRows(y + row, rows, slice)) throw displayError();
         }
-        errno = 0;
-        if (!state_->display->writeRows(y + row, rows, slice)) throw displayError();
+        next.wait();
     }
 }
 
@@ -251,18 +275,20 @@ void ImageStream::commit() {
 std::size_t streamBytes(const std::string& path, const WriteRequest& request, int width, int height,
                         int bandRows) {
     const std::size_t sampleBytes = request.bitDepth == 16 ? 2 : 1;
-    const std::size_t band = std::size_t(width) * std::size_t(bandRows) * sampleBytes;
+    // A display image's slice buffers (ImageStream::write), at most 4 samples a pixel: two, or
+    // one for bands of a slice or less.
+    const std::size_t slices = std::size_t(bandRows > kSliceRows ? 2 : 1) * std::size_t(width) *
+                               std::size_t(std::min(kSliceRows, bandRows)) * 4 * sampleBytes;
     switch (formatForPath(path)) {
         case ImageFormat::Exr:
             return kFileBufferBytes + exrWriterBytes(width, bandRows, request);
         case ImageFormat::Png:
-            return kFileBufferBytes + 4 * band;
+            return kFileBufferBytes + slices;
         // The encoded image, at most about a byte a pixel at quality 92.
         case ImageFormat::Jpeg:
-            return kFileBufferBytes + 3 * band / sampleBytes +
-                   std::size_t(width) * std::size_t(height);
+            return kFileBufferBytes + slices + std::size_t(width) * std::size_t(height);
         case ImageFormat::Tiff:
-            return 4 * band + (std::size_t(4) << 20);  // libtiff's strips
+            return slices + (std::size_t(4) << 20);  // libtiff's strips
     }
     return 0;
 }

@@ -62,9 +62,10 @@ struct WriteRequest {
 };
 
 // What an ImageStream for `path` holds at its peak beside the bands it is given (width x height
-// in bands of `bandRows`): its file buffer, the band in the file's own form, the encoder's
-// buffers (OpenEXR's line blocks; the whole JPEG, which is encoded in memory). For
-// --memory-limit; the figures behind it are measured, docs/reliability.md.
+// in bands of `bandRows`): its file buffer, the band in the file's own form (EXR's halves; a
+// display image's two slices of rows), the encoder's buffers (OpenEXR's line blocks; the whole
+// JPEG, which is encoded in memory). For --memory-limit; the figures behind it are measured,
+// docs/reliability.md.
 std::size_t streamBytes(const std::string& path, const WriteRequest& request, int width, int height,
                         int bandRows);
 
