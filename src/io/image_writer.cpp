@@ -2,8 +2,6 @@
 #include "src/io/image_writer.h"
 
 #include <fmt/format.h>
-#include <oneapi/tbb/blocked_range.h>
-#include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_group.h>
 
 #include <algorithm>
@@ -38,8 +36,15 @@ namespace {
 // hundreds of write calls per frame, and system calls are dear on a VM.
 constexpr std::size_t kFileBufferBytes = std::size_t(1) << 20;
 
-// Rows an 8-bit band is written in, between checks of the cancel flag.
+// Rows a display image's band is converted and encoded in, between checks of the cancel flag.
 constexpr int kSliceRows = 64;
+
+// The display samples of two slices of rows (encodeInSlices); not zeroed first (a vector's
+// resize would be).
+struct SliceBuffers {
+    std::unique_ptr<unsigned char[]> bytes;
+    std::size_t size = 0;
+};
 
 }  // namespace
 
@@ -56,9 +61,7 @@ struct ImageStream::State {
     std::unique_ptr<DisplayImageWriter> display;  // JPEG and TIFF; after `encoded`, its output
     int channels = 4;                             // of the display image
     int bytesPerSample = 1;                       // 2 at 16 bits
-    // One band of the display image; not zeroed first (a vector's resize would be).
-    std::unique_ptr<unsigned char[]> bytes;
-    std::size_t bytesSize = 0;
+    SliceBuffers slices;                          // of the display image
 
     ~State() { close(); }  // the FILE before the buffer it writes through
 
@@ -184,65 +187,55 @@ void displayPixels(const util::Framebuffer& band, int channels, double exposure,
     }
 }
 
-// The whole band's display samples, in blocks of pixels over the threads: for an explore frame
-// it costs as much as compressing them, and each pixel is on its own.
-template <typename Sample>
-void displaySamples(const util::Framebuffer& band, int channels, double exposure, bool useFilmic,
-                    Sample* out) {
-    const std::size_t pixels = std::size_t(band.width) * band.height;
-    constexpr std::size_t kBlock = 16384;
-    if (pixels <= kBlock) return displayPixels(band, channels, exposure, useFilmic, 0, pixels, out);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pixels, kBlock),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                          displayPixels(band, channels, exposure, useFilmic, r.begin(), r.end(),
-                                        out + r.begin() * channels);
-                      });
-}
-
-}  // namespace
-
-// The band goes out in slices of kSliceRows rows through two slice buffers: while this thread
-// hands one slice to the encoder (serial: zlib's stream, libjpeg's), a task converts the next
-// into the other, so the conversion hides behind the encoding on another core, and no buffer
-// of the whole band's bytes is faulted in.
-void ImageStream::write(const util::Framebuffer& band, int y) {
-    if (state_->exr) return state_->exr->write(band, y, cancel_);
-    const int channels = state_->channels;
-    const std::size_t sampleBytes = std::size_t(state_->bytesPerSample);
-    const std::size_t rowBytes = std::size_t(band.width) * channels * sampleBytes;
+// A band's display samples, converted and handed to `encode(row, rows, bytes)` in slices of
+// kSliceRows rows through two buffers: while this thread encodes one slice (zlib's stream and
+// libjpeg's are serial), a task converts the next into the other buffer, so the conversion
+// hides behind the encoding on another core, and no buffer of the whole band's bytes is
+// faulted in. The cancel flag is read between slices.
+template <typename Encode>
+void encodeInSlices(const util::Framebuffer& band, int channels, int bytesPerSample,
+                    double exposure, bool useFilmic, SliceBuffers& buffers,
+                    const std::atomic<int>* cancel, Encode&& encode) {
+    const std::size_t rowBytes = std::size_t(band.width) * channels * bytesPerSample;
     const std::size_t sliceBytes = rowBytes * std::size_t(std::min(kSliceRows, band.height));
     const std::size_t bytes = (band.height > kSliceRows ? 2 : 1) * sliceBytes;
-    if (state_->bytesSize < bytes) {
-        state_->bytes.reset(new unsigned char[bytes]);
-        state_->bytesSize = bytes;
+    if (buffers.size < bytes) {
+        buffers.bytes.reset(new unsigned char[bytes]);
+        buffers.size = bytes;
     }
-    unsigned char* const slices[2] = {state_->bytes.get(), state_->bytes.get() + sliceBytes};
+    unsigned char* const slices[2] = {buffers.bytes.get(), buffers.bytes.get() + sliceBytes};
     auto convert = [&](int row, unsigned char* to) {
         const std::size_t begin = std::size_t(row) * band.width;
         const std::size_t end = std::size_t(std::min(row + kSliceRows, band.height)) * band.width;
-        if (sampleBytes == 1)
-            displayPixels(band, channels, exposure_, filmic_, begin, end, to);
+        if (bytesPerSample == 1)
+            displayPixels(band, channels, exposure, useFilmic, begin, end, to);
         else
-            displayPixels(band, channels, exposure_, filmic_, begin, end,
+            displayPixels(band, channels, exposure, useFilmic, begin, end,
                           reinterpret_cast<uint16_t*>(to));
     };
     // Its destructor waits for a conversion still running when the encoder throws.
     tbb::task_group next;
     convert(0, slices[0]);
     for (int row = 0, current = 0; row < band.height; row += kSliceRows, current ^= 1) {
-        if (cancel_ && cancel_->load()) throw Interrupted();
+        if (cancel && cancel->load()) throw Interrupted();
         const int rows = std::min(kSliceRows, band.height - row);
         if (row + rows < band.height)
             next.run([&convert, row, rows, to = slices[current ^ 1]] { convert(row + rows, to); });
-        const unsigned char* slice = slices[current];
-        if (state_->png) {
-            state_->png->writeRows(rows, slice);
-        } else {
-            errno = 0;
-            if (!state_->display->writeRows(y + row, rows, slice)) throw displayError();
-        }
+        encode(row, rows, static_cast<const unsigned char*>(slices[current]));
         next.wait();
     }
+}
+
+}  // namespace
+
+void ImageStream::write(const util::Framebuffer& band, int y) {
+    if (state_->exr) return state_->exr->write(band, y, cancel_);
+    encodeInSlices(band, state_->channels, state_->bytesPerSample, exposure_, filmic_,
+                   state_->slices, cancel_, [&](int row, int rows, const unsigned char* slice) {
+                       if (state_->png) return state_->png->writeRows(rows, slice);
+                       errno = 0;
+                       if (!state_->display->writeRows(y + row, rows, slice)) throw displayError();
+                   });
 }
 
 // The module's message, and the system's reason where a write set one: libtiff's own says
@@ -326,17 +319,12 @@ std::string encodePng(const WriteRequest& request) {
         spec.sceneHash = request.metadata.sceneHash;
         spec.sceneText = request.metadata.sceneText;
         spec.fastest = true;
-        const std::size_t samples = std::size_t(fb.width) * fb.height * 4;
         PngWriter png("the PNG reply", spec);
-        if (request.bitDepth == 16) {
-            std::vector<uint16_t> pixels(samples);
-            displaySamples(fb, 4, request.exposure, request.filmic, pixels.data());
-            png.writeRows(fb.height, reinterpret_cast<const unsigned char*>(pixels.data()));
-        } else {
-            std::vector<unsigned char> pixels(samples);
-            displaySamples(fb, 4, request.exposure, request.filmic, pixels.data());
-            png.writeRows(fb.height, pixels.data());
-        }
+        SliceBuffers buffers;
+        encodeInSlices(fb, 4, request.bitDepth == 16 ? 2 : 1, request.exposure, request.filmic,
+                       buffers, nullptr, [&](int, int rows, const unsigned char* slice) {
+                           png.writeRows(rows, slice);
+                       });
         png.finish();
     } catch (...) {
         release();
