@@ -268,7 +268,7 @@ void ImageStream::commit() {
 std::size_t streamBytes(const std::string& path, const WriteRequest& request, int width, int height,
                         int bandRows) {
     const std::size_t sampleBytes = request.bitDepth == 16 ? 2 : 1;
-    // A display image's slice buffers (ImageStream::write), at most 4 samples a pixel: two, or
+    // A display image's slice buffers (encodeInSlices), at most 4 samples a pixel: two, or
     // one for bands of a slice or less.
     const std::size_t slices = std::size_t(bandRows > kSliceRows ? 2 : 1) * std::size_t(width) *
                                std::size_t(std::min(kSliceRows, bandRows)) * 4 * sampleBytes;
