@@ -231,6 +231,11 @@ TEST(ImageStream, DisplayRowsCrossSlicesInOrder) {
     r.framebuffer = &fb;
     r.fullWidth = kWidth;
     r.fullHeight = kHeight;
+    // Reading back on one thread: OpenImageIO's own pool (built without TSan) would look racy to
+    // the tsan preset, which runs this test for the writer's slice task.
+    int oiioThreads = 0;
+    OIIO::getattribute("threads", oiioThreads);
+    OIIO::attribute("threads", 1);
     for (const int depth : {8, 16})
         for (const bool banded : {false, true})
             for (const char* name : {"slices.png", "slices.tif"}) {
@@ -266,6 +271,7 @@ TEST(ImageStream, DisplayRowsCrossSlicesInOrder) {
                     }
                 EXPECT_EQ(wrong, 0);
             }
+    OIIO::attribute("threads", oiioThreads);
 }
 
 TEST(ImageStream, AnAbandonedStreamLeavesNothingAndKeepsTheOldFile) {

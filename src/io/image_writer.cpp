@@ -18,6 +18,7 @@
 #include "src/io/png_file.h"
 #include "src/io/srgb.h"
 #include "src/util/atomic_file.h"
+#include "src/util/thread_edges.h"
 
 namespace qjulia::io {
 
@@ -219,10 +220,23 @@ void encodeInSlices(const util::Framebuffer& band, int channels, int bytesPerSam
     for (int row = 0, current = 0; row < band.height; row += kSliceRows, current ^= 1) {
         if (cancel && cancel->load()) throw Interrupted();
         const int rows = std::min(kSliceRows, band.height - row);
-        if (row + rows < band.height)
-            next.run([&convert, row, rows, to = slices[current ^ 1]] { convert(row + rows, to); });
+        const bool more = row + rows < band.height;
+        if (more) {
+            // Deferred, so that the task's copy of its closure is made before the edge that
+            // ThreadSanitizer is told of (thread_edges.h).
+            tbb::task_handle task = next.defer([&convert, row, rows, to = slices[current ^ 1]] {
+                util::ParallelForEdges::bodyStarts();
+                convert(row + rows, to);
+                util::ParallelForEdges::bodyEnds();
+            });
+            util::ParallelForEdges::beforeLoop();
+            next.run(std::move(task));
+        }
         encode(row, rows, static_cast<const unsigned char*>(slices[current]));
-        next.wait();
+        if (more) {
+            next.wait();
+            util::ParallelForEdges::afterLoop();
+        }
     }
 }
 

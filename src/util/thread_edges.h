@@ -5,7 +5,9 @@
 // invisible to it and every captured variable looks racy. Under TSan these calls state exactly
 // the two edges (caller -> bodies on one address, bodies -> caller on another) and no more:
 // bodies never acquire what other bodies release, so a real race between two tiles is still
-// reported. In other builds they compile to nothing.
+// reported. In other builds they compile to nothing. The same four calls state the edges of a
+// tbb::task_group task made with defer() (its closure copied on the calling thread before the
+// release), run, and waited for.
 #pragma once
 
 #if defined(__SANITIZE_THREAD__)
