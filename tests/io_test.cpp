@@ -12,6 +12,7 @@
 #include <bit>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <random>
@@ -221,8 +222,9 @@ TEST(ImageStream, BandsMakeTheSameFileAsAWholeWrite) {
 }
 
 // Display images go out in slices of rows, each converted while the one before is encoded: a
-// band of several slices, written whole or as two bands, has every pixel where it belongs.
-TEST(ImageStream, DisplayRowsCrossSlicesInOrder) {
+// band of several slices, written whole or as two bands, has every pixel where it belongs. (Not
+// in the tsan preset: OpenImageIO's reading threads are not instrumented; the next test is.)
+TEST(DisplayImage, RowsCrossSlicesInOrder) {
     constexpr int kWidth = 37, kHeight = 150;  // slices of 64 rows: 64, 64 and 22
     util::Framebuffer fb = smallFramebuffer(kWidth, kHeight);
     for (std::size_t p = 0; p < std::size_t(kWidth) * kHeight; ++p)
@@ -231,11 +233,6 @@ TEST(ImageStream, DisplayRowsCrossSlicesInOrder) {
     r.framebuffer = &fb;
     r.fullWidth = kWidth;
     r.fullHeight = kHeight;
-    // Reading back on one thread: OpenImageIO's own pool (built without TSan) would look racy to
-    // the tsan preset, which runs this test for the writer's slice task.
-    int oiioThreads = 0;
-    OIIO::getattribute("threads", oiioThreads);
-    OIIO::attribute("threads", 1);
     for (const int depth : {8, 16})
         for (const bool banded : {false, true})
             for (const char* name : {"slices.png", "slices.tif"}) {
@@ -271,7 +268,42 @@ TEST(ImageStream, DisplayRowsCrossSlicesInOrder) {
                     }
                 EXPECT_EQ(wrong, 0);
             }
-    OIIO::attribute("threads", oiioThreads);
+}
+
+// The same slices for the tsan preset, which checks the converter task against the encoder:
+// PNG alone (libpng, no OpenImageIO threads), whole and in two bands, byte for byte the same.
+TEST(ImageStream, PngSlicesAreTheSameWholeOrBanded) {
+    constexpr int kWidth = 37, kHeight = 150;
+    util::Framebuffer fb = smallFramebuffer(kWidth, kHeight);
+    for (std::size_t p = 0; p < std::size_t(kWidth) * kHeight; ++p)
+        for (int a = 0; a < 3; ++a) fb.rgba[4 * p + a] = float((p * 7 + a) % 253) / 252;
+    WriteRequest r;
+    r.framebuffer = &fb;
+    r.fullWidth = kWidth;
+    r.fullHeight = kHeight;
+    auto bytesOf = [](const std::filesystem::path& path) {
+        std::ifstream in(path, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    for (const int depth : {8, 16}) {
+        r.bitDepth = depth;
+        const std::filesystem::path whole = scratch("slices-whole.png");
+        const std::filesystem::path banded = scratch("slices-banded.png");
+        writeImage(whole.string(), r);
+        ImageStream stream(banded.string(), r, kWidth, kHeight);
+        for (const auto& [y0, rows] : {std::pair{0, 100}, std::pair{100, 50}}) {
+            util::Framebuffer band;
+            band.width = kWidth;
+            band.height = rows;
+            band.rgba.assign(fb.rgba.begin() + std::size_t(y0) * kWidth * 4,
+                             fb.rgba.begin() + std::size_t(y0 + rows) * kWidth * 4);
+            stream.write(band, y0);
+        }
+        stream.commit();
+        const std::string a = bytesOf(whole), b = bytesOf(banded);
+        EXPECT_EQ(a.substr(0, 4), "\x89PNG") << depth;
+        EXPECT_TRUE(a == b) << depth << "-bit: the banded PNG differs from the whole one";
+    }
 }
 
 TEST(ImageStream, AnAbandonedStreamLeavesNothingAndKeepsTheOldFile) {
