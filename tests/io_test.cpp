@@ -221,18 +221,45 @@ TEST(ImageStream, BandsMakeTheSameFileAsAWholeWrite) {
     EXPECT_EQ(pixels(whole), pixels(banded));
 }
 
+// A frame of several 64-row slices (64, 64 and 22 rows), every pixel's colour different from its
+// neighbours', and a request to write it.
+constexpr int kSlicedWidth = 37, kSlicedHeight = 150;
+util::Framebuffer slicedFramebuffer() {
+    util::Framebuffer fb = smallFramebuffer(kSlicedWidth, kSlicedHeight);
+    for (std::size_t p = 0; p < std::size_t(kSlicedWidth) * kSlicedHeight; ++p)
+        for (int a = 0; a < 3; ++a) fb.rgba[4 * p + a] = float((p * 3 + a) % 251) / 250;
+    return fb;
+}
+WriteRequest requestFor(const util::Framebuffer& fb) {
+    WriteRequest r;
+    r.framebuffer = &fb;
+    r.fullWidth = fb.width;
+    r.fullHeight = fb.height;
+    return r;
+}
+
+// Writes the request's RGBA through an ImageStream as two bands, rows [0, split) and the rest.
+void writeInTwoBands(const std::string& path, const WriteRequest& r, int split) {
+    const util::Framebuffer& fb = *r.framebuffer;
+    ImageStream stream(path, r, fb.width, fb.height);
+    for (const auto& [y0, rows] : {std::pair{0, split}, std::pair{split, fb.height - split}}) {
+        util::Framebuffer band;
+        band.width = fb.width;
+        band.height = rows;
+        band.rgba.assign(fb.rgba.begin() + std::size_t(y0) * fb.width * 4,
+                         fb.rgba.begin() + std::size_t(y0 + rows) * fb.width * 4);
+        stream.write(band, y0);
+    }
+    stream.commit();
+}
+
 // Display images go out in slices of rows, each converted while the one before is encoded: a
 // band of several slices, written whole or as two bands, has every pixel where it belongs. (Not
 // in the tsan preset: OpenImageIO's reading threads are not instrumented; the next test is.)
 TEST(DisplayImage, RowsCrossSlicesInOrder) {
-    constexpr int kWidth = 37, kHeight = 150;  // slices of 64 rows: 64, 64 and 22
-    util::Framebuffer fb = smallFramebuffer(kWidth, kHeight);
-    for (std::size_t p = 0; p < std::size_t(kWidth) * kHeight; ++p)
-        for (int a = 0; a < 3; ++a) fb.rgba[4 * p + a] = float((p * 3 + a) % 251) / 250;
-    WriteRequest r;
-    r.framebuffer = &fb;
-    r.fullWidth = kWidth;
-    r.fullHeight = kHeight;
+    constexpr int kWidth = kSlicedWidth, kHeight = kSlicedHeight;
+    const util::Framebuffer fb = slicedFramebuffer();
+    WriteRequest r = requestFor(fb);
     for (const int depth : {8, 16})
         for (const bool banded : {false, true})
             for (const char* name : {"slices.png", "slices.tif"}) {
@@ -243,16 +270,7 @@ TEST(DisplayImage, RowsCrossSlicesInOrder) {
                 if (!banded) {
                     writeImage(path, r);
                 } else {
-                    ImageStream stream(path, r, kWidth, kHeight);
-                    for (const auto& [y0, rows] : {std::pair{0, 100}, std::pair{100, 50}}) {
-                        util::Framebuffer band;
-                        band.width = kWidth;
-                        band.height = rows;
-                        band.rgba.assign(fb.rgba.begin() + std::size_t(y0) * kWidth * 4,
-                                         fb.rgba.begin() + std::size_t(y0 + rows) * kWidth * 4);
-                        stream.write(band, y0);
-                    }
-                    stream.commit();
+                    writeInTwoBands(path, r, 100);
                 }
                 auto in = OIIO::ImageInput::open(path);
                 ASSERT_TRUE(in);
@@ -273,14 +291,8 @@ TEST(DisplayImage, RowsCrossSlicesInOrder) {
 // The same slices for the tsan preset, which checks the converter task against the encoder:
 // PNG alone (libpng, no OpenImageIO threads), whole and in two bands, byte for byte the same.
 TEST(ImageStream, PngSlicesAreTheSameWholeOrBanded) {
-    constexpr int kWidth = 37, kHeight = 150;
-    util::Framebuffer fb = smallFramebuffer(kWidth, kHeight);
-    for (std::size_t p = 0; p < std::size_t(kWidth) * kHeight; ++p)
-        for (int a = 0; a < 3; ++a) fb.rgba[4 * p + a] = float((p * 7 + a) % 253) / 252;
-    WriteRequest r;
-    r.framebuffer = &fb;
-    r.fullWidth = kWidth;
-    r.fullHeight = kHeight;
+    const util::Framebuffer fb = slicedFramebuffer();
+    WriteRequest r = requestFor(fb);
     auto bytesOf = [](const std::filesystem::path& path) {
         std::ifstream in(path, std::ios::binary);
         return std::string(std::istreambuf_iterator<char>(in), {});
@@ -290,16 +302,7 @@ TEST(ImageStream, PngSlicesAreTheSameWholeOrBanded) {
         const std::filesystem::path whole = scratch("slices-whole.png");
         const std::filesystem::path banded = scratch("slices-banded.png");
         writeImage(whole.string(), r);
-        ImageStream stream(banded.string(), r, kWidth, kHeight);
-        for (const auto& [y0, rows] : {std::pair{0, 100}, std::pair{100, 50}}) {
-            util::Framebuffer band;
-            band.width = kWidth;
-            band.height = rows;
-            band.rgba.assign(fb.rgba.begin() + std::size_t(y0) * kWidth * 4,
-                             fb.rgba.begin() + std::size_t(y0 + rows) * kWidth * 4);
-            stream.write(band, y0);
-        }
-        stream.commit();
+        writeInTwoBands(banded.string(), r, 100);
         const std::string a = bytesOf(whole), b = bytesOf(banded);
         EXPECT_EQ(a.substr(0, 4), "\x89PNG") << depth;
         EXPECT_TRUE(a == b) << depth << "-bit: the banded PNG differs from the whole one";
