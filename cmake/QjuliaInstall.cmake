@@ -1,16 +1,16 @@
 # cmake/QjuliaInstall.cmake: `cmake --install` and `make package` (CPack, a .deb).
 #
-# Installed: the qjulia and qjulia-bench binaries, the OpenImageIO and HTTP server modules they
-# load on demand, the man page, the sample scenes, the public headers, and a CMake package whose
+# Installed: the qjulia and qjulia-bench binaries, the JPEG and TIFF, OpenImageIO and HTTP server
+# modules they load on demand, the man page, the sample scenes, the public headers, and a CMake package whose
 # targets qjulia::math (the header-only algebra) and qjulia::kernels (the distance estimates of
 # <qjulia/kernels.h>) an out-of-tree project links after find_package(qjulia).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 install(TARGETS qjulia RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# The OpenImageIO and HTTP server modules, where src/util/module_loader.cpp looks for them
-# relative to the binary.
-install(TARGETS qjulia_oiio qjulia_http LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/qjulia)
+# The modules, where src/util/module_loader.cpp looks for them relative to the binary.
+install(TARGETS qjulia_jpeg_tiff qjulia_oiio qjulia_http
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/qjulia)
 if(TARGET qjulia-bench)
     install(TARGETS qjulia-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

@@ -18,6 +18,8 @@ packages=(
     # Debian's OpenImageIO CMake package names its command-line tools as imported targets, and
     # find_package fails when they are missing: openimageio-tools is a build dependency.
     libopenimageio-dev openimageio-tools libopenexr-dev libpng-dev
+    # JPEG and TIFF (the JPEG and TIFF module, src/io/jpeg_tiff_module.h)
+    libjpeg62-turbo-dev libtiff-dev
     # EXR's ZIP blocks compressed through ISA-L and libdeflate (src/io/zip_deflate.h)
     libisal-dev libdeflate-dev
     libtbb-dev

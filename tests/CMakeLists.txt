@@ -248,10 +248,10 @@ if(NOT QJULIA_SANITIZE)
 endif()
 
 # ---- Formats and the libraries they load -----------------------------------------------------
-add_test(NAME cli.formats_and_the_openimageio_module
+add_test(NAME cli.formats_and_their_modules
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/formats_cli_test.sh $<TARGET_FILE:qjulia>
                  ${CMAKE_CURRENT_BINARY_DIR}/formats)
-set_tests_properties(cli.formats_and_the_openimageio_module PROPERTIES TIMEOUT 300
+set_tests_properties(cli.formats_and_their_modules PROPERTIES TIMEOUT 300
                      PASS_REGULAR_EXPRESSION "formats: all passed")
 
 # ---- Images that re-render exactly (--from), 16-bit PNG and TIFF --------------------------------

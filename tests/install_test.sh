@@ -25,13 +25,13 @@ done
 "$work/prefix/bin/qjulia" render "$work/prefix/share/qjulia/scenes/default.toml" \
     -o "$work/default.png" --width 32 --height 18 -q >/dev/null
 [ -s "$work/default.png" ] || { echo "install_test: the installed qjulia rendered nothing" >&2; exit 1; }
-# The installed binary finds both modules in lib/qjulia.
+# The installed binary finds its modules in lib/qjulia.
 "$work/prefix/bin/qjulia" info >"$work/info.txt"
-for module in libqjulia_oiio.so libqjulia_http.so; do
+for module in libqjulia_jpeg_tiff.so libqjulia_oiio.so libqjulia_http.so; do
     grep -q "$work/prefix/lib/qjulia/$module (present)" "$work/info.txt" ||
         { echo "install_test: the installed qjulia does not find $module: $(cat "$work/info.txt")" >&2; exit 1; }
 done
-# A JPEG goes through the OpenImageIO module, which the installed binary finds in lib/qjulia.
+# A JPEG goes through the JPEG and TIFF module, which the installed binary finds in lib/qjulia.
 "$work/prefix/bin/qjulia" render "$work/prefix/share/qjulia/scenes/default.toml" \
     -o "$work/default.jpg" --width 32 --height 18 -q >/dev/null
 [ -s "$work/default.jpg" ] || { echo "install_test: the installed qjulia wrote no JPEG" >&2; exit 1; }

@@ -159,6 +159,44 @@ TEST(ImageWriter, DisplayImagesAreStraightAlphaAtEightAndSixteenBits) {
         }
 }
 
+// JPEG and TIFF say what wrote them and carry the stamp where other tools read a description
+// (TIFF's tag, JPEG's EXIF block), and a TIFF says its alpha is straight, so that readers that
+// premultiply (OpenImageIO does) get the colour back.
+TEST(ImageWriter, JpegAndTiffCarrySoftwareStampAndAlphaKind) {
+    util::Framebuffer fb = smallFramebuffer(4, 2);
+    for (int a = 0; a < 3; ++a) fb.rgba[a] = 0.25f;  // colour 0.5 at half coverage
+    fb.rgba[3] = 0.5f;
+    WriteRequest r;
+    r.framebuffer = &fb;
+    r.fullWidth = 4;
+    r.fullHeight = 2;
+    r.metadata.version = "9.8.7";
+    r.metadata.sceneHash = "0123456789abcdef";
+    r.metadata.frame = 41;
+    for (const char* name : {"tags.jpg", "tags.tif"}) {
+        const std::string path = scratch(name).string();
+        writeImage(path, r);
+        auto in = OIIO::ImageInput::open(path);
+        ASSERT_TRUE(in) << name;
+        EXPECT_EQ(in->spec().get_string_attribute("Software"), "qjulia 9.8.7") << name;
+        EXPECT_EQ(in->spec().get_string_attribute("ImageDescription"),
+                  "qjulia:sceneHash=0123456789abcdef qjulia:frame=41")
+            << name;
+        if (std::string(name) == "tags.tif") {
+            EXPECT_EQ(in->spec().get_int_attribute("tiff:UnassociatedAlpha"), 1);
+            float px[4 * 8];
+            ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::FLOAT, px));
+            // The stored sRGB byte of 0.5, times the stored alpha (128): premultiplied again.
+            const double stored = std::lround(toSrgb(0.5f) * 255) / 255.0;
+            EXPECT_NEAR(px[0], stored * (128 / 255.0), 1e-6) << "premultiplied on reading";
+        }
+        const ImageStamp stamp = inspectImage(path);
+        EXPECT_TRUE(stamp.complete) << name << ": " << stamp.problem;
+        EXPECT_EQ(stamp.sceneHash, "0123456789abcdef") << name;
+        EXPECT_EQ(stamp.frame, 41) << name;
+    }
+}
+
 TEST(ImageWriter, FailuresLeaveNothingBehind) {
     const util::Framebuffer fb = smallFramebuffer(4, 4);
     WriteRequest r;

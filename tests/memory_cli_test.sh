@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # tests/memory_cli_test.sh QJULIA WORKDIR: --memory-limit bounds what a render really takes.
 # For renders of every kind that weighs (a poster 65535 pixels wide with every AOV, a still with
-# a preview, a JPEG and a TIFF through the OpenImageIO module, a mesh, several samples, an
+# a preview, a JPEG and a TIFF through the JPEG and TIFF module, a mesh, several samples, an
 # animation's frames), the estimate qjulia refuses with is read back; the render then runs
 # under a limit of exactly that, must succeed, and its peak resident memory (GNU time's
 # maximum RSS) must stay within it.

@@ -7,6 +7,8 @@ qjulia_add_room(cmd
     PRIVATE CLI11::CLI11 fmt::fmt hwy::hwy OpenEXR::OpenEXRConfig)
 target_compile_definitions(qjulia_cmd PRIVATE QJULIA_VERSION="${PROJECT_VERSION}"
                                               QJULIA_OIIO_VERSION="${OpenImageIO_VERSION}")
+# info names the versions of the JPEG and TIFF module's libraries from their headers.
+target_include_directories(qjulia_cmd PRIVATE ${JPEG_INCLUDE_DIRS} ${TIFF_INCLUDE_DIRS})
 add_executable(qjulia main.cpp hwy_timer.cpp)
 target_compile_definitions(qjulia PRIVATE QJULIA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(qjulia PRIVATE qjulia_cmd CLI11::CLI11 fmt::fmt hwy::hwy)

@@ -113,9 +113,8 @@ Plan makePlan(const AnimateArgs& args) {
         io::checkBitDepth(plan.pattern->pattern(), scene.output.bitDepth);
         render::RenderOptions options;
         options.sceneAovs = io::holdsAovs(io::formatForPath(plan.pattern->pattern()));
-        const double planned =
-            plannedBytes(scene, options, scene.image.width, scene.image.height, scene.image.height,
-                         3, {plan.pattern->pattern()}, threads);
+        const double planned = plannedBytes(scene, options, scene.image.width, scene.image.height,
+                                            3, {plan.pattern->pattern()}, threads);
         if (planned > double(limit))
             throw qjulia::UsageError(fmt::format(
                 "frame {} ({}x{}) needs about {} of memory, over the memory limit of {}; raise "

@@ -1,10 +1,12 @@
 // src/cmd/info.cpp: `qjulia info`: what this build and this machine offer.
 #include <OpenEXR/OpenEXRConfig.h>
 #include <fmt/format.h>
+#include <jconfig.h>  // the version of the libjpeg-turbo the JPEG and TIFF module is built with
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/version.h>
 #include <png.h>
 #include <qjulia/kernels.h>
+#include <tiffvers.h>
 
 #include <filesystem>
 
@@ -13,6 +15,7 @@
 #include "src/cmd/console.h"
 #include "src/embree/device.h"
 #include "src/explore/http.h"
+#include "src/io/jpeg_tiff_module.h"
 #include "src/io/oiio_module.h"
 #include "src/io/zip_deflate.h"
 
@@ -46,18 +49,26 @@ int runInfo() {
     } catch (const qjulia::EmbreeError& e) {
         say(stdout, "Embree: unavailable ({})\n", e.what());
     }
-    // Without loading it: loading OpenImageIO is most of a second (src/io/oiio_module.h).
-    const std::string module = io::oiioModulePath();
+    // Without loading them: loading OpenImageIO is most of a second (src/io/oiio_module.h).
     std::error_code error;
+    auto presence = [&](const std::string& path) {
+        return std::filesystem::is_regular_file(path, error) ? "present" : "missing";
+    };
     say(stdout, "OpenEXR {} for EXR (ZIP through {}), libpng {} for PNG\n", OPENEXR_VERSION_STRING,
         io::zipDeflater(), PNG_LIBPNG_VER_STRING);
+    const std::string jpegTiff = io::jpegTiffModulePath();
+    constexpr int jpegVersion = LIBJPEG_TURBO_VERSION_NUMBER;  // 2001005 for 2.1.5
     say(stdout,
-        "OpenImageIO {} for JPEG, TIFF and contact sheets, loaded when first used: {} ({})\n",
-        QJULIA_OIIO_VERSION, module,
-        std::filesystem::is_regular_file(module, error) ? "present" : "missing");
+        "libjpeg-turbo {}.{}.{} for JPEG, libtiff {}.{}.{} for TIFF, loaded when first used: {} "
+        "({})\n",
+        jpegVersion / 1000000, jpegVersion / 1000 % 1000, jpegVersion % 1000, TIFFLIB_MAJOR_VERSION,
+        TIFFLIB_MINOR_VERSION, TIFFLIB_MICRO_VERSION, jpegTiff, presence(jpegTiff));
+    const std::string oiio = io::oiioModulePath();
+    say(stdout, "OpenImageIO {} for contact sheets, loaded when first used: {} ({})\n",
+        QJULIA_OIIO_VERSION, oiio, presence(oiio));
     const std::string http = explore::httpModulePath();
     say(stdout, "cpp-httplib for qjulia explore, loaded when first used: {} ({})\n", http,
-        std::filesystem::is_regular_file(http, error) ? "present" : "missing");
+        presence(http));
     say(stdout, "oneTBB {} (interface {}), {} hardware threads\n", TBB_runtime_version(),
         TBB_runtime_interface_version(), tbb::info::default_concurrency());
     return kOk;

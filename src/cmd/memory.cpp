@@ -58,7 +58,7 @@ int workerThreads(int requested) {
                                tbb::global_control::max_allowed_parallelism));
 }
 
-double plannedBytes(const Scene& scene, const render::RenderOptions& options, int width, int height,
+double plannedBytes(const Scene& scene, const render::RenderOptions& options, int width,
                     int bandRows, int bandsHeld, const std::vector<std::string>& outputs,
                     int threads) {
     // Measured (docs/reliability.md): a 64x48 render peaks at 12-19 MiB, all of it the binary,
@@ -77,10 +77,10 @@ double plannedBytes(const Scene& scene, const render::RenderOptions& options, in
     io::WriteRequest request = io::writeRequestFor(scene);
     bool module = false;
     for (const std::string& path : outputs) {
-        bytes += double(io::streamBytes(path, request, width, height, bandRows));
-        module = module || io::usesOiioModule(path);
+        bytes += double(io::streamBytes(path, request, width, bandRows));
+        module = module || io::usesJpegTiffModule(path);
     }
-    if (module) bytes += double(io::kOiioModuleBytes);
+    if (module) bytes += double(io::kJpegTiffModuleBytes);
     return bytes;
 }
 

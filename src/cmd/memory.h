@@ -28,10 +28,10 @@ int workerThreads(int requested);
 // What a render of `scene` holds at its peak, for --memory-limit: the process itself, `bandsHeld`
 // bands of `bandRows` x width pixels (a still renders one at a time; animate holds the frame it
 // renders and those waiting for its writer), per-thread scratch, the meshes and their Embree
-// BVHs, and each output's stream (io::streamBytes), with the OpenImageIO module's libraries
+// BVHs, and each output's stream (io::streamBytes), with the JPEG and TIFF module's libraries
 // once where an output needs them. cli.memory_limit_bounds_peak_rss checks it against the
 // measured peak of real renders.
-double plannedBytes(const Scene& scene, const render::RenderOptions& options, int width, int height,
+double plannedBytes(const Scene& scene, const render::RenderOptions& options, int width,
                     int bandRows, int bandsHeld, const std::vector<std::string>& outputs,
                     int threads);
 

@@ -134,7 +134,7 @@ int checkMemory(const RenderArgs& args, const Scene& scene, const render::Render
     std::vector<std::string> outputs{scene.output.path};
     if (!args.preview.empty()) outputs.push_back(args.preview);
     const int threads = workerThreads(args.threads);
-    const double planned = plannedBytes(scene, options, width, height, rows, 1, outputs, threads);
+    const double planned = plannedBytes(scene, options, width, rows, 1, outputs, threads);
     std::size_t limit = 0;
     try {
         limit = args.memoryLimit.empty() ? defaultMemoryLimit() : parseByteSize(args.memoryLimit);

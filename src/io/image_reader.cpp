@@ -8,19 +8,18 @@
 
 #include "src/io/exr_file.h"
 #include "src/io/image_format.h"
-#include "src/io/oiio_module.h"
+#include "src/io/jpeg_tiff_module.h"
 #include "src/io/png_file.h"
 
 namespace qjulia::io {
 
 ImageStamp inspectImage(const std::string& path) {
     try {
-        // EXR and PNG through their own libraries: a farm resuming a sequence of either never
-        // loads OpenImageIO.
+        // EXR and PNG through libraries the binary links; JPEG and TIFF through the module.
         const ImageFormat format = formatForPath(path);
         if (format == ImageFormat::Exr) return inspectExr(path);
         if (format == ImageFormat::Png) return inspectPng(path);
-        return oiioModule().inspect(path);
+        return jpegTiffModule().inspect(path);
     } catch (const std::exception& e) {
         ImageStamp stamp;
         stamp.problem = e.what();

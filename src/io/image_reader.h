@@ -1,6 +1,8 @@
 // src/io/image_reader.h: what a finished image says about itself, for --resume and --status.
 #pragma once
 
+#include <cstdlib>
+#include <sstream>
 #include <string>
 
 namespace qjulia::io {
@@ -12,8 +14,22 @@ struct ImageStamp {
     int frame = -1;         // qjulia:frame, or -1
 };
 
+// The scene hash and frame of a JPEG's or TIFF's description (stampDescription's words), into
+// `stamp`; other words are skipped.
+inline void readStampDescription(const std::string& description, ImageStamp& stamp) {
+    std::istringstream words(description);
+    for (std::string word; words >> word;) {
+        const std::size_t equals = word.find('=');
+        if (equals == std::string::npos) continue;
+        const std::string key = word.substr(0, equals), value = word.substr(equals + 1);
+        if (key == "qjulia:sceneHash") stamp.sceneHash = value;
+        if (key == "qjulia:frame") stamp.frame = std::atoi(value.c_str());
+    }
+}
+
 // Opens `path` and reads all of its pixels (a truncated file fails here): EXR through OpenEXR,
-// PNG through libpng, JPEG and TIFF through the OpenImageIO module.
+// PNG through libpng, JPEG and TIFF through the JPEG and TIFF module
+// (src/io/jpeg_tiff_module.h).
 ImageStamp inspectImage(const std::string& path);
 
 // The scene as rendered that an EXR (qjulia:scene) or PNG (its qjulia:scene text) of qjulia

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "src/io/exr_file.h"
-#include "src/io/oiio_module.h"
+#include "src/io/jpeg_tiff_module.h"
 #include "src/io/png_file.h"
 #include "src/io/srgb.h"
 #include "src/util/atomic_file.h"
@@ -54,12 +54,9 @@ struct ImageStream::State {
     // error when the disk fills.
     FILE* file = nullptr;
     std::unique_ptr<char[]> fileBuffer;  // not zeroed: a small file touches few of its pages
-    // A JPEG is encoded into memory and copied to the file at commit(): libjpeg ends the
-    // process when a write fails (its default error handler calls exit), so it never writes.
-    std::vector<unsigned char> encoded;
     std::unique_ptr<ExrWriter> exr;
     std::unique_ptr<PngWriter> png;
-    std::unique_ptr<DisplayImageWriter> display;  // JPEG and TIFF; after `encoded`, its output
+    std::unique_ptr<DisplayImageWriter> display;  // JPEG and TIFF
     int channels = 4;                             // of the display image
     int bytesPerSample = 1;                       // 2 at 16 bits
     SliceBuffers slices;                          // of the display image
@@ -104,7 +101,7 @@ ImageStream::ImageStream(const std::string& path, const WriteRequest& request, i
     if (std::filesystem::is_directory(target, error))
         throw IoError(fmt::format("cannot write {}: it is a directory", path));
     // Before the temporary file: a missing module is an error with nothing to clean up.
-    const OiioModule* oiio = usesOiioModule(path) ? &oiioModule() : nullptr;
+    const JpegTiffModule* jpegTiff = usesJpegTiffModule(path) ? &jpegTiffModule() : nullptr;
 
     file_ = std::make_unique<util::AtomicFile>(path);
     const std::string& temporary = file_->temporaryPath();
@@ -130,7 +127,6 @@ ImageStream::ImageStream(const std::string& path, const WriteRequest& request, i
         state_->bytesPerSample = spec.bitDepth / 8;
         spec.temporaryPath = temporary;
         spec.file = state_->file;
-        spec.memory = format_ == ImageFormat::Jpeg ? &state_->encoded : nullptr;
         spec.software = "qjulia " + request.metadata.version;
         spec.sceneHash = request.metadata.sceneHash;
         if (format_ == ImageFormat::Png) spec.sceneText = request.metadata.sceneText;
@@ -141,7 +137,7 @@ ImageStream::ImageStream(const std::string& path, const WriteRequest& request, i
             return;
         }
         std::string why;
-        state_->display = oiio->openDisplayImage(spec, &why);
+        state_->display = jpegTiff->openDisplayImage(spec, &why);
         if (!state_->display) throw IoError(fmt::format("cannot write {}: {}", path, why));
     } catch (...) {
         abandon();
@@ -270,16 +266,13 @@ void ImageStream::commit() {
         errno = 0;
         if (!state_->display->close()) throw displayError();
     }
-    // The encoded JPEG, into the file; close() below reports a failed write.
-    if (!state_->encoded.empty() && state_->file)
-        (void)std::fwrite(state_->encoded.data(), 1, state_->encoded.size(), state_->file);
     if (!state_->close())
         throw IoError(fmt::format("cannot write {}: {}", path_, std::strerror(errno)));
     file_->commit();
     committed_ = true;
 }
 
-std::size_t streamBytes(const std::string& path, const WriteRequest& request, int width, int height,
+std::size_t streamBytes(const std::string& path, const WriteRequest& request, int width,
                         int bandRows) {
     const std::size_t sampleBytes = request.bitDepth == 16 ? 2 : 1;
     // A display image's slice buffers (encodeInSlices), at most 4 samples a pixel: two, or
@@ -291,16 +284,17 @@ std::size_t streamBytes(const std::string& path, const WriteRequest& request, in
             return kFileBufferBytes + exrWriterBytes(width, bandRows, request);
         case ImageFormat::Png:
             return kFileBufferBytes + slices;
-        // The encoded image, at most about a byte a pixel at quality 92.
+        // libjpeg's rows of 16 lines, their chroma and its coefficient blocks.
         case ImageFormat::Jpeg:
-            return kFileBufferBytes + slices + std::size_t(width) * std::size_t(height);
+            return kFileBufferBytes + slices + std::size_t(width) * 16 * 3 * 4;
         case ImageFormat::Tiff:
-            return slices + (std::size_t(4) << 20);  // libtiff's strips
+            // Our strip and libtiff's encoded one, and its buffers.
+            return slices + std::size_t(width) * 64 * 4 * sampleBytes * 2 + (std::size_t(1) << 20);
     }
     return 0;
 }
 
-bool usesOiioModule(const std::string& path) {
+bool usesJpegTiffModule(const std::string& path) {
     const ImageFormat format = formatForPath(path);
     return format == ImageFormat::Jpeg || format == ImageFormat::Tiff;
 }

@@ -3,9 +3,9 @@
 // The extension picks the format: .exr writes half RGBA plus the requested AOVs as float, with
 // metadata, through OpenEXR (src/io/exr_file.h); .png, .jpg/.jpeg and .tif/.tiff write 8-bit sRGB
 // from the exposed, clamped RGBA, PNG through libpng (src/io/png_file.h), JPEG and TIFF through
-// the OpenImageIO module (src/io/oiio_module.h), loaded the first time one is written. Every file
-// is written to a temporary name in the same directory and renamed into place when complete, so the
-// final name never holds a partial image.
+// libjpeg-turbo and libtiff in a module (src/io/jpeg_tiff_module.h), loaded the first time one is
+// written. Every file is written to a temporary name in the same directory and renamed into place
+// when complete, so the final name never holds a partial image.
 #pragma once
 
 #include <qjulia/error.h>
@@ -61,18 +61,18 @@ struct WriteRequest {
     const std::atomic<int>* cancel = nullptr;
 };
 
-// What an ImageStream for `path` holds at its peak beside the bands it is given (width x height
-// in bands of `bandRows`): its file buffer, the band in the file's own form (EXR's halves; a
-// display image's two slices of rows), the encoder's buffers (OpenEXR's line blocks; the whole
-// JPEG, which is encoded in memory). For --memory-limit; the figures behind it are measured,
-// docs/reliability.md.
-std::size_t streamBytes(const std::string& path, const WriteRequest& request, int width, int height,
+// What an ImageStream for `path` holds at its peak beside the bands it is given (`width` pixels
+// wide, in bands of `bandRows`), whatever the image's height: its file buffer, the band in the
+// file's own form (EXR's halves; a display image's two slices of rows), the encoder's buffers
+// (OpenEXR's line blocks, libjpeg's rows of blocks, a TIFF strip). For --memory-limit; the figures
+// behind it are measured, docs/reliability.md.
+std::size_t streamBytes(const std::string& path, const WriteRequest& request, int width,
                         int bandRows);
 
-// Whether writing `path` loads the OpenImageIO module (JPEG and TIFF), whose libraries take
-// kOiioModuleBytes of resident memory once per process.
-bool usesOiioModule(const std::string& path);
-constexpr std::size_t kOiioModuleBytes = std::size_t(136) << 20;
+// Whether writing `path` loads the JPEG and TIFF module, whose libraries take
+// kJpegTiffModuleBytes of resident memory once per process.
+bool usesJpegTiffModule(const std::string& path);
+constexpr std::size_t kJpegTiffModuleBytes = std::size_t(4) << 20;
 
 // The whole framebuffer, at once.
 void writeImage(const std::string& path, const WriteRequest& request);

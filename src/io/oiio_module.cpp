@@ -17,10 +17,9 @@ std::atomic<bool> loaded{false};
 std::string oiioModulePath() { return util::modulePath(kModuleFile, "QJULIA_OIIO_MODULE"); }
 
 const OiioModule& oiioModule() {
-    const util::ModuleNames names{"qjulia_oiio_module", "OpenImageIO module",
-                                  "PNG, JPEG, TIFF and contact sheets need",
-                                  "EXR needs no module; set QJULIA_OIIO_MODULE to the module's "
-                                  "path if it is elsewhere"};
+    const util::ModuleNames names{"qjulia_oiio_module", "OpenImageIO module", "Contact sheets need",
+                                  "images of every format are written without it; set "
+                                  "QJULIA_OIIO_MODULE to the module's path if it is elsewhere"};
     const OiioModule& module =
         util::openModuleOnce<OiioModule>(oiioModulePath(), names, kOiioModuleInterface);
     loaded.store(true);

@@ -9,8 +9,8 @@
 #include <memory>
 #include <string>
 
+#include "src/io/display_image.h"
 #include "src/io/image_reader.h"
-#include "src/io/oiio_module.h"
 
 namespace qjulia::io {
 
