@@ -512,6 +512,43 @@ TEST(ImageReader, StampsOfEveryFormatAndCutFiles) {
     EXPECT_NE(missing.problem.find("missing.png"), std::string::npos) << missing.problem;
 }
 
+// --resume reads whatever file is under a frame's name: a JPEG or TIFF with any of its header
+// bytes changed (the EXIF block's offsets and counts, TIFF's directory) is read without a fault,
+// and either reads back whole or says why not. Run under AddressSanitizer in CI.
+TEST(ImageReader, DamagedJpegAndTiffHeadersAreReadSafely) {
+    const util::Framebuffer fb = smallFramebuffer(16, 8);
+    WriteRequest r;
+    r.framebuffer = &fb;
+    r.fullWidth = 16;
+    r.fullHeight = 8;
+    r.metadata.version = "0.1.0";
+    r.metadata.sceneHash = "00ff00ff00ff00ff";
+    r.metadata.frame = 3;
+    const std::filesystem::path dir = emptyFolder("damaged");
+    std::mt19937 random(11);
+    for (const char* name : {"d.jpg", "d.tif"}) {
+        const std::string path = (dir / name).string();
+        writeImage(path, r);
+        std::ifstream in(path, std::ios::binary);
+        const std::vector<char> good((std::istreambuf_iterator<char>(in)), {});
+        // JPEG: the markers before the image data (SOI, JFIF, EXIF); TIFF: the whole file,
+        // whose directory is at its end.
+        const std::size_t span = std::string(name) == "d.jpg" ? 140 : good.size();
+        ASSERT_GE(good.size(), span);
+        int complete = 0;
+        for (int c = 0; c < 300; ++c) {
+            std::vector<char> bad = good;
+            for (int k = 0, n = 1 + int(random() % 4); k < n; ++k)
+                bad[random() % span] = char(random());
+            std::ofstream(path, std::ios::binary).write(bad.data(), std::streamsize(bad.size()));
+            const ImageStamp stamp = inspectImage(path);
+            EXPECT_TRUE(stamp.complete || !stamp.problem.empty()) << name << " case " << c;
+            complete += stamp.complete;
+        }
+        EXPECT_GT(complete, 0) << name << ": no damage was harmless: the test reads nothing";
+    }
+}
+
 // The 8-bit table gives exactly the byte of the formula it replaced, at and around every step.
 TEST(SrgbBytes, EqualsTheRoundedCurveEverywhere) {
     const SrgbBytes& table = srgbBytes();
