@@ -6,7 +6,8 @@ qjulia_add_room(cmd
     ROOMS util kernels scene embree render io anim explore
     PRIVATE CLI11::CLI11 fmt::fmt hwy::hwy OpenEXR::OpenEXRConfig)
 target_compile_definitions(qjulia_cmd PRIVATE QJULIA_VERSION="${PROJECT_VERSION}"
-                                              QJULIA_OIIO_VERSION="${OpenImageIO_VERSION}")
+                                              QJULIA_OIIO_VERSION="${OpenImageIO_VERSION}"
+                                              QJULIA_HTTPLIB_VERSION="${HTTPLIB_VERSION}")
 # info names the versions of the JPEG and TIFF module's libraries from their headers.
 target_include_directories(qjulia_cmd PRIVATE ${JPEG_INCLUDE_DIRS} ${TIFF_INCLUDE_DIRS})
 add_executable(qjulia main.cpp hwy_timer.cpp)

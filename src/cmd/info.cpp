@@ -67,8 +67,8 @@ int runInfo() {
     say(stdout, "OpenImageIO {} for contact sheets, loaded when first used: {} ({})\n",
         QJULIA_OIIO_VERSION, oiio, presence(oiio));
     const std::string http = explore::httpModulePath();
-    say(stdout, "cpp-httplib for qjulia explore, loaded when first used: {} ({})\n", http,
-        presence(http));
+    say(stdout, "cpp-httplib {} for qjulia explore, loaded when first used: {} ({})\n",
+        QJULIA_HTTPLIB_VERSION, http, presence(http));
     say(stdout, "oneTBB {} (interface {}), {} hardware threads\n", TBB_runtime_version(),
         TBB_runtime_interface_version(), tbb::info::default_concurrency());
     return kOk;

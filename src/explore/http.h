@@ -20,7 +20,7 @@ namespace qjulia::explore {
 
 // Bumped whenever HttpModule or the types it passes change: a module from another build is
 // refused instead of misread.
-constexpr int kHttpModuleInterface = 1;
+constexpr int kHttpModuleInterface = 2;
 
 // What a handler reads of a request. Header names compare without regard to case.
 class HttpRequest {
@@ -76,8 +76,6 @@ class HttpServer {
 
 struct HttpModule {
     int interface = 0;  // kHttpModuleInterface
-    // "0.11.4"
-    std::string (*libraryVersion)() = nullptr;
     std::unique_ptr<HttpServer> (*createServer)(const HttpSettings& settings) = nullptr;
 };
 

@@ -122,8 +122,6 @@ class Server final : public HttpServer {
     httplib::Server http_;
 };
 
-std::string libraryVersion() { return CPPHTTPLIB_VERSION; }
-
 // Nothing may escape into the executable (http.h): std::bad_alloc included.
 std::unique_ptr<HttpServer> createServer(const HttpSettings& settings) {
     try {
@@ -133,7 +131,7 @@ std::unique_ptr<HttpServer> createServer(const HttpSettings& settings) {
     }
 }
 
-const HttpModule kModule{kHttpModuleInterface, libraryVersion, createServer};
+const HttpModule kModule{kHttpModuleInterface, createServer};
 
 }  // namespace
 
