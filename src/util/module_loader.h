@@ -1,8 +1,9 @@
 // src/util/module_loader.h: finding and opening qjulia's run-time modules (libqjulia_*.so).
 //
 // A library that only some commands use, and that is costly to load or pulls in many others,
-// is built into a module of ours that the first command needing it opens with dlopen: the
-// OpenImageIO module (src/io/oiio_module.h) and the HTTP server's (src/explore/http.h). Each
+// is built into a module of ours that the first command needing it opens with dlopen: the JPEG
+// and TIFF module (src/io/jpeg_tiff_module.h), the OpenImageIO module (src/io/oiio_module.h)
+// and the HTTP server's (src/explore/http.h). Each
 // module exports one symbol, a function returning its table of entry points, whose first member
 // is the interface version the executable checks.
 #pragma once
@@ -26,7 +27,7 @@ void* openModuleSymbol(const std::string& path, const char* symbol, std::string*
 struct ModuleNames {
     const char* symbol;    // the exported function that returns the module's table
     const char* name;      // "OpenImageIO module"
-    const char* neededBy;  // "qjulia explore needs", "JPEG, TIFF and contact sheets need"
+    const char* neededBy;  // "qjulia explore needs", "JPEG and TIFF images need"
     const char* hint;      // how to point at it: "set QJULIA_HTTP_MODULE to ..."
 };
 

@@ -7,6 +7,7 @@
 // stamp goes into the EXIF block's ImageDescription beside its Software tag, where other tools
 // (exiftool, OpenImageIO) read them too; the small EXIF block is written and read here since
 // it is two tags of fixed form.
+
 // jpeglib.h uses size_t and FILE without including their headers.
 #include <cstddef>
 #include <cstdio>
