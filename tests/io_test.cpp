@@ -65,7 +65,7 @@ TEST(ImageWriter, ExrChannelsMetadataAndDataWindow) {
     r.originX = 10;
     r.originY = 6;
     r.aovs = {"Z", "N", "P", "id", "iterations", "steps"};
-    r.metadata = {"0.1.0", "0123456789abcdef", "[image]\n", "AVX3", 1.5, -1, "", {}, {}};
+    r.metadata = {"0.1.0", "0123456789abcdef", "[image]\n", "AVX3", 1.5, false, -1, "", {}, {}};
     const std::string path = scratch("aovs.exr").string();
     writeImage(path, r);
 
@@ -327,6 +327,42 @@ TEST(DisplayImage, RowsCrossSlicesInOrder) {
 }
 
 // The same slices for the tsan preset, which checks the converter task against the encoder:
+// A still streams band by band, its header written before its first band: the render time it
+// learns at the end goes into the header's qjulia:renderSeconds at commit, and nothing else of
+// the file changes (a label that names the attribute is left alone). (Not named ImageStream.*,
+// which the tsan preset runs: OpenImageIO reads it back.)
+TEST(ExrHeader, RenderSecondsAreFilledInAtCommit) {
+    const util::Framebuffer fb = smallFramebuffer(8, 64);
+    WriteRequest r;
+    r.framebuffer = &fb;
+    r.fullWidth = 8;
+    r.fullHeight = 64;
+    r.aovs = {"Z"};
+    r.metadata.sceneHash = "0011223344556677";
+    r.metadata.label = "qjulia:renderSeconds";
+    r.metadata.renderSecondsAtCommit = true;
+    const std::string path = scratch("seconds.exr").string();
+    {
+        ImageStream stream(path, r, 8, 64);
+        const util::Framebuffer band = smallFramebuffer(8, 32);
+        stream.write(band, 0);
+        stream.write(band, 32);
+        stream.commit(1.25);
+    }
+    auto in = OIIO::ImageInput::open(path);
+    ASSERT_TRUE(in);
+    EXPECT_EQ(in->spec().get_float_attribute("qjulia:renderSeconds"), 1.25f);
+    EXPECT_EQ(in->spec().get_string_attribute("qjulia:label"), "qjulia:renderSeconds");
+    EXPECT_EQ(in->spec().get_string_attribute("qjulia:sceneHash"), "0011223344556677");
+    const ImageStamp stamp = inspectImage(path);
+    EXPECT_TRUE(stamp.complete) << stamp.problem;
+    // Without the request, no attribute at all.
+    r.metadata.renderSecondsAtCommit = false;
+    r.metadata.renderSeconds = -1;
+    writeImage(path, r);
+    EXPECT_FALSE(OIIO::ImageInput::open(path)->spec().find_attribute("qjulia:renderSeconds"));
+}
+
 // PNG alone (libpng, no OpenImageIO threads), whole and in two bands, byte for byte the same.
 TEST(ImageStream, PngSlicesAreTheSameWholeOrBanded) {
     const util::Framebuffer fb = slicedFramebuffer();
@@ -491,7 +527,8 @@ TEST(ImageReader, StampsOfEveryFormatAndCutFiles) {
     r.fullWidth = 64;
     r.fullHeight = 48;
     r.aovs = {"Z"};
-    r.metadata = {"0.1.0", "00ff00ff00ff00ff", "[image]\n", "AVX2", 0.5, 7, "frame 7", {}, {}};
+    r.metadata = {"0.1.0", "00ff00ff00ff00ff", "[image]\n", "AVX2", 0.5, false,
+                  7,       "frame 7",          {},          {}};
     const std::filesystem::path dir = emptyFolder("stamps");
     for (const char* name : {"f.exr", "f.png", "f.tif", "f.jpg"}) {
         const std::string path = (dir / name).string();

@@ -157,8 +157,8 @@ io::WriteRequest writeRequestFor(const Scene& scene, const render::RenderOptions
     const Kernel kernel = options.kernel;
     request.metadata.kernel =
         kernelName(kernel.target == Kernel::kAuto ? bestSimdKernel() : kernel);
-    request.metadata.renderSeconds = -1;  // known once the render is done
-    request.cancel = options.cancel;      // SIGINT stops a band's write too
+    request.metadata.renderSecondsAtCommit = true;  // known once the render is done
+    request.cancel = options.cancel;                // SIGINT stops a band's write too
     return request;
 }
 
@@ -169,32 +169,24 @@ struct RenderTimes {
     double writeSeconds = 0;  // all of the writing: the sink's and the files' commit after it
 };
 
-// Renders the crop and writes the output (and the preview): an image of one band is written
-// when complete, with its render time in the header; a larger one streams band by band into its
-// files as the bands finish. kOk, or the error has been printed and this is the exit code.
+// Renders the crop and writes the output (and the preview), streamed band by band into the
+// files as the bands finish; the render time goes into the header at commit. kOk, or the error
+// has been printed and this is the exit code.
 int renderAndWrite(const RenderArgs& args, const Scene& scene, const render::RenderOptions& options,
                    int width, int height, RenderTimes& times) {
-    io::WriteRequest request = writeRequestFor(scene, options);
-    const bool streaming = render::bandRows(scene, options, width, height) < height;
+    const io::WriteRequest request = writeRequestFor(scene, options);
     std::vector<std::unique_ptr<io::ImageStream>> files;
     std::vector<std::string> paths{scene.output.path};
     if (!args.preview.empty()) paths.push_back(args.preview);
-    auto openFiles = [&] {
+    try {
+        // Before any pixel: an unwritable path fails at once.
         for (const std::string& path : paths) {
             io::WriteRequest forPath = request;
             if (files.size() == 1) forPath.bitDepth = 8;  // the preview
             files.push_back(std::make_unique<io::ImageStream>(path, forPath, width, height));
         }
-    };
-    const auto start = std::chrono::steady_clock::now();
-    try {
-        if (streaming) openFiles();  // before any pixel: an unwritable path fails at once
         render::renderBands(scene, options, times.stats, [&](render::Framebuffer& band, int y) {
             const auto sinkStart = std::chrono::steady_clock::now();
-            if (!streaming) {
-                request.metadata.renderSeconds = secondsBetween(start, sinkStart);
-                openFiles();
-            }
             for (auto& file : files) file->write(band, y);
             const double seconds = secondsBetween(sinkStart, std::chrono::steady_clock::now());
             times.sinkSeconds += seconds;
@@ -202,7 +194,8 @@ int renderAndWrite(const RenderArgs& args, const Scene& scene, const render::Ren
         });
         if (options.cancel->load()) throw Interrupted();
         const auto commitStart = std::chrono::steady_clock::now();
-        for (auto& file : files) file->commit();
+        const double renderSeconds = times.stats.seconds - times.sinkSeconds;
+        for (auto& file : files) file->commit(renderSeconds);
         times.writeSeconds += secondsBetween(commitStart, std::chrono::steady_clock::now());
     } catch (const Interrupted&) {
         files.clear();  // removes the temporary files

@@ -4,6 +4,7 @@
 #include <qjulia/error.h>
 #include <qjulia/kernels.h>
 
+#include <chrono>
 #include <memory>
 #include <vector>
 
@@ -45,15 +46,20 @@ void Stills::run(std::shared_ptr<Job> job, Scene scene, std::string path) {
         };
         io::WriteRequest request = io::writeRequestFor(scene);
         request.cancel = &job->cancel;
-        request.metadata.renderSeconds = -1;
+        request.metadata.renderSecondsAtCommit = true;
         request.metadata.kernel = kernelName(bestSimdKernel());
-        // Band by band into the file, as qjulia render streams a large image.
+        // Band by band into the file, as qjulia render writes a still.
         io::ImageStream file(path, request, scene.image.width, scene.image.height);
         render::RenderStats stats;
-        render::renderBands(scene, options, stats,
-                            [&](util::Framebuffer& band, int y) { file.write(band, y); });
+        double writeSeconds = 0;
+        render::renderBands(scene, options, stats, [&](util::Framebuffer& band, int y) {
+            const auto start = std::chrono::steady_clock::now();
+            file.write(band, y);
+            writeSeconds +=
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        });
         if (job->cancel.load()) throw Interrupted();
-        file.commit();
+        file.commit(stats.seconds - writeSeconds);
     } catch (const Interrupted&) {
         state = "cancelled";
     } catch (const std::exception& e) {

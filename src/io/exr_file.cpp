@@ -18,10 +18,13 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cerrno>
 #include <cstring>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -191,7 +194,16 @@ class StdioOutput final : public Imf::OStream {
     StdioOutput(std::FILE* file, const std::string& name)
         : Imf::OStream(name.c_str()), file_(file) {}
     void write(const char c[], int n) override {
+        if (record_) record_->append(c, std::size_t(n));
         if (std::fwrite(c, 1, std::size_t(n), file_) != std::size_t(n)) fail();
+    }
+    // While set, every byte written is also appended to *bytes: the header, as OpenEXR writes it.
+    void record(std::string* bytes) { record_ = bytes; }
+    // Overwrites the bytes at `offset` and goes back to the end.
+    void overwrite(uint64_t offset, const char* bytes, std::size_t n) {
+        seekp(offset);
+        if (std::fwrite(bytes, 1, n, file_) != n) fail();
+        if (::fseeko(file_, 0, SEEK_END) != 0) fail();
     }
     uint64_t tellp() override {
         const off_t at = ::ftello(file_);
@@ -209,8 +221,15 @@ class StdioOutput final : public Imf::OStream {
         throw Iex::IoExc(std::strerror(error_));
     }
     std::FILE* file_;
+    std::string* record_ = nullptr;
     int error_ = 0;
 };
+
+// qjulia:renderSeconds as OpenEXR's header holds it: the name, the type, the value's size (4,
+// little-endian), then the float itself.
+constexpr char kRenderSecondsAttribute[] = "qjulia:renderSeconds";
+const std::string kRenderSecondsField =
+    std::string(kRenderSecondsAttribute) + std::string("\0float\0\4\0\0\0", 11);
 
 }  // namespace
 
@@ -227,6 +246,8 @@ struct ExrWriter::State {
     // zeroing it or faulting it in 4 KiB at a time cost more than converting into it.
     std::vector<uint16_t, util::PixelAllocator<uint16_t>> halves;
     Imath::Box2i dataWindow;
+    // Where qjulia:renderSeconds's value lies in the file, when it is filled in at finish().
+    std::optional<uint64_t> renderSecondsOffset;
 };
 
 ExrWriter::ExrWriter(std::FILE* file, const std::string& name, const WriteRequest& request,
@@ -250,8 +271,9 @@ ExrWriter::ExrWriter(std::FILE* file, const std::string& name, const WriteReques
     header.insert("qjulia:sceneHash", Imf::StringAttribute(m.sceneHash));
     header.insert("qjulia:scene", Imf::StringAttribute(m.sceneText));
     header.insert("qjulia:kernel", Imf::StringAttribute(m.kernel));
-    if (m.renderSeconds >= 0)  // streamed images start before it is known
-        header.insert("qjulia:renderSeconds", Imf::FloatAttribute(float(m.renderSeconds)));
+    if (m.renderSeconds >= 0 || m.renderSecondsAtCommit)  // at commit: a placeholder until then
+        header.insert(kRenderSecondsAttribute,
+                      Imf::FloatAttribute(m.renderSecondsAtCommit ? -1.f : float(m.renderSeconds)));
     if (m.frame >= 0) header.insert("qjulia:frame", Imf::IntAttribute(m.frame));
     if (!m.label.empty()) header.insert("qjulia:label", Imf::StringAttribute(m.label));
     addCompositingAttributes(header, request);
@@ -267,10 +289,22 @@ ExrWriter::ExrWriter(std::FILE* file, const std::string& name, const WriteReques
         });
     }
     s.stream = std::make_unique<StdioOutput>(file, name);
+    // OpenEXR writes the header (its attributes in name order) as the file opens: recorded, it
+    // says where the placeholder's value went, so that finish() can write the real one there.
+    std::string written;
+    if (m.renderSecondsAtCommit) s.stream->record(&written);
     try {
         s.out = std::make_unique<Imf::OutputFile>(*s.stream, header, threads);
     } catch (const std::exception& e) {
         throw IoError(fmt::format("cannot write {}: {}", name, e.what()));
+    }
+    s.stream->record(nullptr);
+    if (m.renderSecondsAtCommit) {
+        const std::size_t at = written.find(kRenderSecondsField);
+        if (at == std::string::npos)
+            throw IoError(fmt::format("cannot write {}: OpenEXR wrote no {} field", name,
+                                      kRenderSecondsAttribute));
+        s.renderSecondsOffset = at + kRenderSecondsField.size();
     }
 }
 
@@ -308,10 +342,21 @@ void ExrWriter::write(const util::Framebuffer& band, int y, const std::atomic<in
     }
 }
 
-void ExrWriter::finish() {
-    state_->out.reset();  // writes the offset table
-    if (const int error = state_->stream->error())
-        throw IoError(fmt::format("cannot write {}: {}", state_->name, std::strerror(error)));
+void ExrWriter::finish(double renderSeconds) {
+    State& s = *state_;
+    try {
+        s.out.reset();  // writes the offset table
+        if (s.renderSecondsOffset) {
+            // EXR is little-endian, as Imf::Xdr writes a float.
+            const uint32_t bits = std::bit_cast<uint32_t>(float(renderSeconds));
+            const char bytes[4] = {char(bits), char(bits >> 8), char(bits >> 16), char(bits >> 24)};
+            s.stream->overwrite(*s.renderSecondsOffset, bytes, sizeof bytes);
+        }
+    } catch (const std::exception& e) {
+        throw IoError(fmt::format("cannot write {}: {}", s.name, e.what()));
+    }
+    if (const int error = s.stream->error())
+        throw IoError(fmt::format("cannot write {}: {}", s.name, std::strerror(error)));
 }
 
 std::size_t exrWriterBytes(int width, int bandRows, const WriteRequest& request) {

@@ -30,8 +30,10 @@ class ExrWriter {
     // Rows [y, y + band.height) of the crop, in order from the top, in slices of a few line
     // blocks; between them a set `cancel` throws Interrupted.
     void write(const util::Framebuffer& band, int y, const std::atomic<int>* cancel = nullptr);
-    // Writes the line offset table. The file is whole once `file` is flushed without error.
-    void finish();
+    // Writes the line offset table, and `renderSeconds` into the header where the request asked
+    // for it at commit (ImageMetadata::renderSecondsAtCommit). The file is whole once `file` is
+    // flushed without error.
+    void finish(double renderSeconds = -1);
 
   private:
     struct State;

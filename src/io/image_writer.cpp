@@ -257,9 +257,9 @@ IoError ImageStream::displayError() const {
     return IoError(fmt::format("cannot write {}: {}", path_, why));
 }
 
-void ImageStream::commit() {
+void ImageStream::commit(double renderSeconds) {
     if (state_->exr) {
-        state_->exr->finish();
+        state_->exr->finish(renderSeconds);
     } else if (state_->png) {
         state_->png->finish();
     } else {

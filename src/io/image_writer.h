@@ -36,7 +36,11 @@ struct CameraMetadata {
 
 struct ImageMetadata {
     std::string version, sceneHash, sceneText, kernel;
+    // The render's time, for EXR's qjulia:renderSeconds: known when the file opens (>= 0), or
+    // none (< 0), or, with renderSecondsAtCommit, given to ImageStream::commit: an image written
+    // band by band as it renders has its header written before its first band.
     double renderSeconds = 0;
+    bool renderSecondsAtCommit = false;
     int frame = -1;     // an animation frame or sweep variant: qjulia:frame
     std::string label;  // what it is in its sequence ("fractal.c.x=0.25"): qjulia:label
     std::optional<CameraMetadata> camera;
@@ -97,7 +101,9 @@ class ImageStream {
 
     // Rows [y, y + band.height) of the crop, in order from the top.
     void write(const util::Framebuffer& band, int y);
-    void commit();
+    // Finishes the file and renames it into place. `renderSeconds` fills in an EXR's
+    // qjulia:renderSeconds where the request's metadata asked for it at commit.
+    void commit(double renderSeconds = -1);
 
   private:
     void abandon();
