@@ -326,17 +326,13 @@ TEST(DisplayImage, RowsCrossSlicesInOrder) {
             }
 }
 
-// The same slices for the tsan preset, which checks the converter task against the encoder:
 // A still streams band by band, its header written before its first band: the render time it
 // learns at the end goes into the header's qjulia:renderSeconds at commit, and nothing else of
 // the file changes (a label that names the attribute is left alone). (Not named ImageStream.*,
 // which the tsan preset runs: OpenImageIO reads it back.)
 TEST(ExrHeader, RenderSecondsAreFilledInAtCommit) {
     const util::Framebuffer fb = smallFramebuffer(8, 64);
-    WriteRequest r;
-    r.framebuffer = &fb;
-    r.fullWidth = 8;
-    r.fullHeight = 64;
+    WriteRequest r = requestFor(fb);
     r.aovs = {"Z"};
     r.metadata.sceneHash = "0011223344556677";
     r.metadata.label = "qjulia:renderSeconds";
@@ -363,6 +359,7 @@ TEST(ExrHeader, RenderSecondsAreFilledInAtCommit) {
     EXPECT_FALSE(OIIO::ImageInput::open(path)->spec().find_attribute("qjulia:renderSeconds"));
 }
 
+// The same slices for the tsan preset, which checks the converter task against the encoder:
 // PNG alone (libpng, no OpenImageIO threads), whole and in two bands, byte for byte the same.
 TEST(ImageStream, PngSlicesAreTheSameWholeOrBanded) {
     const util::Framebuffer fb = slicedFramebuffer();
