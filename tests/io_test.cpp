@@ -42,6 +42,15 @@ util::Framebuffer smallFramebuffer(int w, int h) {
     return fb;
 }
 
+// A request to write all of `fb` as a whole image.
+WriteRequest requestFor(const util::Framebuffer& fb) {
+    WriteRequest r;
+    r.framebuffer = &fb;
+    r.fullWidth = fb.width;
+    r.fullHeight = fb.height;
+    return r;
+}
+
 std::filesystem::path scratch(const std::string& name) {
     const std::filesystem::path dir = std::filesystem::temp_directory_path() / "qjulia_io_test";
     std::filesystem::create_directories(dir);
@@ -166,10 +175,7 @@ TEST(ImageWriter, JpegAndTiffCarrySoftwareStampAndAlphaKind) {
     util::Framebuffer fb = smallFramebuffer(4, 2);
     for (int a = 0; a < 3; ++a) fb.rgba[a] = 0.25f;  // colour 0.5 at half coverage
     fb.rgba[3] = 0.5f;
-    WriteRequest r;
-    r.framebuffer = &fb;
-    r.fullWidth = 4;
-    r.fullHeight = 2;
+    WriteRequest r = requestFor(fb);
     r.metadata.version = "9.8.7";
     r.metadata.sceneHash = "0123456789abcdef";
     r.metadata.frame = 41;
@@ -267,13 +273,6 @@ util::Framebuffer slicedFramebuffer() {
     for (std::size_t p = 0; p < std::size_t(kSlicedWidth) * kSlicedHeight; ++p)
         for (int a = 0; a < 3; ++a) fb.rgba[4 * p + a] = float((p * 3 + a) % 251) / 250;
     return fb;
-}
-WriteRequest requestFor(const util::Framebuffer& fb) {
-    WriteRequest r;
-    r.framebuffer = &fb;
-    r.fullWidth = fb.width;
-    r.fullHeight = fb.height;
-    return r;
 }
 
 // Writes the request's RGBA through an ImageStream as two bands, rows [0, split) and the rest.
@@ -551,10 +550,7 @@ TEST(ImageReader, StampsOfEveryFormatAndCutFiles) {
 // and either reads back whole or says why not. Run under AddressSanitizer in CI.
 TEST(ImageReader, DamagedJpegAndTiffHeadersAreReadSafely) {
     const util::Framebuffer fb = smallFramebuffer(16, 8);
-    WriteRequest r;
-    r.framebuffer = &fb;
-    r.fullWidth = 16;
-    r.fullHeight = 8;
+    WriteRequest r = requestFor(fb);
     r.metadata.version = "0.1.0";
     r.metadata.sceneHash = "00ff00ff00ff00ff";
     r.metadata.frame = 3;

@@ -271,7 +271,7 @@ ExrWriter::ExrWriter(std::FILE* file, const std::string& name, const WriteReques
     header.insert("qjulia:sceneHash", Imf::StringAttribute(m.sceneHash));
     header.insert("qjulia:scene", Imf::StringAttribute(m.sceneText));
     header.insert("qjulia:kernel", Imf::StringAttribute(m.kernel));
-    if (m.renderSeconds >= 0 || m.renderSecondsAtCommit)  // at commit: a placeholder until then
+    if (m.renderSeconds >= 0 || m.renderSecondsAtCommit)  // at commit: -1 until finish()
         header.insert(kRenderSecondsAttribute,
                       Imf::FloatAttribute(m.renderSecondsAtCommit ? -1.f : float(m.renderSeconds)));
     if (m.frame >= 0) header.insert("qjulia:frame", Imf::IntAttribute(m.frame));
@@ -290,7 +290,7 @@ ExrWriter::ExrWriter(std::FILE* file, const std::string& name, const WriteReques
     }
     s.stream = std::make_unique<StdioOutput>(file, name);
     // OpenEXR writes the header (its attributes in name order) as the file opens: recorded, it
-    // says where the placeholder's value went, so that finish() can write the real one there.
+    // says where the -1 went, so that finish() can write the render time over it.
     std::string written;
     if (m.renderSecondsAtCommit) s.stream->record(&written);
     try {
