@@ -20,6 +20,7 @@
 #include "src/io/half_pack.h"
 #include "src/io/image_reader.h"
 #include "src/io/image_writer.h"
+#include "src/io/jpeg_tiff_module.h"
 #include "src/io/srgb.h"
 #include "src/io/zip_deflate.h"
 
@@ -201,6 +202,57 @@ TEST(ImageWriter, JpegAndTiffCarrySoftwareStampAndAlphaKind) {
         EXPECT_EQ(stamp.sceneHash, "0123456789abcdef") << name;
         EXPECT_EQ(stamp.frame, 41) << name;
     }
+}
+
+// Classic TIFF's offsets are 32 bits: a TIFF whose strips could pass 4 GiB is written as
+// BigTIFF, and only then, since some readers take classic TIFF alone.
+TEST(ImageWriter, BigTiffWhereClassicTiffCouldOverflow) {
+    EXPECT_FALSE(needsBigTiff(1920, 1080, 16));
+    EXPECT_FALSE(needsBigTiff(23170, 23170, 8));   // 2.1 GB of samples
+    EXPECT_TRUE(needsBigTiff(23170, 23170, 16));   // 4.29 GB of samples and deflate's margin
+    EXPECT_FALSE(needsBigTiff(32768, 15000, 16));  // 3.9 GB: room for the worst case
+    EXPECT_TRUE(needsBigTiff(32768, 16384, 16));   // exactly 4 GiB of samples
+    EXPECT_TRUE(needsBigTiff(65535, 65535, 8));    // no overflow in the arithmetic
+
+    // The BigTIFF route itself, on rows small enough for a test, through the module.
+    const std::string path = scratch("big.tif").string();
+    DisplayImageSpec spec;
+    spec.format = ImageFormat::Tiff;
+    spec.width = 3;
+    spec.height = 70;  // two strips
+    spec.bitDepth = 16;
+    spec.temporaryPath = path;
+    spec.software = "qjulia test";
+    spec.sceneHash = "00ff00ff00ff00ff";
+    spec.frame = 7;
+    spec.bigTiff = true;
+    std::vector<uint16_t> rows(std::size_t(spec.width) * spec.height * 4);
+    // Opaque, so that OpenImageIO's premultiplying on reading leaves the colour as written.
+    for (std::size_t i = 0; i < rows.size(); ++i) rows[i] = i % 4 == 3 ? 65535 : uint16_t(i * 977);
+    {
+        std::string why;
+        auto writer = jpegTiffModule().openDisplayImage(spec, &why);
+        ASSERT_TRUE(writer) << why;
+        ASSERT_TRUE(
+            writer->writeRows(0, spec.height, reinterpret_cast<const unsigned char*>(rows.data())))
+            << writer->error();
+        ASSERT_TRUE(writer->close()) << writer->error();
+    }
+    char magic[4] = {};
+    std::ifstream(path, std::ios::binary).read(magic, 4);
+    EXPECT_EQ(std::string(magic, 4), std::string("II\x2b\0", 4)) << "BigTIFF's version 43";
+    auto in = OIIO::ImageInput::open(path);
+    ASSERT_TRUE(in);
+    EXPECT_EQ(in->spec().get_string_attribute("Software"), "qjulia test");
+    EXPECT_EQ(in->spec().get_int_attribute("tiff:UnassociatedAlpha"), 1);
+    std::vector<uint16_t> back(rows.size());
+    ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT16, back.data()));
+    in->close();
+    EXPECT_EQ(back, rows);
+    const ImageStamp stamp = inspectImage(path);
+    EXPECT_TRUE(stamp.complete) << stamp.problem;
+    EXPECT_EQ(stamp.sceneHash, "00ff00ff00ff00ff");
+    EXPECT_EQ(stamp.frame, 7);
 }
 
 TEST(ImageWriter, FailuresLeaveNothingBehind) {

@@ -2,6 +2,7 @@
 // takes its rows (PNG in src/io/png_file.h; JPEG and TIFF in the JPEG and TIFF module).
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <string>
 
@@ -26,7 +27,20 @@ struct DisplayImageSpec {
     // PNG: compress for speed over size (explore's frames, sent over loopback or a tunnel
     // many times a second) rather than for files.
     bool fastest = false;
+    // TIFF: BigTIFF's 64-bit offsets, for files that could pass classic TIFF's 4 GiB
+    // (needsBigTiff). Not always, since some readers take classic TIFF alone.
+    bool bigTiff = false;
 };
+
+// Whether a TIFF of these rows could pass the 4 GiB that classic TIFF's 32-bit offsets reach:
+// its samples, plus deflate's worst case (stored blocks: 5 bytes in 16 KiB, and a stream's
+// header and checksum per strip of 64 rows) and a megabyte for the directory and tags.
+inline bool needsBigTiff(int width, int height, int bitDepth) {
+    const uint64_t samples = uint64_t(width) * uint64_t(height) * 4 * uint64_t(bitDepth / 8);
+    const uint64_t strips = (uint64_t(height) + 63) / 64;
+    const uint64_t worst = samples + samples / 3276 + strips * 64 + (uint64_t(1) << 20);
+    return worst > UINT32_MAX;
+}
 
 // Rows go in from the top; close() finishes the file. Each returns false when it fails, and
 // error() says why.

@@ -132,6 +132,7 @@ ImageStream::ImageStream(const std::string& path, const WriteRequest& request, i
         if (format_ == ImageFormat::Png) spec.sceneText = request.metadata.sceneText;
         spec.frame = request.metadata.frame;
         spec.label = request.metadata.label;
+        spec.bigTiff = format_ == ImageFormat::Tiff && needsBigTiff(width, height, spec.bitDepth);
         if (format_ == ImageFormat::Png) {
             state_->png = std::make_unique<PngWriter>(path, spec);
             return;

@@ -18,7 +18,7 @@ namespace qjulia::io {
 
 // Bumped whenever JpegTiffModule or the types it passes change: a module from another build is
 // refused instead of misread.
-constexpr int kJpegTiffModuleInterface = 1;
+constexpr int kJpegTiffModuleInterface = 2;
 
 struct JpegTiffModule {
     int interface = 0;  // kJpegTiffModuleInterface

@@ -109,7 +109,8 @@ std::unique_ptr<DisplayImageWriter> openTiff(const DisplayImageSpec& spec) {
     auto writer = std::make_unique<TiffWriter>();
     writer->rowBytes = std::size_t(spec.width) * 4 * (spec.bitDepth / 8);
     writer->strip.resize(writer->rowBytes * kStripRows);
-    TIFF* tiff = writer->tiff = openTiffFile(spec.temporaryPath, "w", *writer->errors);
+    TIFF* tiff = writer->tiff =
+        openTiffFile(spec.temporaryPath, spec.bigTiff ? "w8" : "w", *writer->errors);
     if (!tiff) throw std::runtime_error(writer->failure());
     // The renderer's alpha, divided out of the colour (image_writer.cpp): unassociated.
     uint16_t extraSamples[] = {EXTRASAMPLE_UNASSALPHA};
