@@ -11,12 +11,15 @@
 
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <random>
 
+#include "src/io/exr_zip_block.h"
 #include "src/io/half_pack.h"
 #include "src/io/image_reader.h"
 #include "src/io/image_writer.h"
@@ -315,6 +318,184 @@ TEST(ImageStream, BandsMakeTheSameFileAsAWholeWrite) {
         return v;
     };
     EXPECT_EQ(pixels(whole), pixels(banded));
+}
+
+// EXR's ZIP transform (the file format's byte split and predictor) as OpenEXR's Zip::compress
+// writes it, one byte at a time: what the SIMD transform must give, for every length.
+std::vector<uint8_t> exrZipTransformByteByByte(const std::vector<uint8_t>& raw) {
+    std::vector<uint8_t> t(raw.size());
+    if (raw.empty()) return t;
+    uint8_t* t1 = t.data();
+    uint8_t* t2 = t.data() + (raw.size() + 1) / 2;
+    for (std::size_t i = 0; i < raw.size(); ++i) *(i % 2 ? t2++ : t1++) = raw[i];
+    int p = t[0];
+    for (std::size_t i = 1; i < t.size(); ++i) {
+        const int d = int(t[i]) - p + (128 + 256);
+        p = t[i];
+        t[i] = uint8_t(d);
+    }
+    return t;
+}
+
+TEST(ExrZip, TransformIsTheFormatsByteSplitAndPredictor) {
+    std::mt19937 random(20261223);
+    std::vector<std::size_t> lengths;
+    for (std::size_t n = 0; n <= 300; ++n) lengths.push_back(n);
+    for (int i = 0; i < 40; ++i) lengths.push_back(300 + random() % 200000);
+    for (const std::size_t n : lengths) {
+        std::vector<uint8_t> raw(n);
+        // Runs and noise, as line blocks of halves and floats hold.
+        for (std::size_t i = 0; i < n; ++i) raw[i] = uint8_t(i % 7 < 3 ? i / 7 : random());
+        std::vector<uint8_t> got(n + 1, 0xA5);  // one guard byte past the end
+        exrZipTransform(raw.data(), n, got.data());
+        ASSERT_EQ(got[n], 0xA5) << n;
+        got.resize(n);
+        ASSERT_EQ(got, exrZipTransformByteByByte(raw)) << "length " << n;
+    }
+}
+
+// A block that deflate cannot shrink is stored raw, as OpenEXR stores it; one that it can is a
+// zlib stream of the transformed bytes.
+TEST(ExrZip, BlocksDeflateOrStayRaw) {
+    std::mt19937 random(7);
+    std::vector<uint8_t> noise(50000), runs(50000);
+    for (uint8_t& b : noise) b = uint8_t(random());
+    for (std::size_t i = 0; i < runs.size(); ++i) runs[i] = uint8_t(i / 1000);
+    ByteBuffer work, out;
+    EXPECT_EQ(exrZipBlock(noise.data(), noise.size(), 4, work, out), 0u);
+    const std::size_t size = exrZipBlock(runs.data(), runs.size(), 4, work, out);
+    ASSERT_GT(size, 0u);
+    EXPECT_LT(size, runs.size() / 10);
+    std::vector<uint8_t> back(runs.size());
+    uLongf backSize = uLongf(back.size());
+    ASSERT_EQ(uncompress(back.data(), &backSize, out.data(), uLong(size)), Z_OK);
+    EXPECT_EQ(back, exrZipTransformByteByByte(runs));
+}
+
+// The line blocks of a single-part scanline EXR as its offset table finds them: each block's
+// row count and stored size. Reads the file's layout itself, as the format's document gives it.
+std::vector<std::pair<int, std::size_t>> exrBlockSizes(const std::filesystem::path& path,
+                                                       int linesPerBlock) {
+    std::ifstream in(path, std::ios::binary);
+    const std::string file((std::istreambuf_iterator<char>(in)), {});
+    std::size_t at = 8;  // magic number and version
+    int yMin = 0, yMax = -1;
+    for (;;) {
+        const std::size_t nameEnd = file.find('\0', at);
+        const std::string name = file.substr(at, nameEnd - at);
+        if (name.empty()) {
+            at = nameEnd + 1;
+            break;
+        }
+        const std::size_t typeEnd = file.find('\0', nameEnd + 1);
+        int32_t size = 0;
+        std::memcpy(&size, file.data() + typeEnd + 1, 4);
+        if (name == "dataWindow") {
+            std::memcpy(&yMin, file.data() + typeEnd + 5 + 4, 4);
+            std::memcpy(&yMax, file.data() + typeEnd + 5 + 12, 4);
+        }
+        at = typeEnd + 5 + std::size_t(size);
+    }
+    const int height = yMax - yMin + 1;
+    const int blocks = (height + linesPerBlock - 1) / linesPerBlock;
+    std::vector<std::pair<int, std::size_t>> sizes;
+    for (int b = 0; b < blocks; ++b) {
+        uint64_t offset = 0;
+        std::memcpy(&offset, file.data() + at + 8 * std::size_t(b), 8);
+        int32_t size = 0;
+        std::memcpy(&size, file.data() + offset + 4, 4);
+        sizes.emplace_back(std::min(linesPerBlock, height - b * linesPerBlock), std::size_t(size));
+    }
+    return sizes;
+}
+
+// However the renderer cuts a frame into bands, the chunk writer makes the same file: a band may
+// end inside a line block, which then waits for the next band's rows. For every compression it
+// writes, with noise in the AOVs so that some blocks stay raw; the file reads back exactly.
+TEST(ExrChunks, BandsOfAnyHeightMakeTheSameFile) {
+    constexpr int kWidth = 37, kHeight = 150;
+    util::Framebuffer fb = smallFramebuffer(kWidth, kHeight);
+    std::mt19937 random(150);
+    // The top half smooth; the bottom half noise in every bit that a half or float keeps (finite
+    // values of random sign, exponent and mantissa), which deflate cannot shrink.
+    const std::size_t pixels = std::size_t(kWidth) * kHeight, half = pixels / 2;
+    auto noise = [&](int maxExponent) {
+        const uint32_t exponent = 127 - 14 + uint32_t(random() % uint32_t(14 + maxExponent));
+        return std::bit_cast<float>((uint32_t(random()) & 0x807FFFFFu) | (exponent << 23));
+    };
+    for (std::size_t p = 0; p < pixels; ++p) {
+        for (int c = 0; c < 4; ++c)
+            fb.rgba[4 * p + c] = p < half ? float(p % 251) / 250 : noise(15);
+        fb.depth[p] = p < half ? 3.0f : noise(100);
+        for (int c = 0; c < 3; ++c) fb.normal[3 * p + c] = p < half ? 0.25f : noise(100);
+    }
+    WriteRequest r = requestFor(fb);
+    r.aovs = {"Z", "N"};
+    auto bytes = [](const std::filesystem::path& path) {
+        std::ifstream in(path, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    for (const char* compression : {"zip", "zips", "none", "zip:6"}) {
+        SCOPED_TRACE(compression);
+        r.compression = compression;
+        const std::filesystem::path whole = scratch("chunks-whole.exr");
+        writeImage(whole.string(), r);
+        // Both kinds of block are in the file: deflated ones and raw ones (compressed or not).
+        const int lines =
+            std::string(compression).substr(0, 4) == "zip:" || std::string(compression) == "zip"
+                ? 16
+                : 1;
+        const std::size_t rawBlock = std::size_t(lines) * kWidth * (4 * 2 + 4 * 4);
+        int rawBlocks = 0, smallerBlocks = 0;
+        for (const auto& [rows, size] : exrBlockSizes(whole, lines)) {
+            const std::size_t rawSize = std::size_t(rows) * rawBlock / std::size_t(lines);
+            if (size == rawSize) ++rawBlocks;
+            if (size < rawSize) ++smallerBlocks;
+        }
+        EXPECT_GT(rawBlocks, 0);
+        if (std::string(compression) == "none")
+            EXPECT_EQ(smallerBlocks, 0);
+        else
+            EXPECT_GT(smallerBlocks, 0);
+        for (const int bandRows : {1, 7, 16, 23, 64}) {
+            SCOPED_TRACE("bands of " + std::to_string(bandRows));
+            const std::filesystem::path banded = scratch("chunks-banded.exr");
+            {
+                ImageStream stream(banded.string(), r, kWidth, kHeight);
+                for (int y0 = 0; y0 < kHeight; y0 += bandRows) {
+                    util::Framebuffer band;
+                    band.width = kWidth;
+                    band.height = std::min(bandRows, kHeight - y0);
+                    auto rows = [&](const util::PixelBuffer& v, int channels) {
+                        const std::size_t at = std::size_t(y0) * kWidth * channels;
+                        return util::PixelBuffer(
+                            v.begin() + at,
+                            v.begin() + at + std::size_t(band.height) * kWidth * channels);
+                    };
+                    band.rgba = rows(fb.rgba, 4);
+                    band.depth = rows(fb.depth, 1);
+                    band.normal = rows(fb.normal, 3);
+                    stream.write(band, y0);
+                }
+                stream.commit();
+            }
+            ASSERT_EQ(bytes(banded), bytes(whole));
+        }
+        auto in = OIIO::ImageInput::open(whole.string());
+        ASSERT_TRUE(in) << OIIO::geterror();
+        const OIIO::ImageSpec& spec = in->spec();
+        std::vector<float> pixels(std::size_t(kWidth) * kHeight * spec.nchannels);
+        ASSERT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()));
+        const int z = spec.channelindex("Z"), nx = spec.channelindex("N.X"),
+                  a = spec.channelindex("A");
+        ASSERT_GE(z, 0);
+        ASSERT_GE(nx, 0);
+        for (std::size_t p = 0; p < std::size_t(kWidth) * kHeight; ++p) {
+            ASSERT_EQ(pixels[p * spec.nchannels + z], fb.depth[p]) << p;
+            ASSERT_EQ(pixels[p * spec.nchannels + nx], fb.normal[3 * p]) << p;
+            ASSERT_EQ(pixels[p * spec.nchannels + a], float(Imath::half(fb.rgba[4 * p + 3]))) << p;
+        }
+    }
 }
 
 // A frame of several 64-row slices (64, 64 and 22 rows), every pixel's colour different from its

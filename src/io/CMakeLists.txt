@@ -1,13 +1,14 @@
 # io: frame buffers to image files (EXR with AOVs through OpenEXR, PNG through libpng, JPEG and
 # TIFF through libjpeg-turbo and libtiff in a module), streamed and atomic, and images read back.
 qjulia_add_room(io
-    SOURCES image_format.cpp image_writer.cpp exr_file.cpp half_pack.cpp image_reader.cpp srgb.cpp
-            jpeg_tiff_module.cpp oiio_module.cpp png_file.cpp write_request.cpp zip_deflate.cpp
+    SOURCES image_format.cpp image_writer.cpp exr_file.cpp exr_chunks.cpp exr_zip_block.cpp
+            half_pack.cpp image_reader.cpp srgb.cpp jpeg_tiff_module.cpp oiio_module.cpp
+            png_file.cpp write_request.cpp zip_deflate.cpp
     ROOMS util
-    PRIVATE OpenEXR::OpenEXR PNG::PNG PkgConfig::ISAL PkgConfig::LIBDEFLATE ZLIB::ZLIB hwy::hwy
-            fmt::fmt nlohmann_json::nlohmann_json TBB::tbb)
-# The float-to-half conversion is Highway, with the kernels' target list.
-set_source_files_properties(half_pack.cpp PROPERTIES
+    PRIVATE OpenEXR::OpenEXR OpenEXR::OpenEXRCore PNG::PNG PkgConfig::ISAL PkgConfig::LIBDEFLATE
+            ZLIB::ZLIB hwy::hwy fmt::fmt nlohmann_json::nlohmann_json TBB::tbb)
+# The float-to-half conversion and EXR's ZIP transform are Highway, with the kernels' target list.
+set_source_files_properties(half_pack.cpp exr_zip_block.cpp PROPERTIES
     COMPILE_OPTIONS "-ffp-contract=off" COMPILE_DEFINITIONS "${QJULIA_HWY_DEFINITIONS}")
 
 # The modules (jpeg_tiff_module.h, oiio_module.h): loaded with dlopen by the first command that

@@ -9,6 +9,7 @@
 #include <OpenEXR/ImfIO.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfIntAttribute.h>
+#include <OpenEXR/ImfMatrixAttribute.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStandardAttributes.h>
 #include <OpenEXR/ImfStringAttribute.h>
@@ -28,6 +29,7 @@
 #include <thread>
 #include <vector>
 
+#include "src/io/exr_chunks.h"
 #include "src/io/half_pack.h"
 #include "src/io/zip_deflate.h"
 #include "src/util/cryptomatte.h"
@@ -133,49 +135,106 @@ std::vector<AovChannel> aovChannels(const std::vector<std::string>& aovs, int cr
     return c;
 }
 
-Imath::M44f matrix(const std::array<double, 16>& m) {
-    Imath::M44f out;
-    for (int r = 0; r < 4; ++r)
-        for (int c = 0; c < 4; ++c) out[r][c] = float(m[std::size_t(4 * r + c)]);
+// qjulia:renderSeconds as OpenEXR's header holds it: the name, the type, the value's size (4,
+// little-endian), then the float itself.
+constexpr char kRenderSecondsAttribute[] = "qjulia:renderSeconds";
+const std::string kRenderSecondsField =
+    std::string(kRenderSecondsAttribute) + std::string("\0float\0\4\0\0\0", 11);
+
+std::array<float, 16> matrix(const std::array<double, 16>& m) {
+    std::array<float, 16> out;
+    for (std::size_t i = 0; i < 16; ++i) out[i] = float(m[i]);
     return out;
 }
 
-// What compositors read: OpenEXR's camera matrices and chromaticities, the lens in ours, and
-// Cryptomatte's layer description with its manifest.
-void addCompositingAttributes(Imf::Header& header, const WriteRequest& request) {
+// The header's attributes beyond the required ones and the channels, for either writer: the
+// qjulia:* metadata, and what compositors read (OpenEXR's camera matrices and chromaticities, the
+// lens in ours, and Cryptomatte's layer description with its manifest).
+ExrAttributes exrAttributes(const WriteRequest& request) {
+    ExrAttributes a;
+    const ImageMetadata& m = request.metadata;
+    a.strings.emplace_back("software", "qjulia " + m.version);
+    a.strings.emplace_back("qjulia:version", m.version);
+    a.strings.emplace_back("qjulia:sceneHash", m.sceneHash);
+    a.strings.emplace_back("qjulia:scene", m.sceneText);
+    a.strings.emplace_back("qjulia:kernel", m.kernel);
+    if (m.renderSeconds >= 0 || m.renderSecondsAtCommit)  // at commit: -1 until finish()
+        a.floats.emplace_back(kRenderSecondsAttribute,
+                              m.renderSecondsAtCommit ? -1.f : float(m.renderSeconds));
+    if (m.frame >= 0) a.ints.emplace_back("qjulia:frame", m.frame);
+    if (!m.label.empty()) a.strings.emplace_back("qjulia:label", m.label);
     // Linear Rec.709 primaries with a D65 white point: what the renderer's RGB is.
-    Imf::addChromaticities(header, Imf::Chromaticities());
-    if (const auto& camera = request.metadata.camera) {
-        Imf::addWorldToCamera(header, matrix(camera->worldToCamera));
-        Imf::addWorldToNDC(header, matrix(camera->worldToNdc));
-        header.insert("qjulia:projection",
-                      Imf::StringAttribute(camera->orthographic ? "orthographic" : "perspective"));
+    a.rec709Chromaticities = true;
+    if (const auto& camera = m.camera) {
+        a.matrices.emplace_back("worldToCamera", matrix(camera->worldToCamera));
+        a.matrices.emplace_back("worldToNDC", matrix(camera->worldToNdc));
+        a.strings.emplace_back("qjulia:projection",
+                               camera->orthographic ? "orthographic" : "perspective");
         if (camera->orthographic)
-            header.insert("qjulia:viewHeight", Imf::FloatAttribute(float(camera->viewHeight)));
+            a.floats.emplace_back("qjulia:viewHeight", float(camera->viewHeight));
         else
-            header.insert("qjulia:fov", Imf::FloatAttribute(float(camera->fov)));
-        header.insert("qjulia:aperture", Imf::FloatAttribute(float(camera->aperture)));
-        header.insert("qjulia:focusDistance", Imf::FloatAttribute(float(camera->focusDistance)));
+            a.floats.emplace_back("qjulia:fov", float(camera->fov));
+        a.floats.emplace_back("qjulia:aperture", float(camera->aperture));
+        a.floats.emplace_back("qjulia:focusDistance", float(camera->focusDistance));
     }
     if (std::find(request.aovs.begin(), request.aovs.end(), "cryptomatte") == request.aovs.end())
-        return;
+        return a;
     nlohmann::ordered_json manifest = nlohmann::ordered_json::object();
-    for (const std::string& name : request.metadata.matteNames)
+    for (const std::string& name : m.matteNames)
         manifest[name] = util::cryptomatteHex(util::cryptomatteId(name));
     const std::string prefix = "cryptomatte/" + util::cryptomatteKey(kCryptoLayer) + "/";
-    header.insert(prefix + "name", Imf::StringAttribute(kCryptoLayer));
-    header.insert(prefix + "hash", Imf::StringAttribute("MurmurHash3_32"));
-    header.insert(prefix + "conversion", Imf::StringAttribute("uint32_to_float32"));
-    header.insert(prefix + "manifest", Imf::StringAttribute(manifest.dump()));
+    a.strings.emplace_back(prefix + "name", kCryptoLayer);
+    a.strings.emplace_back(prefix + "hash", "MurmurHash3_32");
+    a.strings.emplace_back(prefix + "conversion", "uint32_to_float32");
+    a.strings.emplace_back(prefix + "manifest", manifest.dump());
+    return a;
+}
+
+// The same attributes in the C++ writer's header.
+void addAttributes(Imf::Header& header, const ExrAttributes& a) {
+    for (const auto& [key, value] : a.strings) header.insert(key, Imf::StringAttribute(value));
+    for (const auto& [key, value] : a.floats) header.insert(key, Imf::FloatAttribute(value));
+    for (const auto& [key, value] : a.ints) header.insert(key, Imf::IntAttribute(value));
+    for (const auto& [key, value] : a.matrices) {
+        Imath::M44f m;
+        for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c) m[r][c] = value[std::size_t(4 * r + c)];
+        header.insert(key, Imf::M44fAttribute(m));
+    }
+    if (a.rec709Chromaticities) Imf::addChromaticities(header, Imf::Chromaticities());
+}
+
+// The blocks the chunk writer (exr_chunks.h) takes, or none for the C++ writer's compressions.
+std::optional<ExrBlocks> chunkBlocks(Imf::Compression method) {
+    switch (method) {
+        case Imf::NO_COMPRESSION:
+            return ExrBlocks::None;
+        case Imf::ZIP_COMPRESSION:
+            return ExrBlocks::Zip;
+        case Imf::ZIPS_COMPRESSION:
+            return ExrBlocks::Zips;
+        default:
+            return std::nullopt;
+    }
+}
+
+// Every channel of the file and where a band holds it: RGBA as half, the AOVs as float.
+std::vector<ExrChannelSource> channelSources(const std::vector<AovChannel>& aovs) {
+    std::vector<ExrChannelSource> c;
+    const char* rgba[] = {"R", "G", "B", "A"};
+    for (int i = 0; i < 4; ++i) c.push_back({rgba[i], true, &util::Framebuffer::rgba, 4, i});
+    for (const AovChannel& a : aovs) c.push_back({a.name, false, a.buffer, a.stride, a.offset});
+    return c;
 }
 
 std::size_t fileBytesPerPixel(const std::vector<std::string>& aovs, int cryptomatteLevels) {
     return 4 * sizeof(uint16_t) + aovChannels(aovs, cryptomatteLevels).size() * sizeof(float);
 }
 
-// OpenEXR's threads for a crop this wide: one per core, fewer when the line buffers (two per
-// thread, each a block raw plus the compressor's two working copies) would pass the budget, and
-// none (compressing on the caller) when asked to.
+// The threads that compress a crop this wide (OpenEXR's, or the chunk writer's groups of two
+// blocks per thread): one per core, fewer when the line buffers (two per thread, each a block raw
+// plus the compressor's two working copies) would pass the budget, and none (compressing on the
+// caller) when asked to.
 int exrThreads(int width, const std::vector<std::string>& aovs, int cryptomatteLevels,
                Imf::Compression method) {
     if (encodeOnCaller.load()) return 0;
@@ -225,25 +284,24 @@ class StdioOutput final : public Imf::OStream {
     int error_ = 0;
 };
 
-// qjulia:renderSeconds as OpenEXR's header holds it: the name, the type, the value's size (4,
-// little-endian), then the float itself.
-constexpr char kRenderSecondsAttribute[] = "qjulia:renderSeconds";
-const std::string kRenderSecondsField =
-    std::string(kRenderSecondsAttribute) + std::string("\0float\0\4\0\0\0", 11);
-
 }  // namespace
 
 void encodeOnWritingThread(bool on) { encodeOnCaller.store(on); }
 
 struct ExrWriter::State {
     std::string name;
+    std::FILE* file = nullptr;
+    // ZIP, ZIPS and uncompressed files go through OpenEXR Core with blocks of ours
+    // (exr_chunks.h); the other compressions through OpenEXR's C++ writer.
+    std::unique_ptr<ExrChunkWriter> chunks;
     std::unique_ptr<StdioOutput> stream;
     std::unique_ptr<Imf::OutputFile> out;
     std::vector<AovChannel> aovs;
     Imf::Compression compression = Imf::ZIP_COMPRESSION;
     int threads = 0;
-    // One band's RGBA as halves: allocated unzeroed and in huge pages (pixel_buffer.h), since
-    // zeroing it or faulting it in 4 KiB at a time cost more than converting into it.
+    // The C++ writer's band of RGBA as halves: allocated unzeroed and in huge pages
+    // (pixel_buffer.h), since zeroing it or faulting it in 4 KiB at a time cost more than
+    // converting into it.
     std::vector<uint16_t, util::PixelAllocator<uint16_t>> halves;
     Imath::Box2i dataWindow;
     // Where qjulia:renderSeconds's value lies in the file, when it is filled in at finish().
@@ -255,51 +313,51 @@ ExrWriter::ExrWriter(std::FILE* file, const std::string& name, const WriteReques
     : state_(std::make_unique<State>()) {
     State& s = *state_;
     s.name = name;
+    s.file = file;
     s.aovs = aovChannels(request.aovs, request.cryptomatteLevels);
     const CompressionChoice compression = compressionFor(request.compression);
     s.dataWindow = Imath::Box2i({request.originX, request.originY},
                                 {request.originX + width - 1, request.originY + height - 1});
-    Imf::Header header(Imath::Box2i({0, 0}, {request.fullWidth - 1, request.fullHeight - 1}),
-                       s.dataWindow);
-    header.compression() = compression.method;
-    header.zipCompressionLevel() = compression.zipLevel;
-    for (const char* c : {"R", "G", "B", "A"}) header.channels().insert(c, Imf::Channel(Imf::HALF));
-    for (const AovChannel& c : s.aovs) header.channels().insert(c.name, Imf::Channel(Imf::FLOAT));
-    const ImageMetadata& m = request.metadata;
-    header.insert("software", Imf::StringAttribute("qjulia " + m.version));
-    header.insert("qjulia:version", Imf::StringAttribute(m.version));
-    header.insert("qjulia:sceneHash", Imf::StringAttribute(m.sceneHash));
-    header.insert("qjulia:scene", Imf::StringAttribute(m.sceneText));
-    header.insert("qjulia:kernel", Imf::StringAttribute(m.kernel));
-    if (m.renderSeconds >= 0 || m.renderSecondsAtCommit)  // at commit: -1 until finish()
-        header.insert(kRenderSecondsAttribute,
-                      Imf::FloatAttribute(m.renderSecondsAtCommit ? -1.f : float(m.renderSeconds)));
-    if (m.frame >= 0) header.insert("qjulia:frame", Imf::IntAttribute(m.frame));
-    if (!m.label.empty()) header.insert("qjulia:label", Imf::StringAttribute(m.label));
-    addCompositingAttributes(header, request);
-
+    const ExrAttributes attributes = exrAttributes(request);
     const int threads =
         exrThreads(width, request.aovs, request.cryptomatteLevels, compression.method);
     s.compression = compression.method;
     s.threads = threads;
-    if (threads > 0) {
-        static std::once_flag pool;
-        std::call_once(pool, [] {
-            Imf::setGlobalThreadCount(int(std::max(1u, std::thread::hardware_concurrency())));
-        });
-    }
-    s.stream = std::make_unique<StdioOutput>(file, name);
-    // OpenEXR writes the header (its attributes in name order) as the file opens: recorded, it
-    // says where the -1 went, so that finish() can write the render time over it.
+    // The header as written says where the -1 went, so that finish() can write the render time
+    // over it.
+    const bool atCommit = request.metadata.renderSecondsAtCommit;
     std::string written;
-    if (m.renderSecondsAtCommit) s.stream->record(&written);
-    try {
-        s.out = std::make_unique<Imf::OutputFile>(*s.stream, header, threads);
-    } catch (const std::exception& e) {
-        throw IoError(fmt::format("cannot write {}: {}", name, e.what()));
+    if (const std::optional<ExrBlocks> blocks = chunkBlocks(compression.method)) {
+        const ExrWindow window{
+            request.fullWidth, request.fullHeight, request.originX, request.originY, width, height};
+        s.chunks = std::make_unique<ExrChunkWriter>(
+            file, name, window, *blocks, compression.zipLevel, channelSources(s.aovs), attributes,
+            threads, atCommit ? &written : nullptr);
+    } else {
+        Imf::Header header(Imath::Box2i({0, 0}, {request.fullWidth - 1, request.fullHeight - 1}),
+                           s.dataWindow);
+        header.compression() = compression.method;
+        header.zipCompressionLevel() = compression.zipLevel;
+        for (const ExrChannelSource& c : channelSources(s.aovs))
+            header.channels().insert(c.name, Imf::Channel(c.half ? Imf::HALF : Imf::FLOAT));
+        addAttributes(header, attributes);
+        if (threads > 0) {
+            static std::once_flag pool;
+            std::call_once(pool, [] {
+                Imf::setGlobalThreadCount(int(std::max(1u, std::thread::hardware_concurrency())));
+            });
+        }
+        s.stream = std::make_unique<StdioOutput>(file, name);
+        // OpenEXR writes the header (its attributes in name order) as the file opens.
+        if (atCommit) s.stream->record(&written);
+        try {
+            s.out = std::make_unique<Imf::OutputFile>(*s.stream, header, threads);
+        } catch (const std::exception& e) {
+            throw IoError(fmt::format("cannot write {}: {}", name, e.what()));
+        }
+        s.stream->record(nullptr);
     }
-    s.stream->record(nullptr);
-    if (m.renderSecondsAtCommit) {
+    if (atCommit) {
         const std::size_t at = written.find(kRenderSecondsField);
         if (at == std::string::npos)
             throw IoError(fmt::format("cannot write {}: OpenEXR wrote no {} field", name,
@@ -312,6 +370,7 @@ ExrWriter::~ExrWriter() = default;
 
 void ExrWriter::write(const util::Framebuffer& band, int y, const std::atomic<int>* cancel) {
     State& s = *state_;
+    if (s.chunks) return s.chunks->write(band, y, cancel);
     const std::size_t pixels = std::size_t(band.width) * band.height;
     if (s.halves.size() < 4 * pixels) s.halves.resize(4 * pixels);
     floatsToHalves(band.rgba.data(), 4 * pixels, s.halves.data());
@@ -345,29 +404,43 @@ void ExrWriter::write(const util::Framebuffer& band, int y, const std::atomic<in
 void ExrWriter::finish(double renderSeconds) {
     State& s = *state_;
     try {
-        s.out.reset();  // writes the offset table
+        if (s.chunks)
+            s.chunks->finish();
+        else
+            s.out.reset();  // writes the offset table
         if (s.renderSecondsOffset) {
             // EXR is little-endian, as Imf::Xdr writes a float.
             const uint32_t bits = std::bit_cast<uint32_t>(float(renderSeconds));
             const char bytes[4] = {char(bits), char(bits >> 8), char(bits >> 16), char(bits >> 24)};
-            s.stream->overwrite(*s.renderSecondsOffset, bytes, sizeof bytes);
+            if (::fseeko(s.file, off_t(*s.renderSecondsOffset), SEEK_SET) != 0 ||
+                std::fwrite(bytes, 1, sizeof bytes, s.file) != sizeof bytes ||
+                ::fseeko(s.file, 0, SEEK_END) != 0)
+                throw IoError(fmt::format("cannot write {}: {}", s.name, std::strerror(errno)));
         }
+    } catch (const IoError&) {
+        throw;
     } catch (const std::exception& e) {
         throw IoError(fmt::format("cannot write {}: {}", s.name, e.what()));
     }
-    if (const int error = s.stream->error())
+    if (const int error = s.stream ? s.stream->error() : 0)
         throw IoError(fmt::format("cannot write {}: {}", s.name, std::strerror(error)));
 }
 
 std::size_t exrWriterBytes(int width, int bandRows, const WriteRequest& request) {
     const CompressionChoice compression = compressionFor(request.compression);
     const Imf::Compression method = compression.method;
+    const int threads = exrThreads(width, request.aovs, request.cryptomatteLevels, method);
+    const std::size_t deflaters = std::size_t(std::max(1, threads)) * deflaterBytes(compression);
+    if (const std::optional<ExrBlocks> blocks = chunkBlocks(method))
+        return exrChunkWriterBytes(
+                   width, *blocks,
+                   channelSources(aovChannels(request.aovs, request.cryptomatteLevels)), threads) +
+               deflaters;
     const std::size_t block = std::size_t(linesPerBlock(method)) * std::size_t(width) *
                               fileBytesPerPixel(request.aovs, request.cryptomatteLevels);
-    const int threads = exrThreads(width, request.aovs, request.cryptomatteLevels, method);
     const std::size_t lineBuffers = std::max(1, 2 * threads);
     return std::size_t(bandRows) * std::size_t(width) * 4 * sizeof(uint16_t) +
-           lineBuffers * 3 * block + std::size_t(std::max(1, threads)) * deflaterBytes(compression);
+           lineBuffers * 3 * block + deflaters;
 }
 
 std::string exrScene(const std::string& path) {

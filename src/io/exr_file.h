@@ -1,9 +1,11 @@
 // src/io/exr_file.h: EXR files written and read through OpenEXR itself.
 //
-// OpenEXR is the format's own library: it compresses line blocks on its thread pool, and it is
-// a handful of shared libraries where OpenImageIO is hundreds (src/io/oiio_module.h). RGBA is
-// stored as half, every AOV as float, straight from the band's buffers, with the qjulia:*
-// attributes and the data window of a crop inside the full image's display window.
+// OpenEXR is the format's own library, a handful of shared libraries where OpenImageIO is
+// hundreds (src/io/oiio_module.h). ZIP, ZIPS and uncompressed files go through OpenEXR Core's
+// chunk API with blocks made here (exr_chunks.h says why); RLE, PIZ, DWAA and DWAB through its
+// C++ writer, which compresses on OpenEXR's thread pool. RGBA is stored as half, every AOV as
+// float, straight from the band's buffers, with the qjulia:* attributes and the data window of a
+// crop inside the full image's display window.
 #pragma once
 
 #include <atomic>

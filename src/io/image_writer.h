@@ -119,10 +119,10 @@ class ImageStream {
     std::unique_ptr<State> state_;
 };
 
-// From now on OpenEXR compresses on the thread that writes (on), or on its own thread pool (off,
-// as at start). On for a writer that runs beside a render already using every core (qjulia
-// animate): the pool hands each line block over with a semaphore and a wake-up, which cost more
-// CPU than the encoding.
+// From now on EXR blocks are compressed on the thread that writes (on), or on TBB's threads and
+// OpenEXR's thread pool (off, as at start). On for a writer that runs beside a render already
+// using every core (qjulia animate): OpenEXR's pool hands each line block over with a semaphore
+// and a wake-up, which cost more CPU than the encoding.
 void encodeOnWritingThread(bool on = true);
 
 // FNV-1a, as 16 hex digits: the scene hash in image metadata.
