@@ -13,6 +13,7 @@ add_executable(qjulia_tests
     beams_test.cpp
     render_test.cpp
     io_test.cpp
+    exr_encoding_test.cpp
     golden_test.cpp
     exactness_test.cpp
     anim_test.cpp
