@@ -33,8 +33,8 @@ std::size_t lineBytes(int width, const std::vector<ExrChannelSource>& channels) 
 
 // Blocks handed to the threads at once: two per thread, so that blocks of unequal cost balance,
 // and no more, since each slot's buffers are fresh pages that the kernel zeroes on first touch;
-// fewer where they would pass the budget. One-line blocks go in groups as many
-// lines deep as ZIP's.
+// fewer where they would pass the budget. One-line blocks go in groups as many lines deep as
+// ZIP's.
 std::size_t blocksPerGroup(int width, ExrBlocks blocks,
                            const std::vector<ExrChannelSource>& channels, int threads) {
     const std::size_t raw = std::size_t(linesPerBlock(blocks)) * lineBytes(width, channels);
