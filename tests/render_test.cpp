@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -237,6 +238,7 @@ struct Rays {
         visibility;
     std::vector<int32_t> steps;
     std::vector<uint32_t> index;
+    SharedRayValues shared;
     explicit Rays(std::size_t n) {
         for (auto* v : {&ox, &oy, &oz, &dx, &dy, &dz, &t, &previous, &tFar, &epsBase, &epsSlope,
                         &softness, &visibility})
@@ -245,9 +247,25 @@ struct Rays {
         index.assign(n + kLiveRayPadding, 0);
     }
     LiveRayArrays arrays() {
-        return {ox.data(),       oy.data(),       oz.data(),         dx.data(),    dy.data(),
-                dz.data(),       t.data(),        previous.data(),   tFar.data(),  epsBase.data(),
-                epsSlope.data(), softness.data(), visibility.data(), steps.data(), index.data()};
+        return {ox.data(),         oy.data(),      oz.data(),       dx.data(),
+                dy.data(),         dz.data(),      t.data(),        previous.data(),
+                tFar.data(),       epsBase.data(), epsSlope.data(), softness.data(),
+                visibility.data(), steps.data(),   index.data(),    shared};
+    }
+    // Makes every ray take ray 0's origin and threshold base (a pinhole camera's primary rays) or
+    // its direction and threshold slope (a directional light's shadow rays), or all four, and
+    // says so to the pass.
+    void share(bool originAndBase, bool directionAndSlope, std::size_t n) {
+        shared.origin = shared.epsBase = originAndBase;
+        shared.direction = shared.epsSlope = directionAndSlope;
+        shared.o[0] = ox[0], shared.o[1] = oy[0], shared.o[2] = oz[0];
+        shared.d[0] = dx[0], shared.d[1] = dy[0], shared.d[2] = dz[0];
+        shared.base = epsBase[0], shared.slope = epsSlope[0];
+        for (std::size_t k = 0; k < n; ++k) {
+            if (originAndBase) ox[k] = ox[0], oy[k] = oy[0], oz[k] = oz[0], epsBase[k] = epsBase[0];
+            if (directionAndSlope)
+                dx[k] = dx[0], dy[k] = dy[0], dz[k] = dz[0], epsSlope[k] = epsSlope[0];
+        }
     }
 };
 
@@ -263,13 +281,13 @@ float positionAlong(float o, float t, float d) {
 
 // The rules of marcher.h, written out for one ray at a time: what the SIMD pass must reproduce
 // bit for bit (kept rays in order with their next positions, exits in order), for any count and
-// any mix of outcomes.
+// any mix of outcomes, with each ray's own origin, direction and threshold or with shared ones.
 TEST(MarchUpdate, MatchesTheRulesRayByRay) {
     std::vector<Kernel> kernels{Kernel::automatic(), Kernel::scalar()};
     for (Kernel k : availableSimdKernels()) kernels.push_back(k);
     std::mt19937 random(20261212);
     std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-    int exitsSeen = 0, insideSeen = 0, keptSeen = 0, calmVectors = 0;
+    int exitsSeen = 0, insideSeen = 0, keptSeen = 0, sharedKept = 0, calmVectors = 0;
     for (int trial = 0; trial < 300; ++trial) {
         const std::size_t n = std::size_t(random() % 70);
         const bool penumbra = trial % 2 == 1;
@@ -297,6 +315,11 @@ TEST(MarchUpdate, MatchesTheRulesRayByRay) {
             distance[k] =
                 pick < insideFraction ? 0.0f : (pick < 0.5f ? 1e-4f * unit(random) : unit(random));
         }
+        // Pairs of trials (one with a penumbra, one without) take turns: each ray's own values,
+        // a shared origin, a shared direction, or both (with their thresholds' base and slope).
+        const int sharing = (trial / 2) % 4;
+        if (n > 0 && sharing > 0) rays.share(sharing & 1, sharing & 2, n);
+        expected.shared = rays.shared;
         // The model.
         std::vector<RayExit> modelExits;
         std::size_t kept = 0;
@@ -334,7 +357,17 @@ TEST(MarchUpdate, MatchesTheRulesRayByRay) {
         // --kernel scalar runs, and Highway's own choice, each on a fresh copy of the rays.
         for (const Kernel kernel : kernels) {
             SCOPED_TRACE(kernelName(kernel));
+            // The pass must take a shared quantity from SharedRayValues alone: its arrays hold
+            // NaNs, which would show in every position, and must stay as they are.
             update::Rays work = rays;
+            const float nan = std::numeric_limits<float>::quiet_NaN();
+            auto poisonShared = [&](update::Rays& r) {
+                for (std::size_t k = 0; k < r.ox.size(); ++k) {
+                    if (r.shared.origin) r.ox[k] = r.oy[k] = r.oz[k] = r.epsBase[k] = nan;
+                    if (r.shared.direction) r.dx[k] = r.dy[k] = r.dz[k] = r.epsSlope[k] = nan;
+                }
+            };
+            poisonShared(work);
             std::vector<RayExit> exits;
             std::vector<float> x(n + kLiveRayPadding), y(n + kLiveRayPadding),
                 z(n + kLiveRayPadding);
@@ -359,11 +392,20 @@ TEST(MarchUpdate, MatchesTheRulesRayByRay) {
                 if (kernel == kernels.front()) insideSeen += b.inside;
             }
             for (std::size_t k = 0; k < kept; ++k) {
-                for (auto member : {&update::Rays::ox, &update::Rays::oy, &update::Rays::oz,
-                                    &update::Rays::dx, &update::Rays::dy, &update::Rays::dz,
-                                    &update::Rays::t, &update::Rays::previous, &update::Rays::tFar,
-                                    &update::Rays::epsBase, &update::Rays::epsSlope})
+                for (auto member : {&update::Rays::t, &update::Rays::previous, &update::Rays::tFar})
                     ASSERT_EQ((work.*member)[k], (expected.*member)[k]) << "trial " << trial;
+                for (auto member : {&update::Rays::ox, &update::Rays::oy, &update::Rays::oz,
+                                    &update::Rays::epsBase})
+                    if (work.shared.origin)
+                        ASSERT_TRUE(std::isnan((work.*member)[k]));
+                    else
+                        ASSERT_EQ((work.*member)[k], (expected.*member)[k]) << "trial " << trial;
+                for (auto member : {&update::Rays::dx, &update::Rays::dy, &update::Rays::dz,
+                                    &update::Rays::epsSlope})
+                    if (work.shared.direction)
+                        ASSERT_TRUE(std::isnan((work.*member)[k]));
+                    else
+                        ASSERT_EQ((work.*member)[k], (expected.*member)[k]) << "trial " << trial;
                 ASSERT_EQ(work.steps[k], expected.steps[k]);
                 ASSERT_EQ(work.index[k], expected.index[k]);
                 ASSERT_EQ(x[k], positionAlong(expected.ox[k], expected.t[k], expected.dx[k]));
@@ -377,7 +419,9 @@ TEST(MarchUpdate, MatchesTheRulesRayByRay) {
             // Rays joining later get their positions by the same arithmetic, wherever they sit.
             const std::size_t begin = n ? std::size_t(random() % n) : 0;
             std::fill(x.begin(), x.end(), -1.0f);
-            livePositions(rays.arrays(), begin, n, positions, kernel.target);
+            update::Rays joining = rays;
+            poisonShared(joining);
+            livePositions(joining.arrays(), begin, n, positions, kernel.target);
             for (std::size_t k = begin; k < n; ++k) {
                 ASSERT_EQ(x[k], positionAlong(rays.ox[k], rays.t[k], rays.dx[k]));
                 ASSERT_EQ(y[k], positionAlong(rays.oy[k], rays.t[k], rays.dy[k]));
@@ -387,12 +431,14 @@ TEST(MarchUpdate, MatchesTheRulesRayByRay) {
             if (kernel == kernels.front()) {
                 exitsSeen += int(exits.size());
                 keptSeen += int(kept);
+                sharedKept += sharing == 3 ? int(kept) : 0;
                 calmVectors += calm ? int(kept / 16) : 0;
             }
         }
     }
     // Every outcome occurred, many times.
     EXPECT_GT(keptSeen, 1000);
+    EXPECT_GT(sharedKept, 200);
     EXPECT_GT(exitsSeen, 1000);
     EXPECT_GT(insideSeen, 300);
     EXPECT_GT(calmVectors, 100);

@@ -32,12 +32,38 @@ HWY_INLINE void StorePosition(D d, V ox, V oy, V oz, V dx, V dy, V dz, V t, cons
     hn::StoreU(hn::Add(oz, hn::Mul(t, dz)), d, p.z + at);
 }
 
+// Each ray's value of a quantity that may be shared (SharedRayValues): the vector at k of its
+// array, or the shared value in every lane.
+template <class D>
+struct PerRay {
+    float* array;
+    bool shared;
+    hn::Vec<D> value;
+    PerRay(D d, float* a, bool isShared, float sharedValue)
+        : array(a), shared(isShared), value(hn::Set(d, sharedValue)) {}
+    HWY_INLINE hn::Vec<D> at(D d, std::size_t k) const {
+        return shared ? value : hn::LoadU(d, array + k);
+    }
+};
+
+template <class D>
+struct RayGeometry {
+    PerRay<D> ox, oy, oz, dx, dy, dz;
+    RayGeometry(D d, const LiveRayArrays& a)
+        : ox(d, a.ox, a.shared.origin, a.shared.o[0]),
+          oy(d, a.oy, a.shared.origin, a.shared.o[1]),
+          oz(d, a.oz, a.shared.origin, a.shared.o[2]),
+          dx(d, a.dx, a.shared.direction, a.shared.d[0]),
+          dy(d, a.dy, a.shared.direction, a.shared.d[1]),
+          dz(d, a.dz, a.shared.direction, a.shared.d[2]) {}
+};
+
 void LivePositions(const LiveRayArrays& a, std::size_t begin, std::size_t end, const Positions& p) {
     const hn::ScalableTag<float> d;
+    const RayGeometry<decltype(d)> g(d, a);
     for (std::size_t k = begin; k < end; k += hn::Lanes(d)) {
-        StorePosition(d, hn::LoadU(d, a.ox + k), hn::LoadU(d, a.oy + k), hn::LoadU(d, a.oz + k),
-                      hn::LoadU(d, a.dx + k), hn::LoadU(d, a.dy + k), hn::LoadU(d, a.dz + k),
-                      hn::LoadU(d, a.t + k), p, k);
+        StorePosition(d, g.ox.at(d, k), g.oy.at(d, k), g.oz.at(d, k), g.dx.at(d, k), g.dy.at(d, k),
+                      g.dz.at(d, k), hn::LoadU(d, a.t + k), p, k);
     }
 }
 
@@ -53,6 +79,9 @@ std::size_t AdvanceLiveRays(const LiveRayArrays& a, const float* distance, std::
     const auto quarter = hn::Set(d, 0.25f);
     const auto oneStep = hn::Set(di, 1);
     const auto stepLimit = hn::Set(di, maxSteps);
+    const RayGeometry<decltype(d)> g(d, a);
+    const PerRay<decltype(d)> epsBase(d, a.epsBase, a.shared.epsBase, a.shared.base);
+    const PerRay<decltype(d)> epsSlope(d, a.epsSlope, a.shared.epsSlope, a.shared.slope);
 
     std::size_t kept = 0;
     for (std::size_t k = 0; k < count; k += lanes) {
@@ -63,8 +92,7 @@ std::size_t AdvanceLiveRays(const LiveRayArrays& a, const float* distance, std::
         const auto t = hn::LoadU(d, a.t + k);
         const auto steps = hn::Add(hn::LoadU(di, a.steps + k), oneStep);
         const auto inside = hn::Eq(de, zero);
-        const auto e =
-            hn::Add(hn::LoadU(d, a.epsBase + k), hn::Mul(hn::LoadU(d, a.epsSlope + k), t));
+        const auto e = hn::Add(epsBase.at(d, k), hn::Mul(epsSlope.at(d, k), t));
         auto visibility = zero, softness = zero;
         if (penumbra) {
             visibility = hn::LoadU(d, a.visibility + k);
@@ -104,9 +132,8 @@ std::size_t AdvanceLiveRays(const LiveRayArrays& a, const float* distance, std::
         // Until the round's first exit every ray stays where it is: only its step changes.
         // (More than half the vectors of a frame come before their round's first exit.)
         if (kept == k && hn::AllFalse(d, leaves)) {
-            StorePosition(d, hn::LoadU(d, a.ox + k), hn::LoadU(d, a.oy + k), hn::LoadU(d, a.oz + k),
-                          hn::LoadU(d, a.dx + k), hn::LoadU(d, a.dy + k), hn::LoadU(d, a.dz + k),
-                          next, positions, k);
+            StorePosition(d, g.ox.at(d, k), g.oy.at(d, k), g.oz.at(d, k), g.dx.at(d, k),
+                          g.dy.at(d, k), g.dz.at(d, k), next, positions, k);
             hn::StoreU(t, d, a.previous + k);
             hn::StoreU(next, d, a.t + k);
             hn::StoreU(steps, di, a.steps + k);
@@ -116,17 +143,19 @@ std::size_t AdvanceLiveRays(const LiveRayArrays& a, const float* distance, std::
         }
         const auto goesOnI = hn::RebindMask(di, goesOn);
         const auto goesOnU = hn::RebindMask(du, goesOn);
-        auto compact = [&](float* p) {
-            const auto v = hn::Compress(hn::LoadU(d, p + k), goesOn);
-            hn::StoreU(v, d, p + kept);
+        // A shared quantity stays as it is; a ray's own moves with the ray.
+        auto compact = [&](const PerRay<decltype(d)>& q) {
+            if (q.shared) return q.value;
+            const auto v = hn::Compress(hn::LoadU(d, q.array + k), goesOn);
+            hn::StoreU(v, d, q.array + kept);
             return v;
         };
-        const auto ox = compact(a.ox), oy = compact(a.oy), oz = compact(a.oz);
-        const auto dx = compact(a.dx), dy = compact(a.dy), dz = compact(a.dz);
+        const auto ox = compact(g.ox), oy = compact(g.oy), oz = compact(g.oz);
+        const auto dx = compact(g.dx), dy = compact(g.dy), dz = compact(g.dz);
         const auto nextKept = hn::Compress(next, goesOn);
         StorePosition(d, ox, oy, oz, dx, dy, dz, nextKept, positions, kept);
-        compact(a.epsBase);
-        compact(a.epsSlope);
+        compact(epsBase);
+        compact(epsSlope);
         hn::StoreU(hn::Compress(tFar, goesOn), d, a.tFar + kept);
         hn::StoreU(hn::Compress(t, goesOn), d, a.previous + kept);
         hn::StoreU(nextKept, d, a.t + kept);

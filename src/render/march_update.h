@@ -19,13 +19,25 @@ namespace qjulia::render {
 // Entries every array must hold past `count`: the last vector is loaded and stored whole.
 constexpr std::size_t kLiveRayPadding = 64;
 
-// The live rays, structure-of-arrays. softness and visibility are used only with a penumbra.
+// What every ray of a march has in common, where it does: a pinhole camera's primary rays share
+// their origin and their threshold's base (0), a directional light's shadow rays their direction
+// and their threshold's slope (0). A shared quantity is read from here, and its arrays are
+// neither read nor compacted: a fifth to a third of the update pass's loads and stores.
+struct SharedRayValues {
+    bool origin = false, direction = false, epsBase = false, epsSlope = false;
+    float o[3] = {}, d[3] = {};
+    float base = 0, slope = 0;
+};
+
+// The live rays, structure-of-arrays. softness and visibility are used only with a penumbra;
+// the arrays of a shared quantity are not used at all.
 struct LiveRayArrays {
     float *ox, *oy, *oz, *dx, *dy, *dz;
     float *t, *previous, *tFar, *epsBase, *epsSlope;
     float *softness, *visibility;
     int32_t* steps;   // distance evaluations so far
     uint32_t* index;  // the ray's place in the MarchRequest
+    SharedRayValues shared;
 };
 
 // A ray that left the wavefront this round.

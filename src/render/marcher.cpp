@@ -2,7 +2,9 @@
 #include "src/render/marcher.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "src/render/march_update.h"
 
@@ -50,6 +52,7 @@ struct LiveRays {
     std::vector<int32_t> steps;
     std::vector<uint32_t> index;
     std::size_t count = 0;
+    SharedRayValues shared;  // set before the first push
 
     // Room for n rays; only ever grows, like the batch.
     void reserve(std::size_t n) {
@@ -67,27 +70,63 @@ struct LiveRays {
     void push(const MarchRequest& r, std::size_t i, float detail, double tStart,
               int32_t stepsSoFar) {
         const std::size_t k = count++;
-        ox[k] = float(r.origin[i].x);
-        oy[k] = float(r.origin[i].y);
-        oz[k] = float(r.origin[i].z);
-        dx[k] = float(r.direction[i].x);
-        dy[k] = float(r.direction[i].y);
-        dz[k] = float(r.direction[i].z);
+        if (!shared.origin) {
+            ox[k] = float(r.origin[i].x);
+            oy[k] = float(r.origin[i].y);
+            oz[k] = float(r.origin[i].z);
+        }
+        if (!shared.direction) {
+            dx[k] = float(r.direction[i].x);
+            dy[k] = float(r.direction[i].y);
+            dz[k] = float(r.direction[i].z);
+        }
         t[k] = previous[k] = float(tStart);
         tFar[k] = float(r.tFar[i]);
-        epsBase[k] = float(r.epsBase[i]) * detail;
-        epsSlope[k] = float(r.epsSlope[i]) * detail;
+        if (!shared.epsBase) epsBase[k] = float(r.epsBase[i]) * detail;
+        if (!shared.epsSlope) epsSlope[k] = float(r.epsSlope[i]) * detail;
         softness[k] = r.softness.empty() ? 0.0f : r.softness[i];
         visibility[k] = 1.0f;
         steps[k] = stepsSoFar;
         index[k] = uint32_t(i);
     }
     LiveRayArrays arrays() {
-        return {ox.data(),       oy.data(),       oz.data(),         dx.data(),    dy.data(),
-                dz.data(),       t.data(),        previous.data(),   tFar.data(),  epsBase.data(),
-                epsSlope.data(), softness.data(), visibility.data(), steps.data(), index.data()};
+        return {ox.data(),         oy.data(),      oz.data(),       dx.data(),
+                dy.data(),         dz.data(),      t.data(),        previous.data(),
+                tFar.data(),       epsBase.data(), epsSlope.data(), softness.data(),
+                visibility.data(), steps.data(),   index.data(),    shared};
     }
 };
+
+// Bit for bit, so that -0 and 0 (and NaNs) are told apart: a shared value must be each ray's.
+bool sameBits(double a, double b) {
+    return std::bit_cast<uint64_t>(a) == std::bit_cast<uint64_t>(b);
+}
+bool sameBits(const Vec3<double>& a, const Vec3<double>& b) {
+    return sameBits(a.x, b.x) && sameBits(a.y, b.y) && sameBits(a.z, b.z);
+}
+
+// What all of a request's rays share, as the live rays hold it (the same float conversions as
+// LiveRays::push).
+SharedRayValues sharedValues(const MarchRequest& r, float detail) {
+    SharedRayValues s;
+    const std::size_t n = r.size();
+    if (n == 0) return s;
+    auto same = [n](const auto& values) {
+        for (std::size_t i = 1; i < n; ++i)
+            if (!sameBits(values[i], values[0])) return false;
+        return true;
+    };
+    s.origin = same(r.origin);
+    s.direction = same(r.direction);
+    s.epsBase = same(r.epsBase);
+    s.epsSlope = same(r.epsSlope);
+    s.o[0] = float(r.origin[0].x), s.o[1] = float(r.origin[0].y), s.o[2] = float(r.origin[0].z);
+    s.d[0] = float(r.direction[0].x), s.d[1] = float(r.direction[0].y),
+    s.d[2] = float(r.direction[0].z);
+    s.base = float(r.epsBase[0]) * detail;
+    s.slope = float(r.epsSlope[0]) * detail;
+    return s;
+}
 
 thread_local Batch batch;
 thread_local LiveRays liveRays;
@@ -120,6 +159,7 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
     LiveRays& live = liveRays;
     live.reserve(n);
     live.count = 0;
+    live.shared = sharedValues(rays, float(detail_));
     for (std::size_t i = 0; i < n; ++i) {
         if (!(rays.tFar[i] > rays.tNear[i])) continue;
         live.push(rays, i, float(detail_));
