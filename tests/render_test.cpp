@@ -185,6 +185,43 @@ TEST(Marcher, HitsASolidSetAndSkipsAGraze) {
     EXPECT_FALSE(inside[1]);
 }
 
+// Rays that share their origin and threshold (a pinhole's primary rays), or their direction
+// (a directional light's shadow rays), march exactly as they do among rays that share nothing:
+// the marcher then carries the shared values once (SharedRayValues), which must change nothing.
+TEST(Marcher, SharedOriginsAndDirectionsMarchAsEachRaysOwn) {
+    const PreparedFractal<float> f = classicSlice({-0.2f, 0.8f, 0, 0}, 12);  // thin sheets
+    const Marcher marcher(f, 1.0, 512, Kernel::automatic());
+    std::mt19937 random(20261223);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    MarchRequest fromOnePoint, alongOneDirection;
+    const Vec3<double> eye{0.1, -0.2, 3}, toLight = normalize(Vec3<double>{0.3, 0.5, 1});
+    for (int i = 0; i < 300; ++i) {
+        const Vec3<double> target{unit(random) * 0.6, unit(random) * 0.6, unit(random) * 0.2};
+        fromOnePoint.add(eye, normalize(target - eye), 1, 5, 0, 1e-3);
+        alongOneDirection.add(target - toLight * 2.5, toLight, 0.5, 4.5, 1e-3 * (2 + unit(random)),
+                              0);
+    }
+    int hits = 0;
+    for (const MarchRequest* shared : {&fromOnePoint, &alongOneDirection}) {
+        // The same rays, and one more whose origin, direction and threshold differ from all of
+        // theirs (in sign only, -0 against 0, for the origin), so that nothing is shared.
+        MarchRequest own = *shared;
+        const Vec3<double> o = own.origin[0], d = own.direction[0];
+        own.add({o.x == 0 ? -0.0 : -o.x, o.y, o.z}, {d.y, d.x, d.z}, 1, 5, own.epsBase[0] + 1e-4,
+                own.epsSlope[0] + 1e-4);
+        MarchResult a, b;
+        marcher.march(*shared, a, nullptr);
+        marcher.march(own, b, nullptr);
+        for (std::size_t i = 0; i < shared->size(); ++i) {
+            ASSERT_EQ(a.hit[i], b.hit[i]) << "ray " << i;
+            ASSERT_EQ(a.t[i], b.t[i]) << "ray " << i;
+            ASSERT_EQ(a.steps[i], b.steps[i]) << "ray " << i;
+            hits += a.hit[i];
+        }
+    }
+    EXPECT_GT(hits, 100);
+}
+
 // An occlusion query (placeHits false) finds the same hits, but stops at the first point found
 // inside instead of bisecting back to the surface.
 TEST(Marcher, OcclusionQueriesFindTheSameHitsUnplaced) {

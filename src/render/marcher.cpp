@@ -97,12 +97,13 @@ struct LiveRays {
     }
 };
 
-// Bit for bit, so that -0 and 0 (and NaNs) are told apart: a shared value must be each ray's.
-bool sameBits(double a, double b) {
-    return std::bit_cast<uint64_t>(a) == std::bit_cast<uint64_t>(b);
+// The bits in which a value differs from another: compared bit for bit, so that -0 and 0 (and
+// NaNs) are told apart, since a shared value must be each ray's.
+uint64_t bitsDiffering(double a, double b) {
+    return std::bit_cast<uint64_t>(a) ^ std::bit_cast<uint64_t>(b);
 }
-bool sameBits(const Vec3<double>& a, const Vec3<double>& b) {
-    return sameBits(a.x, b.x) && sameBits(a.y, b.y) && sameBits(a.z, b.z);
+uint64_t bitsDiffering(const Vec3<double>& a, const Vec3<double>& b) {
+    return bitsDiffering(a.x, b.x) | bitsDiffering(a.y, b.y) | bitsDiffering(a.z, b.z);
 }
 
 // What all of a request's rays share, as the live rays hold it (the same float conversions as
@@ -111,9 +112,16 @@ SharedRayValues sharedValues(const MarchRequest& r, float detail) {
     SharedRayValues s;
     const std::size_t n = r.size();
     if (n == 0) return s;
+    // Whole blocks without a branch per ray, which the compiler vectorises, until one differs.
     auto same = [n](const auto& values) {
-        for (std::size_t i = 1; i < n; ++i)
-            if (!sameBits(values[i], values[0])) return false;
+        constexpr std::size_t kBlock = 64;
+        for (std::size_t start = 1; start < n; start += kBlock) {
+            uint64_t differing = 0;
+            const std::size_t end = std::min(n, start + kBlock);
+            for (std::size_t i = start; i < end; ++i)
+                differing |= bitsDiffering(values[i], values[0]);
+            if (differing != 0) return false;
+        }
         return true;
     };
     s.origin = same(r.origin);
