@@ -22,7 +22,7 @@ constexpr std::size_t kLiveRayPadding = 64;
 // What every ray of a march has in common, where it does: a pinhole camera's primary rays share
 // their origin and their threshold's base (0), a directional light's shadow rays their direction
 // and their threshold's slope (0). A shared quantity is read from here, and its arrays are
-// neither read nor compacted: a fifth to a third of the update pass's loads and stores.
+// neither read nor compacted: a quarter to a third of the update pass's loads and stores.
 struct SharedRayValues {
     bool origin = false, direction = false, epsBase = false, epsSlope = false;
     float o[3] = {}, d[3] = {};

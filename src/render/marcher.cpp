@@ -97,6 +97,8 @@ struct LiveRays {
     }
 };
 
+namespace {
+
 // The bits in which a value differs from another: compared bit for bit, so that -0 and 0 (and
 // NaNs) are told apart, since a shared value must be each ray's.
 uint64_t bitsDiffering(double a, double b) {
@@ -135,6 +137,8 @@ SharedRayValues sharedValues(const MarchRequest& r, float detail) {
     s.slope = float(r.epsSlope[0]) * detail;
     return s;
 }
+
+}  // namespace
 
 thread_local Batch batch;
 thread_local LiveRays liveRays;
