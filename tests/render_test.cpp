@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <random>
 #include <vector>
@@ -428,21 +429,26 @@ TEST(MarchUpdate, MatchesTheRulesRayByRay) {
                 }
                 if (kernel == kernels.front()) insideSeen += b.inside;
             }
+            // A ray's own values move with it; shared ones' arrays are left as they were.
+            using Member = std::vector<float> update::Rays::*;
+            auto expectMoved = [&](std::initializer_list<Member> members, bool shared,
+                                   std::size_t k) {
+                for (Member member : members) {
+                    if (shared)
+                        EXPECT_TRUE(std::isnan((work.*member)[k])) << "trial " << trial;
+                    else
+                        EXPECT_EQ((work.*member)[k], (expected.*member)[k]) << "trial " << trial;
+                }
+            };
             for (std::size_t k = 0; k < kept; ++k) {
-                for (auto member : {&update::Rays::t, &update::Rays::previous, &update::Rays::tFar})
-                    ASSERT_EQ((work.*member)[k], (expected.*member)[k]) << "trial " << trial;
-                for (auto member : {&update::Rays::ox, &update::Rays::oy, &update::Rays::oz,
-                                    &update::Rays::epsBase})
-                    if (work.shared.origin)
-                        ASSERT_TRUE(std::isnan((work.*member)[k]));
-                    else
-                        ASSERT_EQ((work.*member)[k], (expected.*member)[k]) << "trial " << trial;
-                for (auto member : {&update::Rays::dx, &update::Rays::dy, &update::Rays::dz,
-                                    &update::Rays::epsSlope})
-                    if (work.shared.direction)
-                        ASSERT_TRUE(std::isnan((work.*member)[k]));
-                    else
-                        ASSERT_EQ((work.*member)[k], (expected.*member)[k]) << "trial " << trial;
+                expectMoved({&update::Rays::t, &update::Rays::previous, &update::Rays::tFar}, false,
+                            k);
+                expectMoved({&update::Rays::ox, &update::Rays::oy, &update::Rays::oz,
+                             &update::Rays::epsBase},
+                            work.shared.origin, k);
+                expectMoved({&update::Rays::dx, &update::Rays::dy, &update::Rays::dz,
+                             &update::Rays::epsSlope},
+                            work.shared.direction, k);
                 ASSERT_EQ(work.steps[k], expected.steps[k]);
                 ASSERT_EQ(work.index[k], expected.index[k]);
                 ASSERT_EQ(x[k], positionAlong(expected.ox[k], expected.t[k], expected.dx[k]));
