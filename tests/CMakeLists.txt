@@ -12,6 +12,7 @@ add_executable(qjulia_tests
     scene_fuzz_test.cpp
     beams_test.cpp
     render_test.cpp
+    marcher_test.cpp
     io_test.cpp
     exr_encoding_test.cpp
     golden_test.cpp
