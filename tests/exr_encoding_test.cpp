@@ -287,10 +287,17 @@ TEST(ZipDeflate, ZlibReadsBackWhatCompress2Writes) {
     EXPECT_EQ(compress2(out, &size, in, 4, 10), Z_STREAM_ERROR);  // zlib's levels end at 9
 }
 
-// The line blocks of a single-part scanline EXR as its offset table finds them: each block's
-// row count and stored size. Reads the file's layout itself, as the format's document gives it.
-std::vector<std::pair<int, std::size_t>> exrBlockSizes(const std::filesystem::path& path,
-                                                       int linesPerBlock) {
+// A single-part scanline EXR as its offset table finds it: the header, and each line block's row
+// count and stored bytes. Reads the file's layout itself, as the format's document gives it.
+struct ExrBlock {
+    int rows;
+    std::string stored;
+};
+struct ExrLayout {
+    std::string header;  // through the null byte that ends the attributes
+    std::vector<ExrBlock> blocks;
+};
+ExrLayout exrLayout(const std::filesystem::path& path, int linesPerBlock) {
     std::ifstream in(path, std::ios::binary);
     const std::string file((std::istreambuf_iterator<char>(in)), {});
     std::size_t at = 8;  // magic number and version
@@ -311,22 +318,41 @@ std::vector<std::pair<int, std::size_t>> exrBlockSizes(const std::filesystem::pa
         }
         at = typeEnd + 5 + std::size_t(size);
     }
+    ExrLayout layout;
+    layout.header = file.substr(0, at);
     const int height = yMax - yMin + 1;
     const int blocks = (height + linesPerBlock - 1) / linesPerBlock;
-    std::vector<std::pair<int, std::size_t>> sizes;
     for (int b = 0; b < blocks; ++b) {
         uint64_t offset = 0;
         std::memcpy(&offset, file.data() + at + 8 * std::size_t(b), 8);
         int32_t size = 0;
         std::memcpy(&size, file.data() + offset + 4, 4);
-        sizes.emplace_back(std::min(linesPerBlock, height - b * linesPerBlock), std::size_t(size));
+        layout.blocks.push_back({std::min(linesPerBlock, height - b * linesPerBlock),
+                                 file.substr(offset + 8, std::size_t(size))});
     }
-    return sizes;
+    return layout;
+}
+
+// A block's bytes as the format's ZIP transform left them: stored raw where deflate could not
+// shrink it, else inflated.
+std::string decodedBlock(const ExrBlock& block, std::size_t rawSize) {
+    if (block.stored.size() == rawSize) return block.stored;
+    std::string raw(rawSize, '\0');
+    uLongf size = uLongf(rawSize);
+    const int status =
+        uncompress(reinterpret_cast<Bytef*>(raw.data()), &size,
+                   reinterpret_cast<const Bytef*>(block.stored.data()), uLong(block.stored.size()));
+    EXPECT_EQ(status, Z_OK);
+    EXPECT_EQ(size, rawSize);
+    return raw;
 }
 
 // However the renderer cuts a frame into bands, the chunk writer makes the same file: a band may
 // end inside a line block, which then waits for the next band's rows. For every compression it
-// writes, with noise in the AOVs so that some blocks stay raw; the file reads back exactly.
+// writes, with noise in the AOVs so that some blocks stay raw: the same header and the same
+// blocks, and the file reads back exactly. Byte for byte where the deflater is reproducible:
+// igzip's streams (ZIP at levels 1 to 4, ZIPS) for one block can differ from run to run here,
+// though they always inflate to the same bytes (docs/architecture.md), libdeflate's cannot.
 TEST(ExrChunks, BandsOfAnyHeightMakeTheSameFile) {
     constexpr int kWidth = 37, kHeight = 150;
     util::Framebuffer fb = smallFramebuffer(kWidth, kHeight);
@@ -361,11 +387,14 @@ TEST(ExrChunks, BandsOfAnyHeightMakeTheSameFile) {
                 ? 16
                 : 1;
         const std::size_t rawBlock = std::size_t(lines) * kWidth * (4 * 2 + 4 * 4);
+        auto rawSize = [&](const ExrBlock& b) {
+            return std::size_t(b.rows) * rawBlock / std::size_t(lines);
+        };
+        const ExrLayout wholeLayout = exrLayout(whole, lines);
         int rawBlocks = 0, smallerBlocks = 0;
-        for (const auto& [rows, size] : exrBlockSizes(whole, lines)) {
-            const std::size_t rawSize = std::size_t(rows) * rawBlock / std::size_t(lines);
-            if (size == rawSize) ++rawBlocks;
-            if (size < rawSize) ++smallerBlocks;
+        for (const ExrBlock& b : wholeLayout.blocks) {
+            if (b.stored.size() == rawSize(b)) ++rawBlocks;
+            if (b.stored.size() < rawSize(b)) ++smallerBlocks;
         }
         EXPECT_GT(rawBlocks, 0);
         if (std::string(compression) == "none")
@@ -394,7 +423,16 @@ TEST(ExrChunks, BandsOfAnyHeightMakeTheSameFile) {
                 }
                 stream.commit();
             }
-            ASSERT_EQ(bytes(banded), bytes(whole));
+            const ExrLayout bandedLayout = exrLayout(banded, lines);
+            ASSERT_EQ(bandedLayout.header, wholeLayout.header);
+            ASSERT_EQ(bandedLayout.blocks.size(), wholeLayout.blocks.size());
+            for (std::size_t k = 0; k < wholeLayout.blocks.size(); ++k)
+                ASSERT_EQ(decodedBlock(bandedLayout.blocks[k], rawSize(bandedLayout.blocks[k])),
+                          decodedBlock(wholeLayout.blocks[k], rawSize(wholeLayout.blocks[k])))
+                    << "block " << k;
+            const bool reproducibleDeflate =
+                std::string(compression) == "none" || std::string(compression) == "zip:6";
+            if (reproducibleDeflate) ASSERT_EQ(bytes(banded), bytes(whole));
         }
         auto in = OIIO::ImageInput::open(whole.string());
         ASSERT_TRUE(in) << OIIO::geterror();
