@@ -103,11 +103,19 @@ HWY_INLINE hn::Vec<D> FourToTheResidue(D d, hn::Vec<D> n) {
 // Records -> outputs for points [0, count) of a chunk whose outputs start at `out`. Returns the
 // useful work: n applications of f for an escape at n, maxIterations inside.
 template <class C, class D>
-HWY_NOINLINE uint64_t Finish(D d, const Constants<D>& k, const Stream<D>& stream,
-                             const DistanceOutputs<hn::TFromD<D>>& out, size_t count) {
+HWY_NOINLINE uint64_t Finish(D d, const Constants<D>& k, const PreparedFractal<hn::TFromD<D>>& f,
+                             const Stream<D>& stream, const DistanceOutputs<hn::TFromD<D>>& out,
+                             size_t count) {
     using T = hn::TFromD<D>;
     using V = hn::Vec<D>;
     const hn::RebindToSigned<D> di;
+    // The smooth count's constants, only for callers that ask for it (the division would be on
+    // every call's path otherwise).
+    V logBailoutHalfInverse = k.zero, inverseLog2Power = k.zero;
+    if (out.smoothIterations) {
+        logBailoutHalfInverse = hn::Set(d, T(0.5) / f.logBailout);
+        inverseLog2Power = hn::Set(d, f.inverseLog2Power);
+    }
     constexpr size_t kMax = HWY_MAX_BYTES / sizeof(T);
     const size_t lanes = hn::Lanes(d);
     uint64_t useful = 0;
@@ -137,9 +145,9 @@ HWY_NOINLINE uint64_t Finish(D d, const Constants<D>& k, const Stream<D>& stream
         const V distance = hn::IfThenElseZero(hn::And(escaped, finite), estimate);
         V smooth = k.zero;
         if (out.smoothIterations) {
-            const V smoothEscaped = hn::NegMulAdd(
-                k.inverseLog2Power, hn::Log2(d, hn::Mul(logR2, k.logBailoutHalfInverse)),
-                hn::Add(iterations, k.one));
+            const V smoothEscaped =
+                hn::NegMulAdd(inverseLog2Power, hn::Log2(d, hn::Mul(logR2, logBailoutHalfInverse)),
+                              hn::Add(iterations, k.one));
             smooth = hn::IfThenElse(escaped, smoothEscaped, k.insideIterations);
         }
         V trap[5];
@@ -239,18 +247,25 @@ HWY_INLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>& s
 // each refill, these loads and multiplies sat on the path between one block and the next. Lanes
 // past the end map (0, 0, 0): a last, partial block reads whole vectors.
 template <class D, size_t kStride>
-HWY_INLINE void MapToSlice(D d, const Constants<D>& k, const hn::TFromD<D>* HWY_RESTRICT x,
-                           const hn::TFromD<D>* HWY_RESTRICT y, const hn::TFromD<D>* HWY_RESTRICT z,
-                           size_t n, hn::TFromD<D> (*mapped)[kStride]) {
+HWY_INLINE void MapToSlice(D d, const Slice<hn::TFromD<D>>& slice,
+                           const hn::TFromD<D>* HWY_RESTRICT x, const hn::TFromD<D>* HWY_RESTRICT y,
+                           const hn::TFromD<D>* HWY_RESTRICT z, size_t n,
+                           hn::TFromD<D> (*mapped)[kStride]) {
     using T = hn::TFromD<D>;
+    using V = hn::Vec<D>;
     constexpr size_t kMax = HWY_MAX_BYTES / sizeof(T);
     const size_t lanes = hn::Lanes(d);
-    auto map = [&](size_t i, hn::Vec<D> px, hn::Vec<D> py, hn::Vec<D> pz) {
+    V origin[4], basis[3][4];
+    for (int c = 0; c < 4; ++c) {
+        origin[c] = hn::Set(d, slice.origin[c]);
+        for (int b = 0; b < 3; ++b) basis[b][c] = hn::Set(d, slice.basis[b][c]);
+    }
+    auto map = [&](size_t i, V px, V py, V pz) {
         for (int c = 0; c < 4; ++c)
-            hn::StoreU(hn::MulAdd(pz, k.basis[2][c],
-                                  hn::MulAdd(py, k.basis[1][c],
-                                             hn::MulAdd(px, k.basis[0][c], k.origin[c]))),
-                       d, mapped[c] + i);
+            hn::StoreU(
+                hn::MulAdd(pz, basis[2][c],
+                           hn::MulAdd(py, basis[1][c], hn::MulAdd(px, basis[0][c], origin[c]))),
+                d, mapped[c] + i);
     };
     size_t i = 0;
     for (; i + lanes <= n; i += lanes)
@@ -432,7 +447,7 @@ HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const 
                 stream.tail[c] = axisOf[c] < 0 ? nullptr : tail[axisOf[c]];
             }
         } else {
-            MapToSlice(d, k, x + start, y + start, z + start, n, mapped);
+            MapToSlice(d, fractal.slice, x + start, y + start, z + start, n, mapped);
         }
         RunChunk<C>(d, k, stream, loops);
         // Finish reads whole vectors: give the lanes past the chunk's end defined values (the
@@ -448,7 +463,7 @@ HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const 
         advance(chunkOut.smoothIterations);
         advance(chunkOut.trapMinNorm);
         for (auto*& p : chunkOut.trapMinPlane) advance(p);
-        useful += Finish<C>(d, k, stream, chunkOut, n);
+        useful += Finish<C>(d, k, fractal, stream, chunkOut, n);
     }
     if (stats) {
         stats->points += count;

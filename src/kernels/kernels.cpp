@@ -22,7 +22,7 @@ namespace qjulia {
 
 namespace kernels {
 
-std::vector<int64_t> simdTargets() {
+const std::vector<int64_t>& simdTargets() {
     // SupportedAndGeneratedTargets uses this translation unit's HWY_TARGETS, which the build
     // defines identically for every kernel file. The CPU does not change: ask once.
     static const std::vector<int64_t> targets = [] {
@@ -239,7 +239,7 @@ void evaluateDistance(const PreparedFractal<T>& fractal, const T* x, const T* y,
         evaluateReference(fractal, x, y, z, count, out, stats);
     } else {
         if (kernel.target != Kernel::kAuto) {
-            const std::vector<int64_t> targets = kernels::simdTargets();
+            const std::vector<int64_t>& targets = kernels::simdTargets();
             if (std::find(targets.begin(), targets.end(), kernel.target) == targets.end())
                 throw MathError("kernel " + kernelName(kernel) +
                                 " is not compiled in or not supported by this CPU");

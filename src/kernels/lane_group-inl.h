@@ -74,22 +74,21 @@ struct Constants {
     using T = hn::TFromD<D>;
     using V = hn::Vec<D>;
     using VI = hn::Vec<hn::RebindToSigned<D>>;
-    V origin[4], basis[3][4];
+    // Only what every call's stepping and Finish use: a call is often a few points (the renderer's
+    // march rounds), and building this was a visible part of it. The slice map and the smooth
+    // count's constants are set where they are needed (MapToSlice, Finish).
     V c[4];   // Julia constant
     V z0[4];  // Mandelbrot start
     T exponent, exponentMinusOne;
     V bailoutSquared, power, powerSquared;
     T stayThreshold[2];  // a lane stays live while |z|^2 <= this; [1] on the last step
     size_t maxIterations;
-    V insideIterations, logBailoutHalfInverse, inverseLog2Power;
+    V insideIterations;
     V zero, one, two, three, four, nine, quarter, infinity;
     V fourToThe16;  // kDeferredFour's periodic rescale
 
     Constants(D d, const PreparedFractal<T>& f) {
-        const Slice<T>& s = f.slice;
         for (int i = 0; i < 4; ++i) {
-            origin[i] = hn::Set(d, s.origin[i]);
-            for (int b = 0; b < 3; ++b) basis[b][i] = hn::Set(d, s.basis[b][i]);
             c[i] = hn::Set(d, f.params.c[i]);
             z0[i] = hn::Set(d, f.params.z0[i]);
         }
@@ -103,8 +102,6 @@ struct Constants {
         powerSquared = hn::Set(d, p * p);
         maxIterations = size_t(f.params.maxIterations);
         insideIterations = hn::Set(d, T(f.params.maxIterations + 1));
-        logBailoutHalfInverse = hn::Set(d, T(0.5) / f.logBailout);
-        inverseLog2Power = hn::Set(d, f.inverseLog2Power);
         zero = hn::Zero(d);
         one = hn::Set(d, T(1));
         two = hn::Set(d, T(2));

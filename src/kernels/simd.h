@@ -23,7 +23,8 @@ QJULIA_DECLARE_SIMD_ENTRY(evaluateMandelbrotF32, float);
 QJULIA_DECLARE_SIMD_ENTRY(evaluateMandelbrotF64, double);
 #undef QJULIA_DECLARE_SIMD_ENTRY
 
-// The HWY_TARGETS bits compiled into the kernels that this CPU supports, best first.
-std::vector<int64_t> simdTargets();
+// The HWY_TARGETS bits compiled into the kernels that this CPU supports, best first: asked once
+// (a pinned kernel checks it on every call, and a copy was an allocation per call).
+const std::vector<int64_t>& simdTargets();
 
 }  // namespace qjulia::kernels
