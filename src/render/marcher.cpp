@@ -33,11 +33,14 @@ struct Batch {
     }
 };
 
+// The estimates of b's first n points, and their iteration counts where `counts` asks for them:
+// marching reads only the estimate, and converting and storing the counts was a part of every
+// round's Finish pass.
 void evaluate(const PreparedFractal<float>& f, Kernel kernel, Batch& b, std::size_t n,
-              KernelStats* stats) {
+              KernelStats* stats, bool counts = false) {
     DistanceOutputs<float> out;
     out.distance = b.distance.data();
-    out.iterations = b.iterations.data();
+    if (counts) out.iterations = b.iterations.data();
     evaluateDistance(f, b.x.data(), b.y.data(), b.z.data(), n, out, kernel, stats);
 }
 
@@ -148,7 +151,7 @@ void Marcher::membership(const std::vector<Vec3<double>>& points, std::vector<ui
     Batch& b = batch;
     b.resize(points.size());
     for (std::size_t i = 0; i < points.size(); ++i) b.set(i, points[i]);
-    evaluate(fractal_, kernel_, b, points.size(), stats);
+    evaluate(fractal_, kernel_, b, points.size(), stats, /*counts=*/true);
     inside.resize(points.size());
     const int32_t insideCount = fractal_.params.maxIterations + 1;
     for (std::size_t i = 0; i < points.size(); ++i) inside[i] = b.iterations[i] == insideCount;
