@@ -4,7 +4,8 @@
 // calls/<formula>/f32/auto/<points> cases time one call on a small batch, as the renderer makes.
 //
 // Points fill the bounding sphere on a regular grid, ordered in 4x2x2 bricks of neighbours as a
-// renderer's packets of rays would be.
+// renderer's packets of rays would be. The quadratic-inside case's grid is a small ball that
+// never escapes: every lane slot is useful and refills are rare, so it times the stepping alone.
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 #include <oneapi/tbb/info.h>
@@ -59,6 +60,9 @@ FractalParams<T> formulaParams(const std::string& formula) {
     if (formula == "quadratic-quaternion") p.derivative = DerivativeMode::Quaternion;
     // Deep orbits, as near the surface of a close-up: where lane compaction pays.
     if (formula == "quadratic-deep") p.maxIterations = 256;
+    // Around the attracting fixed point (1 - sqrt 3) / 2 of z^2 - 1/2, which the ball of
+    // kInsideRadius around the origin (in the pure slice, w = 0) never leaves.
+    if (formula == "quadratic-inside") p.c = {-0.5, 0, 0, 0};
     if (formula == "cubic") {
         p.power = 3;
         p.c = {-0.1, 0.6, 0.2, 0};
@@ -77,7 +81,9 @@ FractalParams<T> formulaParams(const std::string& formula) {
 }
 
 const char* kFormulas[] = {
-    "quadratic", "quadratic-quaternion", "quadratic-deep", "cubic", "power2.5", "mandelbrot"};
+    "quadratic", "quadratic-quaternion", "quadratic-deep", "quadratic-inside", "cubic", "power2.5",
+    "mandelbrot"};
+constexpr double kInsideRadius = 0.1;
 
 // ---- Results shared with the summary ---------------------------------------------------------
 
@@ -97,6 +103,14 @@ void kernelCase(benchmark::State& state, std::string formula, Kernel kernel) {
     {
         std::lock_guard<std::mutex> lock(setupMutex);
         points = brickOrderedPoints(f, gridSize);
+    }
+    if (formula == "quadratic-inside") {
+        // The grid over the bounding sphere, shrunk onto the ball around the origin.
+        const T scale = T(kInsideRadius) / f.bounds.radius;
+        const T center[3] = {f.bounds.center.x, f.bounds.center.y, f.bounds.center.z};
+        std::vector<T>* axes[3] = {&points.x, &points.y, &points.z};
+        for (int a = 0; a < 3; ++a)
+            for (T& v : *axes[a]) v = (v - center[a]) * scale;
     }
     const std::size_t n = points.x.size();
     std::vector<T> distance(n);
