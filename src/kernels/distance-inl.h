@@ -139,7 +139,10 @@ HWY_NOINLINE uint64_t Finish(D d, const Constants<D>& k, const PreparedFractal<h
         if constexpr (C::kDeferredFour) d2 = hn::Mul(d2, FourToTheResidue(d, n));
         const auto escaped = hn::Gt(r2, k.bailoutSquared);
         const V iterations = hn::IfThenElse(escaped, n, k.insideIterations);
-        const V logR2 = hn::Log(d, hn::IfThenElse(escaped, r2, k.one));
+        // Highway's Log without its rescaling of subnormal inputs, which it skips bit for bit
+        // for normal ones: the input is an escaped |z|^2, above the bailout's square > 1, or 1.
+        const V logR2 =
+            hn::impl::Log<D, V, /*kAllowSubnormals=*/false>(d, hn::IfThenElse(escaped, r2, k.one));
         const auto finite = hn::Lt(d2, k.infinity);
         const V estimate = hn::Mul(hn::Mul(k.quarter, hn::Sqrt(hn::Div(r2, d2))), logR2);
         const V distance = hn::IfThenElseZero(hn::And(escaped, finite), estimate);
