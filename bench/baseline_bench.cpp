@@ -89,12 +89,17 @@ uint64_t plainScalar(const StandardCase& s, float* distance, uint64_t* slots) {
 
 // Compiled for AVX-512 whatever the build's flags, and called only where the CPU has it. The
 // vectors never cross a function this file does not compile so: hence no ABI warning matters.
+// (Clang has no `#pragma GCC target`: there each function says so.)
+#if defined(__clang__)
+#define QJULIA_AVX512 __attribute__((target("avx512f,avx512dq")))
+#else
 #pragma GCC push_options
 #pragma GCC target("avx512f,avx512dq")
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // in GCC 12's own AVX-512 headers
 #define QJULIA_AVX512
+#endif
 
 // Cephes' logf: the exponent and mantissa apart, the mantissa in [sqrt(1/2), sqrt(2)), a
 // polynomial of degree 9.
@@ -203,8 +208,10 @@ QJULIA_AVX512 uint64_t avx512Intrinsics(const StandardCase& s, float* distance, 
     return useful;
 }
 
+#if !defined(__clang__)
 #pragma GCC diagnostic pop
 #pragma GCC pop_options
+#endif
 
 // ---- The cases
 // -------------------------------------------------------------------------------------

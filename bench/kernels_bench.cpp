@@ -241,9 +241,9 @@ void printKernelSummary() {
                 kernelStart,
                 (kernelEnd == std::string::npos ? key.size() : kernelEnd) - kernelStart, "scalar");
         }
-        auto ratio = [&](const auto& base) {
+        auto ratio = [&, rate = m.rate](const auto& base) {
             return base != results.end() && base->second.rate > 0
-                       ? fmt::format("{:.1f}x", m.rate / base->second.rate)
+                       ? fmt::format("{:.1f}x", rate / base->second.rate)
                        : std::string("-");
         };
         const bool standard = key.rfind("julia/quadratic/f32/", 0) == 0 ||
