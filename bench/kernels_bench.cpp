@@ -63,6 +63,12 @@ FractalParams<T> formulaParams(const std::string& formula) {
     // Around the attracting fixed point (1 - sqrt 3) / 2 of z^2 - 1/2, which the ball of
     // kInsideRadius around the origin (in the pure slice, w = 0) never leaves.
     if (formula == "quadratic-inside") p.c = {-0.5, 0, 0, 0};
+    // The classic slice w + x i + y j, as scenes/default.toml: no orbit has a k component.
+    if (formula == "quadratic-classic") {
+        p.slice.basis[0] = Quaternion<T>::one();
+        p.slice.basis[1] = Quaternion<T>::i();
+        p.slice.basis[2] = Quaternion<T>::j();
+    }
     if (formula == "cubic") {
         p.power = 3;
         p.c = {-0.1, 0.6, 0.2, 0};
@@ -80,9 +86,9 @@ FractalParams<T> formulaParams(const std::string& formula) {
     return p;
 }
 
-const char* kFormulas[] = {
-    "quadratic", "quadratic-quaternion", "quadratic-deep", "quadratic-inside", "cubic", "power2.5",
-    "mandelbrot"};
+const char* kFormulas[] = {"quadratic",      "quadratic-classic", "quadratic-quaternion",
+                           "quadratic-deep", "quadratic-inside",  "cubic",
+                           "power2.5",       "mandelbrot"};
 constexpr double kInsideRadius = 0.1;
 
 // ---- Results shared with the summary ---------------------------------------------------------

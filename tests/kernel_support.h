@@ -66,6 +66,13 @@ std::vector<FormulaCase<T>> formulaCases() {
     cases.push_back({"julia2-scalar-deep",
                      julia(2, DerivativeMode::Scalar, std::is_same_v<T, float> ? 24 : 64), 0.15,
                      0.025});
+    // The classic slice w + x i + y j with c = a + b i: no orbit has a k component, and the SIMD
+    // kernels step three components (Config::kNoK).
+    FractalParams<T> classic = julia(2, DerivativeMode::Scalar, 12);
+    classic.slice.basis[0] = Quaternion<T>::one();
+    classic.slice.basis[1] = Quaternion<T>::i();
+    classic.slice.basis[2] = Quaternion<T>::j();
+    cases.push_back({"julia2-scalar-classic-slice", classic});
     cases.push_back({"julia2-quaternion", julia(2, DerivativeMode::Quaternion, 12)});
     FractalParams<T> cubic = julia(3, DerivativeMode::Scalar, 10);
     cubic.c = {-0.1, 0.6, 0.2, 0};

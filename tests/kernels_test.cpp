@@ -241,6 +241,49 @@ TEST(KernelBatches, ResultsDoNotDependOnTheBatch) {
     }
 }
 
+// Where no point of the slice and no component of c has a k part, z's k stays 0 through z^2 + c
+// and the kernels step three components instead of four (lane_group-inl.h, Config::kNoK). The
+// results are bit for bit the four-component step's: on the plane x = 0 the slice w + x i + y j
+// (three components) and the same slice with a trace of k on its x axis (four, mapped) give
+// every point the same 4D value.
+TYPED_TEST(KernelAgreement, OrbitsWithoutKAreTheFourComponentStepBitForBit) {
+    using T = TypeParam;
+    for (int iterations : {12, 40}) {  // 40: past the deferred factor four's rescales
+        FractalParams<T> threeComponents;
+        threeComponents.maxIterations = iterations;
+        threeComponents.slice.basis[0] = Quaternion<T>::one();
+        threeComponents.slice.basis[1] = Quaternion<T>::i();
+        threeComponents.slice.basis[2] = Quaternion<T>::j();
+        FractalParams<T> fourComponents = threeComponents;
+        fourComponents.slice.basis[0] = {T(1), T(0), T(0), T(1e-30)};
+        const PreparedFractal<T> a = prepareFractal(threeComponents);
+        const PreparedFractal<T> b = prepareFractal(fourComponents);
+        ASSERT_NE(b.slice.basis[0][3], T(0));
+        testing::PointSet<T> plane;  // x = 0: past one chunk, ending in a partial vector
+        for (int i = 0; i < 97; ++i)
+            for (int j = 0; j < 89; ++j)
+                plane.add(T(0), T(-1.4) + T(2.8) * T(i) / T(96), T(-1.4) + T(2.8) * T(j) / T(88));
+        std::vector<Kernel> kernels = availableSimdKernels();
+        std::size_t escaped = 0, inside = 0;
+        for (Kernel kernel : kernels) {
+            SCOPED_TRACE(kernelName(kernel) + " at " + std::to_string(iterations) + " iterations");
+            const Results<T> three = evaluateAll(a, plane, kernel);
+            const Results<T> four = evaluateAll(b, plane, kernel);
+            for (std::size_t i = 0; i < plane.size(); ++i) {
+                ASSERT_EQ(three.iterations[i], four.iterations[i]) << "point " << i;
+                ASSERT_EQ(three.distance[i], four.distance[i]) << "point " << i;
+                ASSERT_EQ(three.smooth[i], four.smooth[i]) << "point " << i;
+                ASSERT_EQ(three.trapNorm[i], four.trapNorm[i]) << "point " << i;
+                for (int t = 0; t < 4; ++t)
+                    ASSERT_EQ(three.trapPlane[t][i], four.trapPlane[t][i]) << "point " << i;
+                (three.iterations[i] > iterations ? inside : escaped) += 1;
+            }
+        }
+        EXPECT_GT(escaped, 0u);  // both kinds of orbit are compared
+        EXPECT_GT(inside, 0u);
+    }
+}
+
 TEST(KernelSelection, NamesParseAndRoundTrip) {
     Kernel k;
     ASSERT_TRUE(parseKernel("scalar", k));

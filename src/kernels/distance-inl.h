@@ -475,6 +475,16 @@ HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const 
     }
 }
 
+// Whether every orbit of a Julia set keeps a k component of 0 (Config::kNoK): c has none, and the
+// slice maps no point off the w, i, j subspace. For finite points: the mapped k of a point is
+// then +-0 (an infinite coordinate times a zero basis entry would be NaN).
+template <class T>
+bool OrbitsAvoidK(const PreparedFractal<T>& f) {
+    const Slice<T>& s = f.slice;
+    return f.params.c[3] == T(0) && s.origin[3] == T(0) && s.basis[0][3] == T(0) &&
+           s.basis[1][3] == T(0) && s.basis[2][3] == T(0);
+}
+
 // Picks the compile-time configuration that matches the parameters.
 template <class D, bool kMandelbrot>
 HWY_INLINE void RunFormula(D d, const PreparedFractal<hn::TFromD<D>>& fractal,
@@ -487,6 +497,12 @@ HWY_INLINE void RunFormula(D d, const PreparedFractal<hn::TFromD<D>>& fractal,
                        out.trapMinPlane[2] || out.trapMinPlane[3];
     const int power = p.power == 2 ? 2 : (p.power == 3 ? 3 : 0);
     auto go = [&](auto config) { Run<decltype(config)>(d, fractal, x, y, z, count, out, stats); };
+    if constexpr (!kMandelbrot) {
+        if (power == 2 && !quaternion && OrbitsAvoidK(fractal)) {
+            if (traps) return go(Config<false, 2, false, true, true>{});
+            return go(Config<false, 2, false, false, true>{});
+        }
+    }
 #define QJULIA_POWER_CASE(P)                                            \
     if (power == P) {                                                   \
         if (quaternion) {                                               \

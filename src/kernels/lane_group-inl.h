@@ -34,7 +34,9 @@ namespace hn = hwy::HWY_NAMESPACE;
 constexpr bool kDeferredFourTarget = HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL;
 
 // kPower: 2 or 3 for the exact products, 0 for the general polar form.
-template <bool kMandelbrot_, int kPower_, bool kQuaternionDerivative_, bool kTraps_>
+// kNoK: z^2 + c with a scalar z' whose orbits all have a k component of 0 (OrbitsAvoidK).
+template <bool kMandelbrot_, int kPower_, bool kQuaternionDerivative_, bool kTraps_,
+          bool kNoK_ = false>
 struct Config {
     // A scalar |z'| (one vector) stays frozen in finished lanes, so it is its own record: a blend
     // per step either way, but one live vector fewer per group, and four groups' state is more
@@ -61,6 +63,15 @@ struct Config {
     // four groups' state, and two copies of its step made it 5% slower, so each of its steps
     // tests for both events.
     static constexpr bool kCommonSteps = !kMandelbrot_;
+    // Where every point of the slice and c have no k component, z's k stays 0 through z^2 + c
+    // (its update is 2 w k + 0), so a step computes three components instead of four: one
+    // multiply-add fewer in the update and one multiply in |z|^2, and four groups' z take 4
+    // registers fewer. The classic slice w + x i + y j with c = a + b i is the common case. The
+    // results are bit for bit those of the four-component step: k is +-0 there, its square +0,
+    // and x + +0 == x for the non-negative partial sums of |z|^2.
+    static constexpr bool kNoK = kNoK_;
+    static_assert(!kNoK || (kPower_ == 2 && !kMandelbrot_ && !kQuaternionDerivative_));
+    static constexpr int kComponents = kNoK ? 3 : 4;
     static constexpr bool kMandelbrot = kMandelbrot_;
     static constexpr int kPower = kPower_;
     static constexpr bool kQuaternionDerivative = kQuaternionDerivative_;
@@ -259,7 +270,12 @@ HWY_INLINE void Test(LaneGroup<D>& g, hn::Vec<D> threshold) {
     // |z|^2 into the live lanes. AVX-512 merges it there in each operation, others blend once.
     if constexpr (C::kPairwiseNorm) {
         const V low = hn::MulAdd(g.z[0], g.z[0], hn::Mul(g.z[1], g.z[1]));
-        const V high = hn::MulAdd(g.z[2], g.z[2], hn::Mul(g.z[3], g.z[3]));
+        // kNoK: z2^2 as a multiply-add of 0, which rounds as the product does (z2^2 + 0 is z2^2
+        // for z2^2 >= 0), and which no compiler fuses with the add below: a plain product would
+        // let GCC's FP contraction make z0^2 + z1^2 + z2^2 one multiply-add on the targets whose
+        // add is unmasked, and round differently from the four-component step.
+        const V high = C::kNoK ? hn::MulAdd(g.z[2], g.z[2], hn::Zero(hn::DFromV<V>()))
+                               : hn::MulAdd(g.z[2], g.z[2], hn::Mul(g.z[3], g.z[3]));
         if constexpr (kMaskedNative<V>) {
             g.r2 = AddWhere(live, low, high, g.r2);
         } else {
@@ -338,8 +354,8 @@ HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g) {
             }
         }
         zp[0] = hn::MulAdd(twoW, g.z[0], hn::Sub(c[0], r2));
-        for (int i = 1; i < 4; ++i) zp[i] = hn::MulAdd(twoW, g.z[i], c[i]);
-        for (int i = 0; i < 4; ++i) g.z[i] = zp[i];
+        for (int i = 1; i < C::kComponents; ++i) zp[i] = hn::MulAdd(twoW, g.z[i], c[i]);
+        for (int i = 0; i < C::kComponents; ++i) g.z[i] = zp[i];  // kNoK: z[3] stays 0
     } else {
         if constexpr (C::kPower == 3) {
             const V twoW = hn::Add(g.z[0], g.z[0]);
