@@ -241,15 +241,20 @@ TEST(KernelBatches, ResultsDoNotDependOnTheBatch) {
     }
 }
 
-// Where no point of the slice and no component of c has a k part, z's k stays 0 through z^2 + c
-// and the kernels step three components instead of four (lane_group-inl.h, Config::kNoK). The
+// Where no point of the slice and neither Julia's c nor Mandelbrot's z_0 has a k part, z's k
+// stays 0 through z^2 + c and the kernels step three components instead of four
+// (lane_group-inl.h, Config::kNoK; the Mandelbrot cases of formulaCases take that path too). The
 // results are bit for bit the four-component step's: on the plane x = 0 the slice w + x i + y j
 // (three components) and the same slice with a trace of k on its x axis (four, mapped) give
 // every point the same 4D value.
 TYPED_TEST(KernelAgreement, OrbitsWithoutKAreTheFourComponentStepBitForBit) {
     using T = TypeParam;
-    for (int iterations : {12, 40}) {  // 40: past the deferred factor four's rescales
+    // 40 iterations: past the deferred factor four's rescales (Julia sets).
+    for (const auto& [formula, iterations] :
+         {std::pair{FractalFormula::Julia, 12}, std::pair{FractalFormula::Julia, 40},
+          std::pair{FractalFormula::Mandelbrot, 12}}) {
         FractalParams<T> threeComponents;
+        threeComponents.formula = formula;
         threeComponents.maxIterations = iterations;
         threeComponents.slice.basis[0] = Quaternion<T>::one();
         threeComponents.slice.basis[1] = Quaternion<T>::i();
@@ -266,7 +271,9 @@ TYPED_TEST(KernelAgreement, OrbitsWithoutKAreTheFourComponentStepBitForBit) {
         std::vector<Kernel> kernels = availableSimdKernels();
         std::size_t escaped = 0, inside = 0;
         for (Kernel kernel : kernels) {
-            SCOPED_TRACE(kernelName(kernel) + " at " + std::to_string(iterations) + " iterations");
+            SCOPED_TRACE(kernelName(kernel) +
+                         (formula == FractalFormula::Julia ? " Julia" : " Mandelbrot") + " at " +
+                         std::to_string(iterations) + " iterations");
             const Results<T> three = evaluateAll(a, plane, kernel);
             const Results<T> four = evaluateAll(b, plane, kernel);
             for (std::size_t i = 0; i < plane.size(); ++i) {

@@ -475,13 +475,15 @@ HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const 
     }
 }
 
-// Whether every orbit of a Julia set keeps a k component of 0 (Config::kNoK): c has none, and the
-// slice maps no point off the w, i, j subspace. For finite points: the mapped k of a point is
-// then +-0 (an infinite coordinate times a zero basis entry would be NaN).
-template <class T>
+// Whether every orbit of z^2 + c keeps a k component of 0 (Config::kNoK): the slice maps no point
+// off the w, i, j subspace, and the formula's fixed quaternion (Julia's c, Mandelbrot's z_0) has
+// no k either. For finite points: the mapped k of a point is then +-0 (an infinite coordinate
+// times a zero basis entry would be NaN).
+template <bool kMandelbrot, class T>
 bool OrbitsAvoidK(const PreparedFractal<T>& f) {
     const Slice<T>& s = f.slice;
-    return f.params.c[3] == T(0) && s.origin[3] == T(0) && s.basis[0][3] == T(0) &&
+    const T fixedK = kMandelbrot ? f.params.z0[3] : f.params.c[3];
+    return fixedK == T(0) && s.origin[3] == T(0) && s.basis[0][3] == T(0) &&
            s.basis[1][3] == T(0) && s.basis[2][3] == T(0);
 }
 
@@ -497,11 +499,9 @@ HWY_INLINE void RunFormula(D d, const PreparedFractal<hn::TFromD<D>>& fractal,
                        out.trapMinPlane[2] || out.trapMinPlane[3];
     const int power = p.power == 2 ? 2 : (p.power == 3 ? 3 : 0);
     auto go = [&](auto config) { Run<decltype(config)>(d, fractal, x, y, z, count, out, stats); };
-    if constexpr (!kMandelbrot) {
-        if (power == 2 && !quaternion && OrbitsAvoidK(fractal)) {
-            if (traps) return go(Config<false, 2, false, true, true>{});
-            return go(Config<false, 2, false, false, true>{});
-        }
+    if (power == 2 && !quaternion && OrbitsAvoidK<kMandelbrot>(fractal)) {
+        if (traps) return go(Config<kMandelbrot, 2, false, true, true>{});
+        return go(Config<kMandelbrot, 2, false, false, true>{});
     }
 #define QJULIA_POWER_CASE(P)                                            \
     if (power == P) {                                                   \

@@ -63,14 +63,15 @@ struct Config {
     // four groups' state, and two copies of its step made it 5% slower, so each of its steps
     // tests for both events.
     static constexpr bool kCommonSteps = !kMandelbrot_;
-    // Where every point of the slice and c have no k component, z's k stays 0 through z^2 + c
-    // (its update is 2 w k + 0), so a step computes three components instead of four: one
-    // multiply-add fewer in the update and one multiply in |z|^2, and four groups' z take 4
-    // registers fewer. The classic slice w + x i + y j with c = a + b i is the common case. The
+    // Where neither the slice's points nor the formula's fixed quaternion (Julia's c,
+    // Mandelbrot's z_0) have a k component, z's k stays 0 through z^2 + c (its update is
+    // 2 w k + 0), so a step computes three components instead of four: one multiply-add fewer in
+    // the update and one multiply in |z|^2, and four groups' z (and Mandelbrot's per-lane c)
+    // take 4 registers fewer each. The classic slice w + x i + y j is the common case. The
     // results are bit for bit those of the four-component step: k is +-0 there, its square +0,
     // and x + +0 == x for the non-negative partial sums of |z|^2.
     static constexpr bool kNoK = kNoK_;
-    static_assert(!kNoK || (kPower_ == 2 && !kMandelbrot_ && !kQuaternionDerivative_));
+    static_assert(!kNoK || (kPower_ == 2 && !kQuaternionDerivative_));
     static constexpr int kComponents = kNoK ? 3 : 4;
     static constexpr bool kMandelbrot = kMandelbrot_;
     static constexpr int kPower = kPower_;
