@@ -64,11 +64,7 @@ FractalParams<T> formulaParams(const std::string& formula) {
     // kInsideRadius around the origin (in the pure slice, w = 0) never leaves.
     if (formula == "quadratic-inside") p.c = {-0.5, 0, 0, 0};
     // The classic slice w + x i + y j, as scenes/default.toml: no orbit has a k component.
-    if (formula == "quadratic-classic") {
-        p.slice.basis[0] = Quaternion<T>::one();
-        p.slice.basis[1] = Quaternion<T>::i();
-        p.slice.basis[2] = Quaternion<T>::j();
-    }
+    if (formula == "quadratic-classic") p.slice = Slice<T>::classic();
     if (formula == "cubic") {
         p.power = 3;
         p.c = {-0.1, 0.6, 0.2, 0};
@@ -79,9 +75,7 @@ FractalParams<T> formulaParams(const std::string& formula) {
     }
     if (formula == "mandelbrot") {
         p.formula = FractalFormula::Mandelbrot;
-        p.slice.basis[0] = Quaternion<T>::one();
-        p.slice.basis[1] = Quaternion<T>::i();
-        p.slice.basis[2] = Quaternion<T>::j();
+        p.slice = Slice<T>::classic();
     }
     return p;
 }

@@ -37,9 +37,7 @@ shadows = false
     FractalParams<float> params;
     params.c = {-0.2f, 0.8f, 0, 0};
     params.maxIterations = 8;
-    params.slice.basis[0] = Quaternion<float>::one();
-    params.slice.basis[1] = Quaternion<float>::i();
-    params.slice.basis[2] = Quaternion<float>::j();
+    params.slice = Slice<float>::classic();
     const PreparedFractal<float> f = prepareFractal(params);
     const Camera camera(scene.camera, 48, 48);
     const Vec3<double> center{f.bounds.center.x, f.bounds.center.y, f.bounds.center.z};

@@ -69,9 +69,7 @@ std::vector<FormulaCase<T>> formulaCases() {
     // The classic slice w + x i + y j with c = a + b i: no orbit has a k component, and the SIMD
     // kernels step three components (Config::kNoK).
     FractalParams<T> classic = julia(2, DerivativeMode::Scalar, 12);
-    classic.slice.basis[0] = Quaternion<T>::one();
-    classic.slice.basis[1] = Quaternion<T>::i();
-    classic.slice.basis[2] = Quaternion<T>::j();
+    classic.slice = Slice<T>::classic();
     cases.push_back({"julia2-scalar-classic-slice", classic});
     cases.push_back({"julia2-quaternion", julia(2, DerivativeMode::Quaternion, 12)});
     FractalParams<T> cubic = julia(3, DerivativeMode::Scalar, 10);
@@ -87,9 +85,7 @@ std::vector<FormulaCase<T>> formulaCases() {
     FractalParams<T> mandel = julia(2, DerivativeMode::Scalar, 12);
     mandel.formula = FractalFormula::Mandelbrot;
     // The (w, x, y) slice: the complex Mandelbrot set times a third axis.
-    mandel.slice.basis[0] = Quaternion<T>::one();
-    mandel.slice.basis[1] = Quaternion<T>::i();
-    mandel.slice.basis[2] = Quaternion<T>::j();
+    mandel.slice = Slice<T>::classic();
     cases.push_back({"mandelbrot2-scalar", mandel});
     mandel.derivative = DerivativeMode::Quaternion;
     cases.push_back({"mandelbrot2-quaternion", mandel});

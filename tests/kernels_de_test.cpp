@@ -241,6 +241,24 @@ TEST(DistanceEstimate, SimdGradientIsTheReferenceGradient) {
 
 // ---- Slices and 4D rotations -----------------------------------------------------------------
 
+// The classic slice is the complex plane times j, and z^2 + c with a complex c never leaves it:
+// the k part of z^2 is 2 w k + (x y - y x), exactly 0 when k is (the two products round alike).
+TEST(Slice, ClassicSliceOrbitsOfComplexConstantsHaveNoK) {
+    testing::Random<double> rng(804);
+    const Slice<double> classic = Slice<double>::classic();
+    for (int trial = 0; trial < 200; ++trial) {
+        const Vec3<double> p{rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5),
+                             rng.uniform(-1.5, 1.5)};
+        Quaternion<double> z = classic.map(p);
+        ASSERT_EQ(z, (Quaternion<double>{p.x, p.y, p.z, 0}));
+        const Quaternion<double> c{rng.uniform(-1, 1), rng.uniform(-1, 1), 0, 0};
+        for (int n = 0; n < 12 && normSquared(z) <= 4; ++n) {
+            z = z * z + c;
+            ASSERT_EQ(z[3], 0.0) << trial << " " << n;
+        }
+    }
+}
+
 // Conjugation q -> u q u* is an automorphism of the quaternions: (u z u*)^p = u z^p u*. So the
 // Julia set of u c u*, seen through the slice rotated by (u, u*), is the unrotated one.
 TEST(SliceRotation, RotatedSliceOfRotatedSetEqualsUnrotated) {

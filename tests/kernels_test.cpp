@@ -205,9 +205,7 @@ TYPED_TEST(KernelAgreement, ScalarDerivativeEqualsQuaternionDerivativeForJulia) 
 TEST(KernelBatches, ResultsDoNotDependOnTheBatch) {
     using T = float;
     FractalParams<T> pure, axisPermuted, tilted;
-    axisPermuted.slice.basis[0] = Quaternion<T>::one();  // x + y i + z j, read in place
-    axisPermuted.slice.basis[1] = Quaternion<T>::i();
-    axisPermuted.slice.basis[2] = Quaternion<T>::j();
+    axisPermuted.slice = Slice<T>::classic();    // x + y i + z j, read in place
     tilted.slice.basis[0] = {0.6f, 0.8f, 0, 0};  // mapped
     tilted.slice.basis[1] = {0, 0, 1, 0};
     tilted.slice.basis[2] = {0, 0, 0, 1};
@@ -256,9 +254,7 @@ TYPED_TEST(KernelAgreement, OrbitsWithoutKAreTheFourComponentStepBitForBit) {
         FractalParams<T> threeComponents;
         threeComponents.formula = formula;
         threeComponents.maxIterations = iterations;
-        threeComponents.slice.basis[0] = Quaternion<T>::one();
-        threeComponents.slice.basis[1] = Quaternion<T>::i();
-        threeComponents.slice.basis[2] = Quaternion<T>::j();
+        threeComponents.slice = Slice<T>::classic();
         FractalParams<T> fourComponents = threeComponents;
         fourComponents.slice.basis[0] = {T(1), T(0), T(0), T(1e-30)};
         const PreparedFractal<T> a = prepareFractal(threeComponents);

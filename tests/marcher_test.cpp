@@ -23,9 +23,7 @@ PreparedFractal<float> classicSlice(const Quaternion<float>& c, int maxIteration
     FractalParams<float> params;
     params.c = c;
     params.maxIterations = maxIterations;
-    params.slice.basis[0] = Quaternion<float>::one();
-    params.slice.basis[1] = Quaternion<float>::i();
-    params.slice.basis[2] = Quaternion<float>::j();
+    params.slice = Slice<float>::classic();
     return prepareFractal(params);
 }
 

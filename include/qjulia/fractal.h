@@ -34,6 +34,16 @@ struct Slice {
     Quaternion<T> origin{0, 0, 0, 0};
     Quaternion<T> basis[3] = {Quaternion<T>::i(), Quaternion<T>::j(), Quaternion<T>::k()};
 
+    // The slice q = x + y i + z j: the complex plane times the j axis. For z^2 + c with a
+    // complex c (or the Mandelbrot set's z_0 on it) no orbit gets a k component.
+    static Slice classic() {
+        Slice s;
+        s.basis[0] = Quaternion<T>::one();
+        s.basis[1] = Quaternion<T>::i();
+        s.basis[2] = Quaternion<T>::j();
+        return s;
+    }
+
     Quaternion<T> map(const Vec3<T>& p) const {
         return origin + basis[0] * p.x + basis[1] * p.y + basis[2] * p.z;
     }
