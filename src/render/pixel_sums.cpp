@@ -103,35 +103,78 @@ void PixelSums::storeMattes(const Context& c, std::size_t p, std::size_t o,
     }
 }
 
-void storeOnlySample(const RaySet& rays, const Shaded& shaded, std::size_t i, std::size_t o,
-                     Framebuffer& fb) {
-    // Each value as a sum from zero gives it: 0 + v (which turns -0 into +0), then float.
-    auto summed = [](auto v) { return float(decltype(v)(0) + v); };
-    const Color& color = shaded.color[i];
-    for (int a = 0; a < 3; ++a) fb.rgba[4 * o + a] = summed(color[a]);
-    fb.rgba[4 * o + 3] = summed(shaded.alpha[i]);
-    // A miss adds nothing to the sums of the surface AOVs.
-    const bool hit = rays.id[i] != 0;
-    for (int a = 0; a < 3; ++a) {
-        if (!fb.normal.empty()) fb.normal[3 * o + a] = hit ? summed(rays.normal[i][a]) : 0.0f;
-        if (!fb.albedo.empty()) fb.albedo[3 * o + a] = hit ? summed(rays.albedo[i][a]) : 0.0f;
+namespace {
+
+// Framebuffer pixel of each ray of a pass, from its image coordinates.
+struct PixelOffsets {
+    const PassPixels& pixels;
+    std::size_t width;
+    std::size_t operator()(std::size_t i) const {
+        return std::size_t(pixels.y[i] - pixels.cropY0) * width +
+               std::size_t(pixels.x[i] - pixels.cropX0);
     }
-    if (!fb.shadow.empty()) fb.shadow[o] = hit ? summed(shaded.shadow[i]) : 0.0f;
-    if (!fb.ao.empty()) fb.ao[o] = hit ? summed(shaded.ao[i]) : 0.0f;
-    if (!fb.samples.empty()) fb.samples[o] = 1.0f;
-    storeFirstSample(rays, i, o, fb);
+};
+
+// Each value as a sum from zero gives it: 0 + v (which turns -0 into +0), then float.
+template <typename V>
+float summed(V v) {
+    return float(V(0) + v);
 }
 
-void storeFirstSample(const RaySet& rays, std::size_t i, std::size_t o, Framebuffer& fb) {
-    const bool hit = rays.id[i] != 0;
-    if (!fb.steps.empty()) fb.steps[o] = float(rays.steps[i]);
-    if (!fb.id.empty()) fb.id[o] = float(rays.id[i]);
-    if (!fb.depth.empty()) fb.depth[o] = hit ? float(rays.t[i]) : util::kMissDepth;
-    for (int a = 0; a < 3; ++a)
-        if (!fb.position.empty()) fb.position[3 * o + a] = hit ? float(rays.point[i][a]) : 0;
-    if (!fb.iterations.empty()) fb.iterations[o] = hit ? rays.smooth[i] : 0;
-    for (int a = 0; a < 2; ++a)
-        if (!fb.uv.empty()) fb.uv[2 * o + a] = hit ? rays.uv[i][a] : 0;
+}  // namespace
+
+// Buffer by buffer, each a loop over the pass's rays: a pixel at a time, testing every buffer
+// and calling per pixel cost more than the stores themselves (docs/performance.md).
+void storeOnlySamples(const RaySet& rays, const Shaded& shaded, const PassPixels& pixels,
+                      Framebuffer& fb) {
+    const std::size_t n = rays.size();
+    const PixelOffsets pixelOf{pixels, std::size_t(fb.width)};
+    float* rgba = fb.rgba.data();
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t o = pixelOf(i);
+        const Color& color = shaded.color[i];
+        for (int a = 0; a < 3; ++a) rgba[4 * o + a] = summed(color[a]);
+        rgba[4 * o + 3] = summed(shaded.alpha[i]);
+    }
+    // A miss adds nothing to the sums of the surface AOVs.
+    auto storeHits = [&](util::PixelBuffer& buffer, int channels, auto&& value) {
+        if (buffer.empty()) return;
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::size_t o = pixelOf(i);
+            const bool hit = rays.id[i] != 0;
+            for (int a = 0; a < channels; ++a)
+                buffer[std::size_t(channels) * o + a] = hit ? value(i, a) : 0.0f;
+        }
+    };
+    storeHits(fb.normal, 3, [&](std::size_t i, int a) { return summed(rays.normal[i][a]); });
+    storeHits(fb.albedo, 3, [&](std::size_t i, int a) { return summed(rays.albedo[i][a]); });
+    storeHits(fb.shadow, 1, [&](std::size_t i, int) { return summed(shaded.shadow[i]); });
+    storeHits(fb.ao, 1, [&](std::size_t i, int) { return summed(shaded.ao[i]); });
+    if (!fb.samples.empty())
+        for (std::size_t i = 0; i < n; ++i) fb.samples[pixelOf(i)] = 1.0f;
+    storeFirstSamples(rays, pixels, fb);
+}
+
+void storeFirstSamples(const RaySet& rays, const PassPixels& pixels, Framebuffer& fb) {
+    const std::size_t n = rays.size();
+    const PixelOffsets pixelOf{pixels, std::size_t(fb.width)};
+    auto store = [&](util::PixelBuffer& buffer, int channels, auto&& value) {
+        if (buffer.empty()) return;
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::size_t o = pixelOf(i);
+            for (int a = 0; a < channels; ++a)
+                buffer[std::size_t(channels) * o + a] = value(i, a, rays.id[i] != 0);
+        }
+    };
+    store(fb.steps, 1, [&](std::size_t i, int, bool) { return float(rays.steps[i]); });
+    store(fb.id, 1, [&](std::size_t i, int, bool) { return float(rays.id[i]); });
+    store(fb.depth, 1,
+          [&](std::size_t i, int, bool hit) { return hit ? float(rays.t[i]) : util::kMissDepth; });
+    store(fb.position, 3,
+          [&](std::size_t i, int a, bool hit) { return hit ? float(rays.point[i][a]) : 0.0f; });
+    store(fb.iterations, 1,
+          [&](std::size_t i, int, bool hit) { return hit ? rays.smooth[i] : 0.0f; });
+    store(fb.uv, 2, [&](std::size_t i, int a, bool hit) { return hit ? rays.uv[i][a] : 0.0f; });
 }
 
 }  // namespace qjulia::render

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 #include "src/render/tile.h"
 #include "src/render/tile_scratch.h"
@@ -33,14 +34,22 @@ struct PixelSums {
     void storeMattes(const Context& c, std::size_t p, std::size_t o, Framebuffer& out) const;
 };
 
-// A pixel of one sample, straight into framebuffer pixel o: what PixelSums gives for one sample
-// (its averages are the sample's own values, bit for bit), without the sums. Not for Cryptomatte,
-// whose ranking needs the sums' ids.
-void storeOnlySample(const RaySet& rays, const Shaded& shaded, std::size_t i, std::size_t o,
-                     Framebuffer& fb);
+// Where a pass's rays land: ray i is image pixel (x[i], y[i]), and the framebuffer's pixel 0 is
+// image pixel (cropX0, cropY0).
+struct PassPixels {
+    const std::vector<int>& x;
+    const std::vector<int>& y;
+    int cropX0, cropY0;
+};
 
-// What a pixel's first sample alone gives: every buffer, misses included, since they are not
-// zeroed beforehand (pixel_buffer.h). Ray i of the first pass, framebuffer pixel o.
-void storeFirstSample(const RaySet& rays, std::size_t i, std::size_t o, Framebuffer& fb);
+// A pass of one sample a pixel, straight into the framebuffer: what PixelSums gives for one
+// sample (its averages are the sample's own values, bit for bit), without the sums. Not for
+// Cryptomatte, whose ranking needs the sums' ids.
+void storeOnlySamples(const RaySet& rays, const Shaded& shaded, const PassPixels& pixels,
+                      Framebuffer& fb);
+
+// What each pixel's first sample alone gives, from the first pass (every pixel's sample 0):
+// every buffer, misses included, since they are not zeroed beforehand (pixel_buffer.h).
+void storeFirstSamples(const RaySet& rays, const PassPixels& pixels, Framebuffer& fb);
 
 }  // namespace qjulia::render

@@ -302,19 +302,14 @@ uint64_t renderTile(const Context& c, int tx0, int ty0, int tx1, int ty1, Frameb
         completeHits(c, rays, stats, stage);
         shade(c, rays, keys, shaded, stats, stage, scene.background.transparent);
         reflect(c, rays, keys, shaded, stats, scratch);
-        auto pixelOf = [&](std::size_t i) {
-            return std::size_t(rayY[i] - c.crop.y0) * fb.width + std::size_t(rayX[i] - c.crop.x0);
-        };
+        const PassPixels pixels{rayX, rayY, c.crop.x0, c.crop.y0};
         if (onlySample) {
-            for (std::size_t i = 0; i < rays.size(); ++i)
-                storeOnlySample(rays, shaded, i, pixelOf(i), fb);
+            storeOnlySamples(rays, shaded, pixels, fb);
             return;
         }
-        for (std::size_t i = 0; i < rays.size(); ++i) {
+        for (std::size_t i = 0; i < rays.size(); ++i)
             sums.add(batch ? batch->pixel[i] : i, i, rays, shaded);
-            if (batch || s != 0) continue;
-            storeFirstSample(rays, i, pixelOf(i), fb);
-        }
+        if (!batch && s == 0) storeFirstSamples(rays, pixels, fb);
     };
 
     // Every pixel takes the first minSamples samples, a pass each.
