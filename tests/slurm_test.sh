@@ -13,6 +13,9 @@ qjulia=$1
 source_dir=$2
 work=$3
 . "$(dirname "$0")/cli_support.sh"
+# A run cut off before its trap ran leaves its daemons up, and their pid files would go with the
+# folder: stop them first.
+bash "$source_dir/scripts/slurm/local-cluster.sh" stop "$work/cluster"
 fresh_workdir "$work"
 cluster="$work/cluster"
 sbatch_script="$source_dir/scripts/slurm/render-array.sbatch"

@@ -2,7 +2,8 @@
 # local-cluster.sh: a private single-node Slurm cluster on localhost, for the integration test.
 #
 #   local-cluster.sh start DIR   writes DIR/slurm.conf, starts munged, slurmctld and slurmd
-#   local-cluster.sh stop DIR    stops them (and nothing else)
+#   local-cluster.sh stop DIR    stops them (and nothing else); also those of an earlier run in
+#                                DIR that was cut off before it stopped them
 #
 # Everything lives in DIR: the munge key and socket, the Slurm state, spool, logs and pid files,
 # on ports picked at random, so it neither needs nor touches /etc/slurm or a system munged.
@@ -13,21 +14,25 @@ set -euo pipefail
 command=${1:?usage: local-cluster.sh start|stop DIR}
 dir=${2:?usage: local-cluster.sh start|stop DIR}
 
+# Stops daemon $2 whose pid file is $1. Only a process of that name: a pid file left by a run that
+# was cut off (the machine restarted, say) may name an unrelated process by now.
 stop_pid_file() {
-    local file=$1
+    local file=$1 name=$2
     [ -f "$file" ] || return 0
     local pid
     pid=$(cat "$file")
-    kill "$pid" 2>/dev/null || true
-    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
-    kill -9 "$pid" 2>/dev/null || true
+    if [ "$(cat "/proc/$pid/comm" 2>/dev/null)" = "$name" ]; then
+        kill "$pid" 2>/dev/null || true
+        for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+        kill -9 "$pid" 2>/dev/null || true
+    fi
     rm -f "$file"
 }
 
 if [ "$command" = stop ]; then
-    stop_pid_file "$dir/slurmd.pid"
-    stop_pid_file "$dir/slurmctld.pid"
-    stop_pid_file "$dir/munged.pid"
+    stop_pid_file "$dir/slurmd.pid" slurmd
+    stop_pid_file "$dir/slurmctld.pid" slurmctld
+    stop_pid_file "$dir/munged.pid" munged
     exit 0
 fi
 [ "$command" = start ] || { echo "local-cluster: unknown command $command" >&2; exit 2; }
@@ -95,8 +100,21 @@ CONF
 export SLURM_CONF=$dir/slurm.conf
 slurmctld -i
 slurmd
+# Whether this cluster's daemon $1 runs: its pid file names a live process. sinfo alone is not
+# enough: a daemon of a stale cluster left by an interrupted run can answer it while ours died
+# (a port taken, say), and the jobs would then wait for a controller that is not there.
+alive() { [ -s "$dir/$1.pid" ] && kill -0 "$(cat "$dir/$1.pid")" 2>/dev/null; }
+died() { [ -s "$dir/$1.pid" ] && ! kill -0 "$(cat "$dir/$1.pid")" 2>/dev/null; }
 for _ in $(seq 100); do
-    if sinfo -h -o %t 2>/dev/null | grep -qE '^(idle|mix|alloc)'; then
+    for daemon in slurmctld slurmd; do
+        if died "$daemon"; then
+            echo "local-cluster: $daemon exited; logs in $dir/log" >&2
+            tail -n 20 "$dir"/log/*.log >&2 || true
+            exit 1
+        fi
+    done
+    if alive slurmctld && alive slurmd &&
+        sinfo -h -o %t 2>/dev/null | grep -qE '^(idle|mix|alloc)'; then
         echo "local-cluster: up (SLURM_CONF=$dir/slurm.conf)"
         exit 0
     fi
