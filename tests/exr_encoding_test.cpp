@@ -432,7 +432,9 @@ TEST(ExrChunks, BandsOfAnyHeightMakeTheSameFile) {
                     << "block " << k;
             const bool reproducibleDeflate =
                 std::string(compression) == "none" || std::string(compression) == "zip:6";
-            if (reproducibleDeflate) ASSERT_EQ(bytes(banded), bytes(whole));
+            if (reproducibleDeflate) {
+                ASSERT_EQ(bytes(banded), bytes(whole));
+            }
         }
         auto in = OIIO::ImageInput::open(whole.string());
         ASSERT_TRUE(in) << OIIO::geterror();

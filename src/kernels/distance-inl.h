@@ -85,6 +85,26 @@ HWY_INLINE void Flush(D d, const LaneGroup<D>& g, Stream<D>& stream) {
         for (int t = 0; t < 5; ++t) hn::StoreU(g.recordTrap[t], d, stream.recordTrap[t] + base);
 }
 
+// A whole count 0 <= n < 2^m (m the mantissa's bits; counts are at most the scene's 100,000
+// iterations + 1), plus 2^m: exact, and its bit pattern is 2^m's with n in the mantissa's low bits.
+// Finish takes its integers from it: Highway's ConvertTo also saturates out-of-range inputs, which
+// counts cannot be, at four more instructions a vector on AVX-512, three times a vector there.
+template <class D>
+HWY_INLINE hn::Vec<hn::RebindToSigned<D>> CountBitsBiased(D d, hn::Vec<D> n) {
+    using T = hn::TFromD<D>;
+    constexpr T kTwoToTheMantissa = T(uint64_t(1) << (std::numeric_limits<T>::digits - 1));
+    return hn::BitCast(hn::RebindToSigned<D>(), hn::Add(n, hn::Set(d, kTwoToTheMantissa)));
+}
+
+// The count n (as CountBitsBiased) as an integer.
+template <class D>
+HWY_INLINE hn::Vec<hn::RebindToSigned<D>> CountToInt(D d, hn::Vec<D> n) {
+    using T = hn::TFromD<D>;
+    const hn::RebindToSigned<D> di;
+    constexpr T kTwoToTheMantissa = T(uint64_t(1) << (std::numeric_limits<T>::digits - 1));
+    return hn::Sub(CountBitsBiased(d, n), hn::BitCast(di, hn::Set(d, kTwoToTheMantissa)));
+}
+
 // 4^(n mod 16) for whole counts n, built in the exponent field: what kDeferredFour's scaled
 // |z'|^2 still lacks after n updates.
 template <class D>
@@ -94,7 +114,8 @@ HWY_INLINE hn::Vec<D> FourToTheResidue(D d, hn::Vec<D> n) {
     const hn::RebindToSigned<D> di;
     constexpr int kMantissaBits = std::numeric_limits<T>::digits - 1;
     constexpr TI kExponentBias = TI(std::numeric_limits<T>::max_exponent - 1);
-    const auto residue = hn::And(hn::ConvertTo(di, n), hn::Set(di, TI(15)));
+    // n's low four bits are the biased pattern's (2^m has none set there).
+    const auto residue = hn::And(CountBitsBiased(d, n), hn::Set(di, TI(15)));
     // 2^(2 r): the exponent field holds bias + 2 r.
     return hn::BitCast(d, hn::Add(hn::ShiftLeft<kMantissaBits + 1>(residue),
                                   hn::Set(di, TI(kExponentBias << kMantissaBits))));
@@ -160,13 +181,13 @@ HWY_NOINLINE uint64_t Finish(D d, const Constants<D>& k, const PreparedFractal<h
         }
         const V work = n;
         if (valid == lanes) {
-            usefulLanes = hn::Add(usefulLanes, hn::ConvertTo(di, work));
+            usefulLanes = hn::Add(usefulLanes, CountToInt(d, work));
             if (++summedVectors == kVectorsPerSum) reduceUseful();
             hn::StoreU(distance, d, out.distance + i);
             if (out.smoothIterations) hn::StoreU(smooth, d, out.smoothIterations + i);
             if (out.iterations) {
                 if constexpr (sizeof(T) == 4) {
-                    hn::StoreU(hn::ConvertTo(di, iterations), di, out.iterations + i);
+                    hn::StoreU(CountToInt(d, iterations), di, out.iterations + i);
                 } else {
                     HWY_ALIGN T lanesN[kMax];
                     hn::Store(iterations, d, lanesN);
