@@ -151,28 +151,38 @@ HWY_NOINLINE uint64_t Finish(D d, const Constants<D>& k, const PreparedFractal<h
         usefulLanes = hn::Zero(di);
         summedVectors = 0;
     };
+    // The constants and arrays in locals: a store through Highway's (may_alias) vector types
+    // could change any memory, and GCC reloaded them all after every store.
+    const V bailoutSquared = k.bailoutSquared, insideIterations = k.insideIterations;
+    const V one = k.one, infinity = k.infinity, quarter = k.quarter, zero = k.zero;
+    const T* const recordR2 = stream.recordR2;
+    const T* const recordIterations = stream.recordIterations;
+    const T* const recordDerivative2 = stream.recordDerivative2;
+    T* const distanceOut = out.distance;
+    T* const smoothOut = out.smoothIterations;
+    int32_t* const iterationsOut = out.iterations;
     for (size_t i = 0; i < count; i += lanes) {
         const size_t valid = HWY_MIN(lanes, count - i);
         // The scratch arrays are padded to whole vectors; the padding holds harmless values.
-        const V r2 = hn::LoadU(d, stream.recordR2 + i);
-        const V n = hn::LoadU(d, stream.recordIterations + i);
-        V d2 = hn::LoadU(d, stream.recordDerivative2 + i);
+        const V r2 = hn::LoadU(d, recordR2 + i);
+        const V n = hn::LoadU(d, recordIterations + i);
+        V d2 = hn::LoadU(d, recordDerivative2 + i);
         if constexpr (C::kDeferredFour) d2 = hn::Mul(d2, FourToTheResidue(d, n));
-        const auto escaped = hn::Gt(r2, k.bailoutSquared);
-        const V iterations = hn::IfThenElse(escaped, n, k.insideIterations);
+        const auto escaped = hn::Gt(r2, bailoutSquared);
+        const V iterations = hn::IfThenElse(escaped, n, insideIterations);
         // Highway's Log without its rescaling of subnormal inputs, which it skips bit for bit
         // for normal ones: the input is an escaped |z|^2, above the bailout's square > 1, or 1.
         const V logR2 =
-            hn::impl::Log<D, V, /*kAllowSubnormals=*/false>(d, hn::IfThenElse(escaped, r2, k.one));
-        const auto finite = hn::Lt(d2, k.infinity);
-        const V estimate = hn::Mul(hn::Mul(k.quarter, hn::Sqrt(hn::Div(r2, d2))), logR2);
+            hn::impl::Log<D, V, /*kAllowSubnormals=*/false>(d, hn::IfThenElse(escaped, r2, one));
+        const auto finite = hn::Lt(d2, infinity);
+        const V estimate = hn::Mul(hn::Mul(quarter, hn::Sqrt(hn::Div(r2, d2))), logR2);
         const V distance = hn::IfThenElseZero(hn::And(escaped, finite), estimate);
-        V smooth = k.zero;
-        if (out.smoothIterations) {
+        V smooth = zero;
+        if (smoothOut) {
             const V smoothEscaped =
                 hn::NegMulAdd(inverseLog2Power, hn::Log2(d, hn::Mul(logR2, logBailoutHalfInverse)),
-                              hn::Add(iterations, k.one));
-            smooth = hn::IfThenElse(escaped, smoothEscaped, k.insideIterations);
+                              hn::Add(iterations, one));
+            smooth = hn::IfThenElse(escaped, smoothEscaped, insideIterations);
         }
         V trap[5];
         if constexpr (C::kTraps) {
@@ -183,11 +193,11 @@ HWY_NOINLINE uint64_t Finish(D d, const Constants<D>& k, const PreparedFractal<h
         if (valid == lanes) {
             usefulLanes = hn::Add(usefulLanes, CountToInt(d, work));
             if (++summedVectors == kVectorsPerSum) reduceUseful();
-            hn::StoreU(distance, d, out.distance + i);
-            if (out.smoothIterations) hn::StoreU(smooth, d, out.smoothIterations + i);
-            if (out.iterations) {
+            hn::StoreU(distance, d, distanceOut + i);
+            if (smoothOut) hn::StoreU(smooth, d, smoothOut + i);
+            if (iterationsOut) {
                 if constexpr (sizeof(T) == 4) {
-                    hn::StoreU(CountToInt(d, iterations), di, out.iterations + i);
+                    hn::StoreU(CountToInt(d, iterations), di, iterationsOut + i);
                 } else {
                     HWY_ALIGN T lanesN[kMax];
                     hn::Store(iterations, d, lanesN);
