@@ -67,9 +67,13 @@ void LivePositions(const LiveRayArrays& a, std::size_t begin, std::size_t end, c
     }
 }
 
-std::size_t AdvanceLiveRays(const LiveRayArrays& a, const float* distance, std::size_t count,
+std::size_t AdvanceLiveRays(const LiveRayArrays& arrays, const float* distance, std::size_t count,
                             int maxSteps, bool penumbra, std::vector<RayExit>* exits,
-                            const Positions& positions) {
+                            const Positions& where) {
+    // Copies, not references: a store through Highway's (may_alias) vector types could change any
+    // memory, and GCC reloaded every array's address after each store.
+    const LiveRayArrays a = arrays;
+    const Positions positions = where;
     const hn::ScalableTag<float> d;
     const hn::RebindToSigned<decltype(d)> di;
     const hn::RebindToUnsigned<decltype(d)> du;
