@@ -124,15 +124,21 @@ HWY_INLINE hn::Vec<D> FourToTheResidue(D d, hn::Vec<D> n) {
 // Records -> outputs for points [0, count) of a chunk whose outputs start at `out`. Returns the
 // useful work: n applications of f for an escape at n, maxIterations inside.
 template <class C, class D>
-HWY_NOINLINE uint64_t Finish(D d, const Constants<D>& k, const PreparedFractal<hn::TFromD<D>>& f,
-                             const Stream<D>& stream, const DistanceOutputs<hn::TFromD<D>>& out,
-                             size_t count) {
+HWY_NOINLINE uint64_t Finish(D d, const PreparedFractal<hn::TFromD<D>>& f, const Stream<D>& stream,
+                             const DistanceOutputs<hn::TFromD<D>>& out, size_t count) {
     using T = hn::TFromD<D>;
     using V = hn::Vec<D>;
     const hn::RebindToSigned<D> di;
+    // Its constants as locals, built here rather than read from the stepping's `Constants`: a
+    // store through Highway's (may_alias) vector types could change any memory, and GCC reloaded
+    // whatever it read through a reference after every store.
+    const V bailoutSquared = hn::Set(d, f.bailoutSquared);
+    const V insideIterations = hn::Set(d, T(f.params.maxIterations + 1));
+    const V one = hn::Set(d, T(1)), quarter = hn::Set(d, T(0.25)), zero = hn::Zero(d);
+    const V infinity = hn::Set(d, std::numeric_limits<T>::infinity());
     // The smooth count's constants, only for callers that ask for it (the division would be on
     // every call's path otherwise).
-    V logBailoutHalfInverse = k.zero, inverseLog2Power = k.zero;
+    V logBailoutHalfInverse = zero, inverseLog2Power = zero;
     if (out.smoothIterations) {
         logBailoutHalfInverse = hn::Set(d, T(0.5) / f.logBailout);
         inverseLog2Power = hn::Set(d, f.inverseLog2Power);
@@ -151,10 +157,7 @@ HWY_NOINLINE uint64_t Finish(D d, const Constants<D>& k, const PreparedFractal<h
         usefulLanes = hn::Zero(di);
         summedVectors = 0;
     };
-    // The constants and arrays in locals: a store through Highway's (may_alias) vector types
-    // could change any memory, and GCC reloaded them all after every store.
-    const V bailoutSquared = k.bailoutSquared, insideIterations = k.insideIterations;
-    const V one = k.one, infinity = k.infinity, quarter = k.quarter, zero = k.zero;
+    // The arrays in locals too, for the same reason.
     const T* const recordR2 = stream.recordR2;
     const T* const recordIterations = stream.recordIterations;
     const T* const recordDerivative2 = stream.recordDerivative2;
@@ -316,11 +319,13 @@ HWY_INLINE void MapToSlice(D d, const Slice<hn::TFromD<D>>& slice,
 
 // One chunk of the stream through the lane groups.
 template <class C, class D>
-HWY_NOINLINE void RunChunk(D d, const Constants<D>& k, Stream<D>& chunk, uint64_t& loops) {
-    // A local copy whose address is never taken: the records' vector stores may alias anything
-    // (Highway's unaligned vector types are may_alias), so through the reference every store
-    // reloaded the stream's pointers.
+HWY_NOINLINE void RunChunk(D d, const PreparedFractal<hn::TFromD<D>>& fractal, Stream<D>& chunk,
+                           uint64_t& loops) {
+    // A local copy of the stream and local constants, whose addresses are never taken: the
+    // records' vector stores may alias anything (Highway's vector types are may_alias), so
+    // through references every store reloaded the stream's pointers and the constants.
     Stream<D> stream = chunk;
+    const Constants<D> k(d, fractal);
     // Four groups in flight, as named locals: with Refill and Flush inlined, nothing takes their
     // address and the compiler keeps the hot state in registers. (An array of groups, or state in
     // memory, puts a store-to-load round trip on every step's dependency chain.) One step is a
@@ -441,7 +446,6 @@ HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const 
                       const DistanceOutputs<hn::TFromD<D>>& out, KernelStats* stats) {
     using T = hn::TFromD<D>;
     constexpr size_t kMax = HWY_MAX_BYTES / sizeof(T);
-    const Constants<D> k(d, fractal);
     constexpr size_t kChunkPoints = ChunkPoints<T>();
     HWY_ALIGN T records[3 + 5][kChunkPoints + kMax];
     HWY_ALIGN T mapped[4][kChunkPoints + kMax];
@@ -472,7 +476,7 @@ HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const 
             // visible part of the renderer's many small calls.
             if (const size_t rest = n - stream.wholeEnd; rest > 0) {
                 for (int b = 0; b < 3; ++b) {
-                    hn::Store(k.zero, d, tail[b]);
+                    hn::Store(hn::Zero(d), d, tail[b]);
                     std::memcpy(tail[b], input[b] + stream.wholeEnd, rest * sizeof(T));
                 }
             }
@@ -483,11 +487,11 @@ HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const 
         } else {
             MapToSlice(d, fractal.slice, x + start, y + start, z + start, n, mapped);
         }
-        RunChunk<C>(d, k, stream, loops);
+        RunChunk<C>(d, fractal, stream, loops);
         // Finish reads whole vectors: give the lanes past the chunk's end defined values (the
         // traps' records only where Finish reads them).
         const size_t recordArrays = C::kTraps ? 8 : 3;
-        for (size_t r = 0; r < recordArrays; ++r) hn::StoreU(k.one, d, records[r] + n);
+        for (size_t r = 0; r < recordArrays; ++r) hn::StoreU(hn::Set(d, T(1)), d, records[r] + n);
         DistanceOutputs<T> chunkOut = out;
         auto advance = [start](auto*& p) {
             if (p) p += start;
@@ -497,7 +501,7 @@ HWY_NOINLINE void Run(D d, const PreparedFractal<hn::TFromD<D>>& fractal, const 
         advance(chunkOut.smoothIterations);
         advance(chunkOut.trapMinNorm);
         for (auto*& p : chunkOut.trapMinPlane) advance(p);
-        useful += Finish<C>(d, k, fractal, stream, chunkOut, n);
+        useful += Finish<C>(d, fractal, stream, chunkOut, n);
     }
     if (stats) {
         stats->points += count;
