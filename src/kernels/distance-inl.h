@@ -89,20 +89,21 @@ HWY_INLINE void Flush(D d, const LaneGroup<D>& g, Stream<D>& stream) {
 // iterations + 1), plus 2^m: exact, and its bit pattern is 2^m's with n in the mantissa's low bits.
 // Finish takes its integers from it: Highway's ConvertTo also saturates out-of-range inputs, which
 // counts cannot be, at four more instructions a vector on AVX-512, three times a vector there.
+template <class T>
+constexpr T kTwoToTheMantissa = T(uint64_t(1) << (std::numeric_limits<T>::digits - 1));
+
 template <class D>
 HWY_INLINE hn::Vec<hn::RebindToSigned<D>> CountBitsBiased(D d, hn::Vec<D> n) {
-    using T = hn::TFromD<D>;
-    constexpr T kTwoToTheMantissa = T(uint64_t(1) << (std::numeric_limits<T>::digits - 1));
-    return hn::BitCast(hn::RebindToSigned<D>(), hn::Add(n, hn::Set(d, kTwoToTheMantissa)));
+    const auto biased = hn::Add(n, hn::Set(d, kTwoToTheMantissa<hn::TFromD<D>>));
+    return hn::BitCast(hn::RebindToSigned<D>(), biased);
 }
 
 // The count n (as CountBitsBiased) as an integer.
 template <class D>
 HWY_INLINE hn::Vec<hn::RebindToSigned<D>> CountToInt(D d, hn::Vec<D> n) {
-    using T = hn::TFromD<D>;
     const hn::RebindToSigned<D> di;
-    constexpr T kTwoToTheMantissa = T(uint64_t(1) << (std::numeric_limits<T>::digits - 1));
-    return hn::Sub(CountBitsBiased(d, n), hn::BitCast(di, hn::Set(d, kTwoToTheMantissa)));
+    const auto bias = hn::BitCast(di, hn::Set(d, kTwoToTheMantissa<hn::TFromD<D>>));
+    return hn::Sub(CountBitsBiased(d, n), bias);
 }
 
 // 4^(n mod 16) for whole counts n, built in the exponent field: what kDeferredFour's scaled

@@ -86,17 +86,16 @@ struct Constants {
     using T = hn::TFromD<D>;
     using V = hn::Vec<D>;
     using VI = hn::Vec<hn::RebindToSigned<D>>;
-    // Only what every call's stepping and Finish use: a call is often a few points (the renderer's
-    // march rounds), and building this was a visible part of it. The slice map and the smooth
-    // count's constants are set where they are needed (MapToSlice, Finish).
+    // Only what the stepping uses: a call is often a few points (the renderer's march rounds), and
+    // building this was a visible part of it. The slice map's and Finish's constants are set where
+    // they are needed (MapToSlice, Finish).
     V c[4];   // Julia constant
     V z0[4];  // Mandelbrot start
     T exponent, exponentMinusOne;
     V bailoutSquared, power, powerSquared;
     T stayThreshold[2];  // a lane stays live while |z|^2 <= this; [1] on the last step
     size_t maxIterations;
-    V insideIterations;
-    V zero, one, two, three, four, nine, quarter, infinity;
+    V zero, one, two, three, four, nine, infinity;
     V fourToThe16;  // kDeferredFour's periodic rescale
 
     Constants(D d, const PreparedFractal<T>& f) {
@@ -113,7 +112,6 @@ struct Constants {
         power = hn::Set(d, p);
         powerSquared = hn::Set(d, p * p);
         maxIterations = size_t(f.params.maxIterations);
-        insideIterations = hn::Set(d, T(f.params.maxIterations + 1));
         zero = hn::Zero(d);
         one = hn::Set(d, T(1));
         two = hn::Set(d, T(2));
@@ -121,7 +119,6 @@ struct Constants {
         four = hn::Set(d, T(4));
         nine = hn::Set(d, T(9));
         fourToThe16 = hn::Set(d, T(4294967296.0));
-        quarter = hn::Set(d, T(0.25));
         infinity = hn::Set(d, std::numeric_limits<T>::infinity());
     }
 };
