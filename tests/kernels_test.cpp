@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "kernel_support.h"
 #include "test_support.h"
@@ -234,6 +236,91 @@ TEST(KernelBatches, ResultsDoNotDependOnTheBatch) {
                     ASSERT_EQ(r.smooth[j], whole.smooth[start + j])
                         << kernelName(kernel) << " batch " << start << "+" << length;
                 }
+            }
+        }
+    }
+}
+
+// The other tests ask for every output, traps included, while the renderer's marcher and the
+// bench ask for the distance alone or with counts, which the kernels run as a configuration of
+// their own (no trap state in the lane groups, another stepping loop). Its results are bit for
+// bit those of the configuration with traps, in one large call (past one chunk, as the bench's)
+// and in small ones (as the marcher's), for iteration limits around the deferred factor four's
+// rescales, three and four components, the exact and the polar powers, slices read in place
+// and mapped, and the Mandelbrot set.
+TYPED_TEST(KernelAgreement, OutputsWithoutTrapsAreTheSameBitForBit) {
+    using T = TypeParam;
+    struct Case {
+        const char* name;
+        FractalParams<T> params;
+    };
+    std::vector<Case> cases;
+    for (int iterations : {9, 17, 32, 40}) {
+        FractalParams<T> pure;
+        pure.maxIterations = iterations;
+        cases.push_back({"pure", pure});
+        FractalParams<T> classic = pure;
+        classic.slice = Slice<T>::classic();
+        cases.push_back({"classic", classic});
+    }
+    FractalParams<T> tilted;
+    tilted.maxIterations = 32;
+    tilted.slice.basis[0] = {T(0.6), T(0.8), 0, 0};
+    tilted.slice.basis[1] = {0, 0, 1, 0};
+    tilted.slice.basis[2] = {0, 0, 0, 1};
+    cases.push_back({"tilted", tilted});
+    FractalParams<T> cubic;
+    cubic.power = 3;
+    cubic.c = {T(-0.1), T(0.6), T(0.2), 0};
+    cubic.maxIterations = 20;
+    cases.push_back({"cubic", cubic});
+    FractalParams<T> polar;
+    polar.power = T(2.5);
+    polar.c = {T(-0.3), T(0.5), T(0.1), T(0.05)};
+    polar.maxIterations = 12;
+    cases.push_back({"power 2.5", polar});
+    FractalParams<T> mandelbrot;
+    mandelbrot.formula = FractalFormula::Mandelbrot;
+    mandelbrot.slice = Slice<T>::classic();
+    mandelbrot.maxIterations = 24;
+    cases.push_back({"mandelbrot", mandelbrot});
+    struct Outputs {
+        std::vector<T> distance, smooth;
+        std::vector<int32_t> iterations;
+    };
+    auto withoutTraps = [](const PreparedFractal<T>& f, const testing::PointSet<T>& points,
+                           Kernel kernel, std::size_t batch) {
+        Outputs r{std::vector<T>(points.size()), std::vector<T>(points.size()),
+                  std::vector<int32_t>(points.size())};
+        for (std::size_t start = 0; start < points.size(); start += batch) {
+            const std::size_t n = std::min(batch, points.size() - start);
+            DistanceOutputs<T> out;
+            out.distance = r.distance.data() + start;
+            out.smoothIterations = r.smooth.data() + start;
+            out.iterations = r.iterations.data() + start;
+            evaluateDistance(f, points.x.data() + start, points.y.data() + start,
+                             points.z.data() + start, n, out, kernel);
+        }
+        return r;
+    };
+    for (const Case& c : cases) {
+        const PreparedFractal<T> f = prepareFractal(c.params);
+        const auto points = gridInBounds(f, 26);  // past one float chunk of 8192 points
+        for (Kernel kernel : availableSimdKernels()) {
+            SCOPED_TRACE(std::string(c.name) + ", " + std::to_string(c.params.maxIterations) +
+                         " iterations, " + kernelName(kernel));
+            const Results<T> traps = evaluateAll(f, points, kernel);
+            for (std::size_t batch : {points.size(), std::size_t(37)}) {
+                const Outputs plain = withoutTraps(f, points, kernel, batch);
+                std::size_t escaped = 0;
+                for (std::size_t i = 0; i < points.size(); ++i) {
+                    ASSERT_EQ(plain.iterations[i], traps.iterations[i]) << "point " << i;
+                    ASSERT_EQ(plain.distance[i], traps.distance[i]) << "point " << i;
+                    ASSERT_EQ(plain.smooth[i], traps.smooth[i]) << "point " << i;
+                    escaped += plain.iterations[i] <= c.params.maxIterations;
+                }
+                EXPECT_GT(escaped, 0u);  // escaping and inside orbits are both compared
+                EXPECT_LT(escaped, points.size());
             }
         }
     }
