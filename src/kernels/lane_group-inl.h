@@ -85,7 +85,6 @@ template <class D>
 struct Constants {
     using T = hn::TFromD<D>;
     using V = hn::Vec<D>;
-    using VI = hn::Vec<hn::RebindToSigned<D>>;
     // Only what the stepping uses: a call is often a few points (the renderer's march rounds), and
     // building this was a visible part of it. The slice map's and Finish's constants are set where
     // they are needed (MapToSlice, Finish).
