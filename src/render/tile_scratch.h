@@ -114,6 +114,7 @@ struct StageScratch {
     MarchResult result;
     std::vector<uint32_t> marched;
     std::vector<int32_t> sharedSteps;  // the cone's steps, per marched primary ray
+    std::vector<Vec3<double>> objectOrigin, objectDirection;  // rays in a fractal's object space
     // Completing hits: one fractal's hits, its points in object space, the kernel's outputs.
     std::vector<uint32_t> hits;
     std::vector<float> hx, hy, hz, de, smooth, trap, gx, gy, gz;

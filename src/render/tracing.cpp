@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "src/render/sphere_clip.h"
+
 namespace qjulia::render {
 
 namespace {
@@ -17,6 +19,49 @@ bool anyMayReachSurface(const Context& c, const std::vector<Vec3<double>>& origi
     for (std::size_t i = start; i < start + count; ++i)
         if (c.embree->mayReachSurface(origin[i], direction[i], tFar[i])) return true;
     return false;
+}
+
+// Rays i < n (world space, unit directions, each as far as tMax[i]) clipped to fractal f as
+// FractalGeometry::clip clips one, a vector at a time: those that reach its bounding sphere go to
+// `request`'s origin, direction, tNear and tFar, in object space and in their order, and their
+// indices to `marched`. The request's other arrays are left as they are. (Shadow rays keep the
+// one-ray clip: gathering the lit hits' rays for this made a frame with a lamp, a mesh and a
+// transformed fractal slower, and saved little elsewhere.)
+void clipRaysToFractal(const FractalGeometry& f, const Vec3<double>* origin,
+                       const Vec3<double>* direction, const double* tMax, std::size_t n,
+                       MarchRequest& request, std::vector<uint32_t>& marched, StageScratch& scratch,
+                       int64_t target) {
+    const BoundingSphere<float>& bounds = f.sphere();
+    const Transform& transform = f.transform();
+    std::size_t kept = 0;
+    if (!bounds.empty && n > 0) {
+        if (!transform.isIdentity()) {
+            // toObject and rotateFrame, without their test for the identity on every ray.
+            scratch.objectOrigin.resize(n), scratch.objectDirection.resize(n);
+            const Quaternion<double> rotation = transform.rotation;
+            const Vec3<double> translate = transform.translate;
+            const double scale = transform.scale;
+            Vec3<double>* objectOrigin = scratch.objectOrigin.data();
+            Vec3<double>* objectDirection = scratch.objectDirection.data();
+            for (std::size_t i = 0; i < n; ++i) {
+                objectOrigin[i] = rotateFrame(rotation, origin[i] - translate) / scale;
+                objectDirection[i] = rotateFrame(rotation, direction[i]);
+            }
+            origin = objectOrigin, direction = objectDirection;
+        }
+        request.origin.resize(n), request.direction.resize(n);
+        request.tNear.resize(n), request.tFar.resize(n);
+        marched.resize(n);
+        kept = clipRaysToSphere(origin, direction, tMax, n,
+                                {bounds.center.x, bounds.center.y, bounds.center.z},
+                                bounds.radius * kSphereMargin, transform.scale,
+                                {request.origin.data(), request.direction.data(),
+                                 request.tNear.data(), request.tFar.data(), marched.data()},
+                                target);
+    }
+    request.origin.resize(kept), request.direction.resize(kept);
+    request.tNear.resize(kept), request.tFar.resize(kept);
+    marched.resize(kept);
 }
 
 }  // namespace
@@ -34,29 +79,28 @@ void marchFractals(const Context& c, RaySet& r, KernelStats& stats,
         std::vector<int32_t>& sharedSteps = scratch.sharedSteps;
         std::vector<uint32_t>& marched = scratch.marched;
         request.clear();
-        marched.clear();
-        sharedSteps.clear();
-        for (std::size_t i = 0; i < r.size(); ++i) {
-            ObjectRay o;
-            if (!f->geometry.clip(r.origin[i], r.direction[i], r.t[i], o)) continue;
-            int32_t coneSteps = 0;
+        clipRaysToFractal(f->geometry, r.origin.data(), r.direction.data(), r.t.data(), r.size(),
+                          request, marched, scratch, c.kernel.target);
+        const std::size_t kept = marched.size();
+        request.epsBase.resize(kept), request.epsSlope.resize(kept);
+        sharedSteps.assign(kept, 0);
+        if (coned) request.fallback.assign(request.tNear.begin(), request.tNear.end());
+        // The glow is the penumbra of a light glowWidth radians wide, seen along the ray.
+        if (glow) request.softness.assign(kept, float(1 / c.scene.render.glowWidth));
+        for (std::size_t k = 0; k < kept; ++k) {
+            const uint32_t i = marched[k];
             if (coned) {
-                request.fallback.push_back(o.t0);
                 const Beam& beam = coned->at(pixels.x[i], pixels.y[i]);
-                if (beam.useful && o.t0 >= beam.earliestEntry) {
-                    o.t0 = std::max(o.t0, beam.t);
-                    coneSteps = beam.steps;
+                if (beam.useful && request.tNear[k] >= beam.earliestEntry) {
+                    request.tNear[k] = std::max(request.tNear[k], beam.t);
+                    sharedSteps[k] = beam.steps;
                 }
             }
-            request.add(o.origin, o.direction, o.t0, o.t1, r.epsBase[i] / transform.scale,
-                        r.epsSlope[i]);
-            sharedSteps.push_back(coneSteps);
-            // The glow is the penumbra of a light glowWidth radians wide, seen along the ray.
-            if (glow) request.softness.push_back(float(1 / c.scene.render.glowWidth));
-            marched.push_back(uint32_t(i));
+            request.epsBase[k] = r.epsBase[i] / transform.scale;
+            request.epsSlope[k] = r.epsSlope[i];
         }
         f->marcher.march(request, result, &stats);
-        for (std::size_t k = 0; k < marched.size(); ++k) {
+        for (std::size_t k = 0; k < kept; ++k) {
             const uint32_t i = marched[k];
             r.steps[i] += result.steps[k] + sharedSteps[k];
             if (glow) r.openness[i] *= result.visibility[k];
