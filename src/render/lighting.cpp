@@ -31,9 +31,10 @@ void fractalShadow(const FractalInstance& f, const RaySet& r, const LightDesc& l
     request.clear();
     request.placeHits = false;  // a shadow needs only whether the ray reaches the set
     marched.clear();
+    const LightCentres centres(light);
     for (std::size_t i = 0; i < r.size(); ++i) {
         if (r.id[i] == 0 || visibility[i] == 0) continue;
-        const LightSample centre = lightCentre(light, from.marched[i]);
+        const LightSample centre = centres.from(from.marched[i]);
         ObjectRay o;
         if (!f.geometry.clip(from.marched[i], centre.direction, centre.distance, o)) continue;
         // A penumbra of the light's own angular size: the same width a surface's sampled
@@ -69,10 +70,11 @@ void lightVisibility(const Context& c, const RaySet& r, const std::vector<Sample
     std::vector<uint32_t>& source = scratch.source;
     rays.clear();
     source.clear();
+    const LightCentres centres(light);
     for (std::size_t i = 0; i < n; ++i) {
         if (r.id[i] == 0 || visibility[i] == 0) continue;
         const Vec3<double>& p = from.traced[i];
-        const LightSample centre = lightCentre(light, p);
+        const LightSample centre = centres.from(p);
         const double far = std::isfinite(centre.distance) ? centre.distance : 1e30;
         // Every ray toward the light lies in this cone: where no surface can cross it, none is
         // cast, and the light is as visible as the fractals' shadows left it.
@@ -267,7 +269,12 @@ void shade(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys
     ambientOcclusion(c, r, keys, from, out.ao, stats, scratch);
 
     double totalIntensity = 0;
-    for (const LightDesc& light : scene.lights) totalIntensity += light.intensity;
+    std::vector<LightCentres>& centres = scratch.lightCentres;
+    centres.clear();
+    for (const LightDesc& light : scene.lights) {
+        totalIntensity += light.intensity;
+        centres.emplace_back(light);
+    }
     for (std::size_t i = 0; i < n; ++i) {
         const Color sky =
             transparentFilm ? Color{0, 0, 0} : background(scene.background, r.direction[i]);
@@ -288,7 +295,7 @@ void shade(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys
             const LightDesc& light = scene.lights[l];
             lit += light.intensity * v;
             if (v <= 0) continue;
-            const LightSample toLight = lightCentre(light, r.point[i]);
+            const LightSample toLight = centres[l].from(r.point[i]);
             const double lambert = std::max(0.0, dot(normal, toLight.direction));
             if (lambert <= 0) continue;
             const Vec3<double> half = normalize(toLight.direction + toEye);

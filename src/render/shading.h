@@ -127,6 +127,25 @@ inline LightSample lightCentre(const LightDesc& light, const Vec3<double>& point
     return {toLight / d, d, 1 / std::max(d2, 1e-6)};
 }
 
+// A light's centre as seen from many points. A directional light's is the same from every one
+// and is computed once: normalize's square root and three divisions, in a chain for every shadow
+// ray and shaded point, showed in a frame's profile. The same bits as lightCentre.
+class LightCentres {
+  public:
+    explicit LightCentres(const LightDesc& light)
+        : light_(&light),
+          directional_(light.type == LightType::Directional),
+          sun_(directional_ ? lightCentre(light, {}) : LightSample{}) {}
+    LightSample from(const Vec3<double>& point) const {
+        return directional_ ? sun_ : lightCentre(*light_, point);
+    }
+
+  private:
+    const LightDesc* light_;
+    bool directional_;
+    LightSample sun_;
+};
+
 // The light's angular radius from `point`: 0 for a hard light.
 inline double lightAngularRadius(const LightDesc& light, const LightSample& centre) {
     if (light.type == LightType::Directional) return light.angle * 3.141592653589793 / 360;

@@ -123,6 +123,7 @@ struct StageScratch {
     // hit source[k]) and how many were blocked per hit, the fractals' AO probes.
     LeavingPoints from;
     std::vector<std::vector<float>> visibility;
+    std::vector<LightCentres> lightCentres;  // one per light
     OcclusionRays occlusion;
     std::vector<uint32_t> source;
     std::vector<int> blocked;
