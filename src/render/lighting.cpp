@@ -2,6 +2,7 @@
 #include "src/render/lighting.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <tuple>
 
@@ -98,6 +99,7 @@ void lightVisibility(const Context& c, const RaySet& r, const std::vector<Sample
         const LightDisc disc(light, p);
         for (int s = 0; s < samples; ++s) {
             double u, v;
+            assert(r.owner[i] < keys.size());  // drawsFromSampleKeys covers soft lights
             keys[r.owner[i]].uniform2(kLight + uint32_t(l), uint32_t(s), uint32_t(samples), u, v);
             addRay(disc.sample(light, p, u, v));
         }
@@ -222,6 +224,7 @@ void ambientOcclusion(const Context& c, const RaySet& r, const std::vector<Sampl
         orthonormalFrame(r.normal[i], a, b);
         for (int s = 0; s < settings.aoSamples; ++s) {
             double u, v;
+            assert(r.owner[i] < keys.size());  // drawsFromSampleKeys covers occlusion
             keys[r.owner[i]].uniform2(kAmbientOcclusion, uint32_t(s), uint32_t(settings.aoSamples),
                                       u, v);
             rays.add(from.traced[i], cosineHemisphere(r.normal[i], a, b, u, v), settings.aoRadius,

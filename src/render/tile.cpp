@@ -6,6 +6,7 @@
 #include <qjulia/rotation.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <span>
@@ -177,6 +178,7 @@ void reflect(const Context& c, const RaySet& primary, const std::vector<SampleKe
         const Vec3<double>& n = primary.normal[i];
         bounce.add(leavingPoint(c, primary, i, false), d - n * (2 * dot(d, n)),
                    primary.footprint(i), primary.epsSlope[i], uint32_t(bounceKeys.size()));
+        assert(primary.owner[i] < keys.size());  // drawsFromSampleKeys covers mirrors
         bounceKeys.push_back(keys[primary.owner[i]]);
     }
     if (bounce.size() == 0) return;
@@ -226,10 +228,13 @@ void primaryRays(const Context& c, int tx0, int ty0, int tx1, int ty1, int s,
             for (int x = tx0; x < tx1; ++x, ++i) {
                 const Ray ray = c.camera.rayBeforeNormalising(x + 0.5, y + 0.5);
                 rays.set(std::size_t(i), ray.origin, ray.direction, epsBase, epsSlope, uint32_t(i));
-                keys.push_back(SampleKey(scene.image.seed, x, y, s));
                 rayX[std::size_t(i)] = x;
                 rayY[std::size_t(i)] = y;
             }
+        if (drawsFromSampleKeys(c))
+            for (int y = ty0; y < ty1; ++y)
+                for (int x = tx0; x < tx1; ++x)
+                    keys.push_back(SampleKey(scene.image.seed, x, y, s));
         if (normaliseAfter) normalizeDirections(rays.direction.data(), n, c.kernel.target);
         return;
     }

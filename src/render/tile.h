@@ -73,6 +73,21 @@ inline const MaterialDesc& materialOf(const Context& c, int id) {
 }
 inline bool hasSurfaces(const Context& c) { return c.embree && c.embree->hasSurfaces(); }
 
+// Whether shading draws random numbers from the primary rays' SampleKeys (shading.h): a soft
+// light's shadow rays, ambient occlusion's rays, and a mirror's bounce, which is shaded again with
+// its primary ray's key. Only then does a pass at one sample through a pinhole make the keys: at
+// 1080p they were 3% of the default scene's frame, which draws none.
+inline bool drawsFromSampleKeys(const Context& c) {
+    if (c.scene.render.aoSamples > 0) return true;
+    for (const LightDesc& light : c.scene.lights)
+        if (light.radius > 0 || light.angle > 0) return true;
+    for (const auto& f : c.fractals)
+        if (f->desc.material.reflectivity > 0) return true;
+    for (const ObjectDesc& object : c.scene.objects)
+        if (object.material.reflectivity > 0) return true;
+    return false;
+}
+
 struct TileScratch;  // tile_scratch.h
 
 // Renders pixels [tx0, tx1) x [ty0, ty1) into fb (whose pixels are c.crop's) with the calling
