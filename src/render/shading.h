@@ -223,11 +223,24 @@ inline const std::vector<Color>& namedPaletteStops(const std::string& name) {
     return name == "fire" ? fire : name == "ice" ? ice : name == "viridis" ? viridis : none;
 }
 
-inline Color paletteColor(const MaterialDesc& m, double t) {
-    if (m.palette.name == "custom") return stopsPalette(t, m.palette.stops);
-    const std::vector<Color>& stops = namedPaletteStops(m.palette.name);
-    return stops.empty() ? cosinePalette(t, m.color * 1.2) : stopsPalette(t, stops);
-}
+// A material's palette, looked up once for all of its hits: comparing the palette's name with
+// every named one for each hit showed in a frame's profile.
+class Palette {
+  public:
+    explicit Palette(const MaterialDesc& m)
+        : stops_(m.palette.name == "custom" ? &m.palette.stops
+                                            : &namedPaletteStops(m.palette.name)),
+          tint_(m.color * 1.2) {
+        if (stops_->empty()) stops_ = nullptr;  // Quilez's cosine palette
+    }
+    Color operator()(double t) const {
+        return stops_ ? stopsPalette(t, *stops_) : cosinePalette(t, tint_);
+    }
+
+  private:
+    const std::vector<Color>* stops_;
+    Color tint_;
+};
 
 // The mean of the square wave (-1)^floor(t) over [x - w, x + w]: the difference of its integral,
 // a triangle wave, across the box (the box-filtered checker of Apodaca and Gritz, which pbrt-v4

@@ -53,6 +53,7 @@ void completeFractalHits(const Context& c, const FractalInstance& f, RaySet& r,
     out.gradient[2] = gz.data();
     evaluateDistance(f.prepared, hx.data(), hy.data(), hz.data(), h, out, c.kernel, &stats);
     const MaterialDesc& m = f.desc.material;
+    const Palette palette(m);
     const int maxIterations = f.desc.params.maxIterations;
     for (std::size_t k = 0; k < h; ++k) {
         const uint32_t i = hits[k];
@@ -63,9 +64,9 @@ void completeFractalHits(const Context& c, const FractalInstance& f, RaySet& r,
                           : -r.direction[i];
         r.smooth[i] = smooth[k];
         if (m.coloring == Coloring::Trap)
-            r.albedo[i] = paletteColor(m, double(trap[k]) * 0.9);
+            r.albedo[i] = palette(double(trap[k]) * 0.9);
         else if (m.coloring == Coloring::Iterations)
-            r.albedo[i] = paletteColor(m, double(smooth[k]) / (maxIterations + 1) * 2.5);
+            r.albedo[i] = palette(double(smooth[k]) / (maxIterations + 1) * 2.5);
         else
             r.albedo[i] = m.color;
     }
