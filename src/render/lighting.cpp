@@ -259,11 +259,12 @@ void shade(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys
     out.shadow.assign(n, 0);
     LeavingPoints& from = scratch.from;
     from.marched.resize(n);
-    from.traced.resize(n);
+    // Only Embree's rays leave from `traced`: fractals alone have none.
+    from.traced.resize(c.embree ? n : 0);
     for (std::size_t i = 0; i < n; ++i) {
         if (r.id[i] == 0) continue;
         from.marched[i] = leavingPoint(c, r, i, true);
-        from.traced[i] = leavingPoint(c, r, i, false);
+        if (c.embree) from.traced[i] = leavingPoint(c, r, i, false);
     }
     std::vector<std::vector<float>>& visibility = scratch.visibility;
     visibility.resize(scene.lights.size());
@@ -278,10 +279,14 @@ void shade(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys
         totalIntensity += light.intensity;
         centres.emplace_back(light);
     }
+    // Without fog a hit's colour is its own: its sky and exp(-0 t) = 1 would leave it as it is.
+    const bool fogged = scene.render.fogDensity > 0;
     for (std::size_t i = 0; i < n; ++i) {
-        const Color sky =
-            transparentFilm ? Color{0, 0, 0} : background(scene.background, r.direction[i]);
-        if (r.id[i] == 0) {
+        const bool hit = r.id[i] != 0;
+        const Color sky = transparentFilm || (hit && !fogged)
+                              ? Color{0, 0, 0}
+                              : background(scene.background, r.direction[i]);
+        if (!hit) {
             // A glow is light without coverage: it adds to RGB, not to alpha.
             out.color[i] = sky + scene.render.glowColor * (1 - double(r.openness[i]));
             if (transparentFilm) out.alpha[i] = 0;
@@ -311,6 +316,10 @@ void shade(const Context& c, const RaySet& r, const std::vector<SampleKey>& keys
                       (1.0 / 3.14159265358979);
         }
         out.shadow[i] = totalIntensity > 0 ? float(lit / totalIntensity) : 1.0f;
+        if (!fogged) {
+            out.color[i] = shaded;
+            continue;
+        }
         const double fog = std::exp(-scene.render.fogDensity * r.t[i]);
         out.color[i] = shaded * fog + sky * (1 - fog);
         if (transparentFilm) out.alpha[i] = float(fog);

@@ -99,7 +99,8 @@ struct Shaded {
     std::vector<float> ao;
 };
 
-// Where secondary rays leave each hit: for the marcher; for Embree's surfaces.
+// Where secondary rays leave each hit: for the marcher; for Embree's surfaces (empty when the
+// scene has no Embree scene).
 struct LeavingPoints {
     std::vector<Vec3<double>> marched, traced;
 };
