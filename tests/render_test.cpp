@@ -205,52 +205,60 @@ TEST(SphereClip, SimdClipIsClipToSphereBitForBit) {
     const Vec3<double> centre{0.25, -0.5, 0.125};
     const double radius = 1.5 * kSphereMargin;
     std::size_t keptSomewhere = 0, droppedSomewhere = 0;
-    for (std::size_t n : {0u, 1u, 3u, 7u, 8u, 9u, 33u, 1000u})
-        for (double scale : {1.0, 0.5, 3.0}) {
-            std::vector<Vec3<double>> origin(n), direction(n);
-            std::vector<double> reach(n);
-            for (std::size_t i = 0; i < n; ++i) {
-                origin[i] = centre + Vec3<double>{unit(random), unit(random), unit(random)} * 4.0;
-                // Some rays aim at the centre, so that most reach the sphere.
-                const Vec3<double> aim =
-                    i % 3 == 0 ? centre - origin[i]
-                               : Vec3<double>{unit(random), unit(random), unit(random)};
-                direction[i] = normalize(lengthSquared(aim) > 0 ? aim : Vec3<double>{0, 0, 1});
-                reach[i] = i % 5 == 0   ? std::numeric_limits<double>::infinity()
-                           : i % 7 == 0 ? 0.0
-                                        : reachDraw(random);
-            }
-            for (Kernel k : kernels) {
-                std::vector<Vec3<double>> outOrigin(n), outDirection(n);
-                std::vector<double> t0(n), t1(n);
-                std::vector<uint32_t> ray(n);
-                const std::size_t kept = clipRaysToSphere(
-                    origin.data(), direction.data(), reach.data(), n, centre, radius, scale,
-                    {outOrigin.data(), outDirection.data(), t0.data(), t1.data(), ray.data()},
-                    k.target);
-                std::size_t expected = 0;
+    // Rays from all around, and rays from inside without an end (a lit surface's shadow rays),
+    // every one of which reaches the sphere: whole vectors of them are kept at once.
+    for (bool fromInside : {false, true})
+        for (std::size_t n : {0u, 1u, 3u, 7u, 8u, 9u, 33u, 1000u})
+            for (double scale : {1.0, 0.5, 3.0}) {
+                std::vector<Vec3<double>> origin(n), direction(n);
+                std::vector<double> reach(n);
                 for (std::size_t i = 0; i < n; ++i) {
-                    double entry, exit;
-                    if (!clipToSphere(origin[i], direction[i], centre, radius, entry, exit))
-                        continue;
-                    exit = std::min(exit, reach[i] / scale);
-                    if (!(exit > entry)) continue;
-                    const std::string where = kernelName(k) + ", " + std::to_string(n) +
-                                              " rays, ray " + std::to_string(i);
-                    ASSERT_LT(expected, kept) << where;
-                    ASSERT_EQ(ray[expected], i) << where;
-                    EXPECT_EQ(std::bit_cast<uint64_t>(t0[expected]), std::bit_cast<uint64_t>(entry))
-                        << where;
-                    EXPECT_EQ(std::bit_cast<uint64_t>(t1[expected]), std::bit_cast<uint64_t>(exit))
-                        << where;
-                    EXPECT_EQ(outOrigin[expected], origin[i]) << where;
-                    EXPECT_EQ(outDirection[expected], direction[i]) << where;
-                    ++expected;
+                    const Vec3<double> offset{unit(random), unit(random), unit(random)};
+                    origin[i] = centre + offset * (fromInside ? 0.8 : 4.0);
+                    // Some rays aim at the centre, so that most reach the sphere.
+                    const Vec3<double> aim =
+                        i % 3 == 0 && !fromInside
+                            ? centre - origin[i]
+                            : Vec3<double>{unit(random), unit(random), unit(random)};
+                    direction[i] = normalize(lengthSquared(aim) > 0 ? aim : Vec3<double>{0, 0, 1});
+                    reach[i] = fromInside || i % 5 == 0 ? std::numeric_limits<double>::infinity()
+                               : i % 7 == 0             ? 0.0
+                                                        : reachDraw(random);
                 }
-                EXPECT_EQ(kept, expected) << kernelName(k) << ", " << n << " rays";
-                keptSomewhere += kept, droppedSomewhere += n - kept;
+                for (Kernel k : kernels) {
+                    std::vector<Vec3<double>> outOrigin(n), outDirection(n);
+                    std::vector<double> t0(n), t1(n);
+                    std::vector<uint32_t> ray(n);
+                    const std::size_t kept = clipRaysToSphere(
+                        origin.data(), direction.data(), reach.data(), n, centre, radius, scale,
+                        {outOrigin.data(), outDirection.data(), t0.data(), t1.data(), ray.data()},
+                        k.target);
+                    std::size_t expected = 0;
+                    for (std::size_t i = 0; i < n; ++i) {
+                        double entry, exit;
+                        if (!clipToSphere(origin[i], direction[i], centre, radius, entry, exit))
+                            continue;
+                        exit = std::min(exit, reach[i] / scale);
+                        if (!(exit > entry)) continue;
+                        const std::string where = kernelName(k) + ", " + std::to_string(n) +
+                                                  " rays, ray " + std::to_string(i);
+                        ASSERT_LT(expected, kept) << where;
+                        ASSERT_EQ(ray[expected], i) << where;
+                        EXPECT_EQ(std::bit_cast<uint64_t>(t0[expected]),
+                                  std::bit_cast<uint64_t>(entry))
+                            << where;
+                        EXPECT_EQ(std::bit_cast<uint64_t>(t1[expected]),
+                                  std::bit_cast<uint64_t>(exit))
+                            << where;
+                        EXPECT_EQ(outOrigin[expected], origin[i]) << where;
+                        EXPECT_EQ(outDirection[expected], direction[i]) << where;
+                        ++expected;
+                    }
+                    EXPECT_EQ(kept, expected) << kernelName(k) << ", " << n << " rays";
+                    if (fromInside) EXPECT_EQ(kept, n) << kernelName(k) << ", " << n << " rays";
+                    keptSomewhere += kept, droppedSomewhere += n - kept;
+                }
             }
-        }
     EXPECT_GT(keptSomewhere, 0u);
     EXPECT_GT(droppedSomewhere, 0u);
 }

@@ -32,6 +32,8 @@ std::size_t ClipRaysToSphere(const Vec3<double>* origin, const Vec3<double>* dir
     const auto cx = hn::Set(d, centre.x), cy = hn::Set(d, centre.y), cz = hn::Set(d, centre.z);
     const auto radiusSquared = hn::Set(d, radius * radius);
     const auto zero = hn::Zero(d), scaleV = hn::Set(d, scale);
+    const hn::Rebind<uint32_t, decltype(d)> du32;  // the rays' indices, a lane per ray
+    const auto firstLanes = hn::Iota(du32, 0);
     std::size_t kept = 0, i = 0;
     for (; i + lanes <= count; i += lanes) {
         hn::Vec<decltype(d)> ox, oy, oz, dx, dy, dz;
@@ -55,6 +57,17 @@ std::size_t ClipRaysToSphere(const Vec3<double>* origin, const Vec3<double>* dir
         const auto t1 = hn::IfThenElse(hn::Lt(limit, exit), limit, exit);
         const auto keep = hn::And(reaches, hn::And(hn::Gt(exit, t0), hn::Gt(t1, t0)));
         if (hn::AllFalse(d, keep)) continue;
+        if (hn::AllTrue(d, keep)) {
+            // Whole vectors where every ray reaches the sphere: a lit surface's shadow rays, and
+            // the primary rays toward the middle of the fractal.
+            std::copy_n(origin + i, lanes, out.origin + kept);
+            std::copy_n(direction + i, lanes, out.direction + kept);
+            hn::StoreU(t0, d, out.t0 + kept);
+            hn::StoreU(t1, d, out.t1 + kept);
+            hn::StoreU(hn::Add(firstLanes, hn::Set(du32, uint32_t(i))), du32, out.ray + kept);
+            kept += lanes;
+            continue;
+        }
         // The kept lanes are copied one by one: Highway's Compress of 64-bit lanes went through a
         // table that the compiler copied onto the stack at every call, which cost more than the
         // clipping.
