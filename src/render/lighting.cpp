@@ -19,20 +19,15 @@ Color background(const BackgroundDesc& b, const Vec3<double>& direction) {
 
 bool isSoft(const LightDesc& light) { return light.radius > 0 || light.angle > 0; }
 
-// How much of light l each hit sees past fractal f: its distance-estimate penumbra, or a hard
-// shadow; multiplied into `visibility`.
-void fractalShadow(const FractalInstance& f, const RaySet& r, const LightDesc& light,
-                   const LeavingPoints& from, std::vector<float>& visibility, KernelStats& stats,
-                   StageScratch& scratch) {
+// The shadow rays of a lamp toward its centre from each lit hit, one ray clipped at a time, into
+// scratch's request and marched.
+void addLampShadowRays(const FractalInstance& f, const RaySet& r, const LightDesc& light,
+                       const LightCentres& centres, const LeavingPoints& from,
+                       const std::vector<float>& visibility, StageScratch& scratch) {
     const Transform& transform = f.desc.transform;
     const bool soft = isSoft(light);
     MarchRequest& request = scratch.request;
-    MarchResult& result = scratch.result;
     std::vector<uint32_t>& marched = scratch.marched;
-    request.clear();
-    request.placeHits = false;  // a shadow needs only whether the ray reaches the set
-    marched.clear();
-    const LightCentres centres(light);
     for (std::size_t i = 0; i < r.size(); ++i) {
         if (r.id[i] == 0 || visibility[i] == 0) continue;
         const LightSample centre = centres.from(from.marched[i]);
@@ -44,6 +39,52 @@ void fractalShadow(const FractalInstance& f, const RaySet& r, const LightDesc& l
         if (soft)
             request.softness.push_back(float(1 / std::tan(lightAngularRadius(light, centre))));
         marched.push_back(uint32_t(i));
+    }
+}
+
+// How much of light l each hit sees past fractal f: its distance-estimate penumbra, or a hard
+// shadow; multiplied into `visibility`.
+void fractalShadow(const Context& c, const FractalInstance& f, const RaySet& r,
+                   const LightDesc& light, const LeavingPoints& from,
+                   std::vector<float>& visibility, KernelStats& stats, StageScratch& scratch) {
+    const Transform& transform = f.desc.transform;
+    const bool soft = isSoft(light);
+    MarchRequest& request = scratch.request;
+    MarchResult& result = scratch.result;
+    std::vector<uint32_t>& marched = scratch.marched;
+    request.clear();
+    request.placeHits = false;  // a shadow needs only whether the ray reaches the set
+    marched.clear();
+    const LightCentres centres(light);
+    if (light.type == LightType::Directional) {
+        // One direction, distance and penumbra for every ray: the lit hits' leaving points are
+        // clipped a vector at a time, to the bits of a lamp's one-ray clip.
+        const LightSample sun = centres.from({});
+        std::vector<uint32_t>& lit = scratch.lit;
+        std::vector<Vec3<double>>& origin = scratch.shadowOrigin;
+        lit.clear();
+        origin.clear();
+        for (std::size_t i = 0; i < r.size(); ++i) {
+            if (r.id[i] == 0 || visibility[i] == 0) continue;
+            lit.push_back(uint32_t(i));
+            origin.push_back(from.marched[i]);
+        }
+        scratch.shadowDirection.assign(lit.size(), sun.direction);
+        scratch.shadowDistance.assign(lit.size(), sun.distance);
+        clipRaysToFractal(f.geometry, origin.data(), scratch.shadowDirection.data(),
+                          scratch.shadowDistance.data(), lit.size(), request, marched, scratch,
+                          c.kernel.target);
+        const std::size_t kept = marched.size();
+        request.epsBase.resize(kept);
+        request.epsSlope.assign(kept, 0);
+        if (soft)
+            request.softness.assign(kept, float(1 / std::tan(lightAngularRadius(light, sun))));
+        for (std::size_t k = 0; k < kept; ++k) {
+            marched[k] = lit[marched[k]];
+            request.epsBase[k] = r.footprint(marched[k]) / transform.scale;
+        }
+    } else {
+        addLampShadowRays(f, r, light, centres, from, visibility, scratch);
     }
     f.marcher.march(request, result, &stats);
     for (std::size_t k = 0; k < marched.size(); ++k)
@@ -59,7 +100,8 @@ void lightVisibility(const Context& c, const RaySet& r, const std::vector<Sample
     const std::size_t n = r.size();
     visibility.assign(n, 1.0f);
     if (!light.shadows) return;
-    for (const auto& f : c.fractals) fractalShadow(*f, r, light, from, visibility, stats, scratch);
+    for (const auto& f : c.fractals)
+        fractalShadow(c, *f, r, light, from, visibility, stats, scratch);
     if (!hasSurfaces(c)) return;
     const bool soft = isSoft(light);
     const int samples = soft ? light.samples : 1;

@@ -116,6 +116,10 @@ struct StageScratch {
     std::vector<uint32_t> marched;
     std::vector<int32_t> sharedSteps;  // the cone's steps, per marched primary ray
     std::vector<Vec3<double>> objectOrigin, objectDirection;  // rays in a fractal's object space
+    // A directional light's shadow rays before their clip: the lit hits and the rays from them.
+    std::vector<uint32_t> lit;
+    std::vector<Vec3<double>> shadowOrigin, shadowDirection;
+    std::vector<double> shadowDistance;
     // Completing hits: one fractal's hits, its points in object space, the kernel's outputs.
     std::vector<uint32_t> hits;
     std::vector<float> hx, hy, hz, de, smooth, trap, gx, gy, gz;

@@ -21,12 +21,8 @@ bool anyMayReachSurface(const Context& c, const std::vector<Vec3<double>>& origi
     return false;
 }
 
-// Rays i < n (world space, unit directions, each as far as tMax[i]) clipped to fractal f as
-// FractalGeometry::clip clips one, a vector at a time: those that reach its bounding sphere go to
-// `request`'s origin, direction, tNear and tFar, in object space and in their order, and their
-// indices to `marched`. The request's other arrays are left as they are. (Shadow rays keep the
-// one-ray clip: gathering the lit hits' rays for this made a frame with a lamp, a mesh and a
-// transformed fractal slower, and saved little elsewhere.)
+}  // namespace
+
 void clipRaysToFractal(const FractalGeometry& f, const Vec3<double>* origin,
                        const Vec3<double>* direction, const double* tMax, std::size_t n,
                        MarchRequest& request, std::vector<uint32_t>& marched, StageScratch& scratch,
@@ -63,8 +59,6 @@ void clipRaysToFractal(const FractalGeometry& f, const Vec3<double>* origin,
     request.tNear.resize(kept), request.tFar.resize(kept);
     marched.resize(kept);
 }
-
-}  // namespace
 
 void marchFractals(const Context& c, RaySet& r, KernelStats& stats,
                    const std::vector<PrimaryBeams>& beams, const PrimaryPixels& pixels,

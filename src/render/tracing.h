@@ -2,6 +2,7 @@
 // the wavefront marcher and the surfaces by Embree's packets, and occlusion rays through Embree.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -18,6 +19,18 @@ struct PrimaryPixels {
     const std::vector<int>& x;
     const std::vector<int>& y;
 };
+
+// Rays i < n (world space, unit directions, each as far as tMax[i]) clipped to fractal f as
+// FractalGeometry::clip clips one, a vector at a time: those that reach its bounding sphere go to
+// `request`'s origin, direction, tNear and tFar, in object space and in their order, and their
+// indices to `marched`. The request's other arrays are left as they are. Primary rays, and the
+// shadow rays of a directional light, which share one direction; the shadow rays of a lamp keep
+// the one-ray clip (gathering their directions for this made a frame with a lamp, a mesh and a
+// transformed fractal slower, and saved little elsewhere).
+void clipRaysToFractal(const FractalGeometry& f, const Vec3<double>* origin,
+                       const Vec3<double>* direction, const double* tMax, std::size_t n,
+                       MarchRequest& request, std::vector<uint32_t>& marched, StageScratch& scratch,
+                       int64_t target);
 
 // The fractals by the wavefront marcher, each in its object space, for rays that have not hit
 // anything nearer yet. With cones (one PrimaryBeams per fractal), each ray starts where its
