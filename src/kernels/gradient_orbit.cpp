@@ -8,8 +8,10 @@
 // respect to the scene point (x, y, z), as Dual3 does in reference.h: (a b)' = a' b + a b',
 // sqrt(a)' = a' / (2 sqrt(a)).
 // The loop runs each lane until its orbit escapes or reaches maxIterations and records |z|^2 and
-// the derivative there; the caller turns them into DE = 0.25 sqrt(r2 / |z'|^2) ln r2 and its
-// gradient with Dual3 itself.
+// the derivative there, and turns them into DE = 0.25 sqrt(r2 / |z'|^2) ln r2 and its gradient
+// as the reference's Dual3 does; ln r2 itself comes from the C library's logf, lane by lane, for
+// the reference's bits. (Finishing in Dual3 one point at a time, three divisions and a square
+// root in a chain each, was a visible part of a frame.)
 //
 // The operations are the reference's, one for one and in its order, and the file is compiled
 // without FP contraction: the gradient is bit-identical to the scalar dual-number loop, so the
@@ -17,6 +19,8 @@
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "src/kernels/gradient_orbit.cpp"
 #include "src/kernels/gradient_orbit.h"
+
+#include <cmath>
 
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 #include "hwy/highway.h"
@@ -63,6 +67,16 @@ HWY_INLINE VDual<D> Sqrt(D d, const VDual<D>& a) {
     const auto factor = hn::IfThenElse(hn::Gt(s, zero), hn::Div(hn::Set(d, 0.5f), s), zero);
     return {s, {hn::Mul(factor, a.d[0]), hn::Mul(factor, a.d[1]), hn::Mul(factor, a.d[2])}};
 }
+// The reference's a / b (dual.h): q = a 1/b, and (a' - q b') 1/b.
+template <class D>
+HWY_INLINE VDual<D> Div(D d, const VDual<D>& a, const VDual<D>& b) {
+    const auto inverse = hn::Div(hn::Set(d, 1.0f), b.value);
+    const auto q = hn::Mul(a.value, inverse);
+    VDual<D> r;
+    r.value = q;
+    for (int i = 0; i < 3; ++i) r.d[i] = hn::Mul(hn::Sub(a.d[i], hn::Mul(q, b.d[i])), inverse);
+    return r;
+}
 template <class D>
 HWY_INLINE VDual<D> Select(hn::Mask<D> m, const VDual<D>& a, const VDual<D>& b) {
     return {hn::IfThenElse(m, a.value, b.value),
@@ -83,7 +97,7 @@ HWY_INLINE void QuaternionMul(const VDual<D> a[4], const VDual<D> b[4], VDual<D>
 
 template <bool kMandelbrot, int kPower>
 void IterateDual(const PreparedFractal<float>& f, const float* x, const float* y, const float* z,
-                 std::size_t count, const DualOrbit& out) {
+                 std::size_t count, float* const* gradient) {
     using D = hn::ScalableTag<float>;
     const D d;
     constexpr std::size_t kMax = HWY_MAX_BYTES / sizeof(float);
@@ -164,33 +178,47 @@ void IterateDual(const PreparedFractal<float>& f, const float* x, const float* y
             if (kMandelbrot) dr = Add(dr, one);
             for (int k = 0; k < 4; ++k) zq[k] = Add(zp[k], c[k]);
         }
-        HWY_ALIGN float lanesOut[8][kMax];
-        hn::Store(recordR2.value, d, lanesOut[0]);
-        for (int a = 0; a < 3; ++a) hn::Store(recordR2.d[a], d, lanesOut[1 + a]);
-        hn::Store(recordDr.value, d, lanesOut[4]);
-        for (int a = 0; a < 3; ++a) hn::Store(recordDr.d[a], d, lanesOut[5 + a]);
-        HWY_ALIGN int32_t escapedLanes[kMax];
-        const hn::RebindToSigned<D> di;
-        hn::Store(hn::VecFromMask(di, hn::RebindMask(di, escaped)), di, escapedLanes);
-        for (std::size_t j = 0; j < valid; ++j) {
-            for (int r = 0; r < 4; ++r) {
-                out.r2[r][i + j] = lanesOut[r][j];
-                out.derivative[r][i + j] = lanesOut[4 + r][j];
+        // The estimate's gradient, in the reference's operations (kernels.cpp's evaluateGradient
+        // for the other cases): ln r2 with the C library's logf in each escaped lane.
+        const VDual<D> derivativeSquared = kMandelbrot ? Mul(recordDr, recordDr) : recordDr;
+        HWY_ALIGN float r2Lanes[kMax], logLanes[kMax] = {};
+        hn::Store(recordR2.value, d, r2Lanes);
+        uint8_t escapedBytes[8] = {};
+        hn::StoreMaskBits(d, escaped, escapedBytes);
+        const uint32_t escapedBits = escapedBytes[0] | uint32_t(escapedBytes[1]) << 8;
+        for (std::size_t j = 0; j < valid; ++j)
+            if (escapedBits >> j & 1) logLanes[j] = std::log(r2Lanes[j]);
+        VDual<D> logR2;
+        logR2.value = hn::Load(d, logLanes);
+        const auto inverseR2 = hn::Div(hn::Set(d, 1.0f), recordR2.value);
+        for (int a = 0; a < 3; ++a) logR2.d[a] = hn::Mul(inverseR2, recordR2.d[a]);
+        const VDual<D> estimate =
+            Mul(Mul(Constant(d, 0.25f), Sqrt(d, Div(d, recordR2, derivativeSquared))), logR2);
+        const auto finite = hn::Lt(derivativeSquared.value, hn::Set(d, HUGE_VALF));
+        const auto kept = hn::And(escaped, finite);  // elsewhere the reference's Dual(0)
+        for (int a = 0; a < 3; ++a) {
+            if (!gradient[a]) continue;
+            const auto g = hn::IfThenElseZero(kept, estimate.d[a]);
+            if (valid == lanes) {
+                hn::StoreU(g, d, gradient[a] + i);
+            } else {
+                HWY_ALIGN float gLanes[kMax];
+                hn::Store(g, d, gLanes);
+                for (std::size_t j = 0; j < valid; ++j) gradient[a][i + j] = gLanes[j];
             }
-            out.escaped[i + j] = escapedLanes[j] != 0;
         }
     }
 }
 
-void IterateDualOrbit(const PreparedFractal<float>& f, const float* x, const float* y,
-                      const float* z, std::size_t count, const DualOrbit& out) {
+void DualOrbitGradient(const PreparedFractal<float>& f, const float* x, const float* y,
+                       const float* z, std::size_t count, float* const* gradient) {
     const bool mandelbrot = f.params.formula == FractalFormula::Mandelbrot;
     if (f.params.power == 3)
-        mandelbrot ? IterateDual<true, 3>(f, x, y, z, count, out)
-                   : IterateDual<false, 3>(f, x, y, z, count, out);
+        mandelbrot ? IterateDual<true, 3>(f, x, y, z, count, gradient)
+                   : IterateDual<false, 3>(f, x, y, z, count, gradient);
     else
-        mandelbrot ? IterateDual<true, 2>(f, x, y, z, count, out)
-                   : IterateDual<false, 2>(f, x, y, z, count, out);
+        mandelbrot ? IterateDual<true, 2>(f, x, y, z, count, gradient)
+                   : IterateDual<false, 2>(f, x, y, z, count, gradient);
 }
 
 }  // namespace qjulia::kernels::HWY_NAMESPACE
@@ -203,11 +231,12 @@ HWY_AFTER_NAMESPACE();
 
 namespace qjulia::kernels {
 
-HWY_EXPORT(IterateDualOrbit);
+HWY_EXPORT(DualOrbitGradient);
 
-void iterateDualOrbit(int64_t target, const PreparedFractal<float>& fractal, const float* x,
-                      const float* y, const float* z, std::size_t count, const DualOrbit& out) {
-    QJULIA_DISPATCH(IterateDualOrbit, target)(fractal, x, y, z, count, out);
+void dualOrbitGradient(int64_t target, const PreparedFractal<float>& fractal, const float* x,
+                       const float* y, const float* z, std::size_t count,
+                       float* const gradient[3]) {
+    QJULIA_DISPATCH(DualOrbitGradient, target)(fractal, x, y, z, count, gradient);
 }
 
 }  // namespace qjulia::kernels

@@ -153,42 +153,6 @@ void evaluateReference(const PreparedFractal<T>& f, const T* x, const T* y, cons
     }
 }
 
-// The common cases' orbit comes from the SIMD dual loop, the estimate from it as the reference
-// computes it (Dual3): the same bits as iteratePoint, at a fraction of the cost.
-void gradientFromSimdOrbit(Kernel kernel, const PreparedFractal<float>& f, const float* x,
-                           const float* y, const float* z, std::size_t count,
-                           const DistanceOutputs<float>& out) {
-    using Dual = kernels::Dual3<float>;
-    thread_local std::vector<float> orbit;
-    thread_local std::vector<uint8_t> escaped;
-    orbit.resize(8 * count);
-    escaped.resize(count);
-    kernels::DualOrbit o;
-    for (int r = 0; r < 4; ++r) {
-        o.r2[r] = orbit.data() + r * count;
-        o.derivative[r] = orbit.data() + (4 + r) * count;
-    }
-    o.escaped = escaped.data();
-    kernels::iterateDualOrbit(kernel.target, f, x, y, z, count, o);
-    const bool mandelbrot = f.params.formula == FractalFormula::Mandelbrot;
-    const float inf = std::numeric_limits<float>::infinity();
-    for (std::size_t i = 0; i < count; ++i) {
-        Dual distance(0.0f);
-        if (escaped[i]) {
-            const Dual r2(o.r2[0][i], o.r2[1][i], o.r2[2][i], o.r2[3][i]);
-            const Dual derivative(o.derivative[0][i], o.derivative[1][i], o.derivative[2][i],
-                                  o.derivative[3][i]);
-            // Mandelbrot's recurrence keeps |z'|, Julia's |z'|^2 (reference.h).
-            const Dual derivativeSquared = mandelbrot ? derivative * derivative : derivative;
-            const Dual logR2 = log(r2);
-            if (derivativeSquared.value < inf)
-                distance = Dual(0.25f) * sqrt(r2 / derivativeSquared) * logR2;
-        }
-        for (int axis = 0; axis < 3; ++axis)
-            if (out.gradient[axis]) out.gradient[axis][i] = distance.d[axis];
-    }
-}
-
 // Forward-mode differentiation of the reference iteration: exact, and the same for every kernel.
 template <typename T>
 void evaluateGradient(const PreparedFractal<T>& f, const T* x, const T* y, const T* z,
@@ -197,7 +161,8 @@ void evaluateGradient(const PreparedFractal<T>& f, const T* x, const T* y, const
         const FractalParams<float>& p = f.params;
         if (kernel.target != Kernel::kScalar && (p.power == 2 || p.power == 3) &&
             p.derivative == DerivativeMode::Scalar) {
-            gradientFromSimdOrbit(kernel, f, x, y, z, count, out);
+            // The same bits as the loop below, at a fraction of the cost.
+            kernels::dualOrbitGradient(kernel.target, f, x, y, z, count, out.gradient);
             return;
         }
     }
