@@ -268,7 +268,7 @@ TEST(MarchUpdate, MatchesTheRulesRayByRay) {
                 }
             };
             poisonShared(work);
-            std::vector<RayExit> exits;
+            RayExits exits;
             std::vector<float> x(n + kLiveRayPadding), y(n + kLiveRayPadding),
                 z(n + kLiveRayPadding);
             const Positions positions{x.data(), y.data(), z.data()};

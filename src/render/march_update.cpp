@@ -8,8 +8,8 @@
 //   DE < e            step max(DE, e / 4): probe a thin sheet in quarter thresholds;
 // and it leaves when t + step passes tFar or its steps reach maxSteps. With a penumbra, the
 // running min of k DE / t (Quilez) is kept. As a scalar loop this was a quarter of a frame, most
-// of it in mispredicted branches; here the decisions are masks, and the rays that go on are
-// compacted with Compress.
+// of it in mispredicted branches; here the decisions are masks, the rays that go on are
+// compacted with Compress, and those that leave are written out with it.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "src/render/march_update.cpp"
 #include "src/render/march_update.h"
@@ -68,16 +68,23 @@ void LivePositions(const LiveRayArrays& a, std::size_t begin, std::size_t end, c
 }
 
 std::size_t AdvanceLiveRays(const LiveRayArrays& arrays, const float* distance, std::size_t count,
-                            int maxSteps, bool penumbra, std::vector<RayExit>* exits,
+                            int maxSteps, bool penumbra, RayExits* leaving,
                             const Positions& where) {
     // Copies, not references: a store through Highway's (may_alias) vector types could change any
     // memory, and GCC reloaded every array's address after each store.
     const LiveRayArrays a = arrays;
     const Positions positions = where;
+    uint32_t* const exitRay = leaving->ray.data();
+    int32_t* const exitSteps = leaving->steps.data();
+    int32_t* const exitInside = leaving->inside.data();
+    float* const exitT = leaving->t.data();
+    float* const exitPrevious = leaving->previous.data();
+    float* const exitNext = leaving->next.data();
+    float* const exitVisibility = leaving->visibility.data();
+    std::size_t exits = leaving->count;
     const hn::ScalableTag<float> d;
     const hn::RebindToSigned<decltype(d)> di;
     const hn::RebindToUnsigned<decltype(d)> du;
-    constexpr std::size_t kMax = HWY_MAX_BYTES / sizeof(float);
     const std::size_t lanes = hn::Lanes(d);
     const auto zero = hn::Zero(d);
     const auto quarter = hn::Set(d, 0.25f);
@@ -116,21 +123,17 @@ std::size_t AdvanceLiveRays(const LiveRayArrays& arrays, const float* distance, 
 
         const auto leaves = hn::AndNot(goesOn, valid);
         if (!hn::AllFalse(d, leaves)) {
-            HWY_ALIGN float tLanes[kMax], nextLanes[kMax], visibilityLanes[kMax];
-            HWY_ALIGN int32_t stepLanes[kMax], insideLanes[kMax];
-            hn::Store(t, d, tLanes);
-            hn::Store(next, d, nextLanes);
-            hn::Store(visibility, d, visibilityLanes);
-            hn::Store(steps, di, stepLanes);
-            hn::Store(hn::VecFromMask(di, hn::RebindMask(di, inside)), di, insideLanes);
-            // Over the leaving lanes' bits: a test per lane mispredicted on every vector.
-            uint64_t bits = 0;
-            hn::StoreMaskBits(d, leaves, reinterpret_cast<uint8_t*>(&bits));
-            for (; bits != 0; bits &= bits - 1) {
-                const std::size_t j = std::size_t(__builtin_ctzll(bits));
-                exits->push_back({a.index[k + j], stepLanes[j], tLanes[j], a.previous[k + j],
-                                  nextLanes[j], visibilityLanes[j], insideLanes[j] != 0});
-            }
+            const auto leavesI = hn::RebindMask(di, leaves);
+            hn::StoreU(hn::Compress(hn::LoadU(du, a.index + k), hn::RebindMask(du, leaves)), du,
+                       exitRay + exits);
+            hn::StoreU(hn::Compress(steps, leavesI), di, exitSteps + exits);
+            hn::StoreU(hn::Compress(hn::VecFromMask(di, hn::RebindMask(di, inside)), leavesI), di,
+                       exitInside + exits);
+            hn::StoreU(hn::Compress(t, leaves), d, exitT + exits);
+            hn::StoreU(hn::Compress(hn::LoadU(d, a.previous + k), leaves), d, exitPrevious + exits);
+            hn::StoreU(hn::Compress(next, leaves), d, exitNext + exits);
+            if (penumbra) hn::StoreU(hn::Compress(visibility, leaves), d, exitVisibility + exits);
+            exits += hn::CountTrue(d, leaves);
         }
 
         // Until the round's first exit every ray stays where it is: only its step changes.
@@ -171,6 +174,7 @@ std::size_t AdvanceLiveRays(const LiveRayArrays& arrays, const float* distance, 
         }
         kept += hn::CountTrue(d, goesOn);
     }
+    leaving->count = exits;
     return kept;
 }
 
@@ -204,8 +208,9 @@ HWY_EXPORT(LivePositions);
 HWY_EXPORT(HalveBrackets);
 
 std::size_t advanceLiveRays(const LiveRayArrays& rays, const float* distance, std::size_t count,
-                            int maxSteps, bool penumbra, std::vector<RayExit>& exits,
+                            int maxSteps, bool penumbra, RayExits& exits,
                             const Positions& positions, int64_t target) {
+    exits.reserve(count);  // before the pass takes the arrays' addresses
     return QJULIA_DISPATCH(AdvanceLiveRays, target)(rays, distance, count, maxSteps, penumbra,
                                                     &exits, positions);
 }

@@ -51,6 +51,30 @@ struct RayExit {
     bool inside;  // the estimate was 0: the ray entered the set
 };
 
+// The rays that left the wavefront, structure-of-arrays: advanceLiveRays appends a vector's
+// leaving rays at once (a store per ray, over the leaving lanes' bits, mispredicted its loop's
+// branch on most vectors). Each array is padded by a vector past `count`.
+struct RayExits {
+    std::vector<uint32_t> ray;
+    std::vector<int32_t> steps;
+    std::vector<int32_t> inside;  // nonzero where the estimate was 0
+    std::vector<float> t, previous, next, visibility;
+    std::size_t count = 0;
+
+    std::size_t size() const { return count; }
+    void clear() { count = 0; }
+    // Room for n more exits; only ever grows, as the live rays do.
+    void reserve(std::size_t n) {
+        const std::size_t size = count + n + kLiveRayPadding;
+        if (ray.size() >= size) return;
+        ray.resize(size), steps.resize(size), inside.resize(size);
+        for (auto* v : {&t, &previous, &next, &visibility}) v->resize(size);
+    }
+    RayExit operator[](std::size_t x) const {
+        return {ray[x], steps[x], t[x], previous[x], next[x], visibility[x], inside[x] != 0};
+    }
+};
+
 // Where the next round evaluates each live ray, o + t d: the kernel's structure-of-arrays input,
 // padded like the rays' arrays.
 struct Positions {
@@ -58,11 +82,12 @@ struct Positions {
 };
 
 // Advances rays [0, count) by distance[0, count) (padded like the arrays); returns how many go
-// on, now at [0, returned), with their next positions, and appends the rest to `exits`.
+// on, now at [0, returned), with their next positions, and appends the rest to `exits` (their
+// visibility only with a penumbra).
 // `target` is the render's Kernel::target: a pinned --kernel runs this pass on the same Highway
 // target (Kernel::kScalar on Highway's fallback).
 std::size_t advanceLiveRays(const LiveRayArrays& rays, const float* distance, std::size_t count,
-                            int maxSteps, bool penumbra, std::vector<RayExit>& exits,
+                            int maxSteps, bool penumbra, RayExits& exits,
                             const Positions& positions, int64_t target);
 
 // The positions of rays [begin, end): the first round's, and those of rays that join later. The

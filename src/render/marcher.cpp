@@ -182,7 +182,7 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
     Batch& b = batch;
     thread_local std::vector<uint32_t> entered;
     thread_local std::vector<float> enteredLo, enteredHi;
-    thread_local std::vector<RayExit> exits;
+    thread_local RayExits exits;
     entered.clear();
     enteredLo.clear();
     enteredHi.clear();
@@ -201,7 +201,8 @@ void Marcher::march(const MarchRequest& rays, MarchResult& result, KernelStats* 
         live.count = advanceLiveRays(live.arrays(), b.distance.data(), m, maxSteps_, penumbra,
                                      exits, positions, kernel_.target);
         const std::size_t kept = live.count;
-        for (const RayExit& x : exits) {
+        for (std::size_t e = 0; e < exits.size(); ++e) {
+            const RayExit x = exits[e];
             result.steps[x.ray] = x.steps;
             if (penumbra) result.visibility[x.ray] = x.visibility;
             if (!x.inside) {  // it left its interval or used up its steps
