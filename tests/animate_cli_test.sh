@@ -68,10 +68,12 @@ frames=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream
 [ "$frames" -eq 8 ] || fail "full.mp4 has $frames frames, expected 8"
 
 # ---- SIGKILL mid-sequence, then --resume: no partial file under a final name, and it completes.
-sed -e 's/frames = 8/frames = 40/' -e 's/width = 48/width = 160/' -e 's/height = 32/height = 120/' \
+# On one thread and 120 frames the run lasts about a second, so that the kill lands mid-sequence
+# even when a loaded machine delays this loop's polls (the threads leave the frames as they are).
+sed -e 's/frames = 8/frames = 120/' -e 's/width = 48/width = 160/' -e 's/height = 32/height = 120/' \
     -e 's|full/|killed/|' anim.toml >long.toml
 echo '[render]' >>long.toml
-"$qjulia" animate long.toml --spp 4 -q &
+"$qjulia" animate long.toml --spp 4 --threads 1 -q &
 pid=$!
 for _ in $(seq 1200); do
     [ "$(ls killed/*.exr 2>/dev/null | wc -l)" -ge 3 ] && break
@@ -80,7 +82,7 @@ done
 kill -9 "$pid" || true
 wait "$pid" 2>/dev/null || true
 finished=$(ls killed/f_*.exr 2>/dev/null | wc -l)
-[ "$finished" -ge 3 ] && [ "$finished" -lt 40 ] || fail "the kill came at $finished frames"
+[ "$finished" -ge 3 ] && [ "$finished" -lt 120 ] || fail "the kill came at $finished frames"
 for f in killed/f_*.exr; do
     iinfo "$f" >/dev/null 2>&1 || fail "$f is a partial file under its final name"
 done
@@ -90,7 +92,7 @@ grep -q "queued by a run that has not finished them (manifest): .*shard 0/1" sta
 "$qjulia" animate long.toml --spp 4 --resume -q >resume.txt 2>&1
 grep -q "skipped" resume.txt || fail "resume: $(cat resume.txt)"
 "$qjulia" animate long.toml --spp 4 --status >status.txt || fail "after kill + resume: $(cat status.txt)"
-grep -q "40 of 40 done" status.txt || fail "status: $(cat status.txt)"
+grep -q "120 of 120 done" status.txt || fail "status: $(cat status.txt)"
 
 # ---- Bad input: exit 2, nothing written.
 for args in "--shard 3/3" "--frames 5-2" "--frames 0-8" "-o x.bmpx" "--kernel nope"; do
