@@ -139,7 +139,7 @@ TEST(Renderer, BandsStayWithinTheirBudget) {
     s.image.height = 16384;
     s.output.aovs = {"Z", "N", "P"};
     const int rows = bandRows(s, RenderOptions{}, 16384, 16384);
-    EXPECT_EQ(rows % 32, 0);
+    EXPECT_EQ(rows % tileSize(s), 0);
     EXPECT_LE(std::size_t(rows) * 16384 * bytesPerPixel(s, RenderOptions{}), kBandBytes);
     EXPECT_EQ(bandRows(smallScene(), RenderOptions{}, 48, 32), 32) << "small frames: one band";
 }
@@ -255,7 +255,9 @@ TEST(SphereClip, SimdClipIsClipToSphereBitForBit) {
                         ++expected;
                     }
                     EXPECT_EQ(kept, expected) << kernelName(k) << ", " << n << " rays";
-                    if (fromInside) EXPECT_EQ(kept, n) << kernelName(k) << ", " << n << " rays";
+                    if (fromInside) {
+                        EXPECT_EQ(kept, n) << kernelName(k) << ", " << n << " rays";
+                    }
                     keptSomewhere += kept, droppedSomewhere += n - kept;
                 }
             }

@@ -26,8 +26,6 @@ namespace qjulia::render {
 
 namespace {
 
-constexpr int kTileSize = 32;
-
 // ---- Tile jobs -------------------------------------------------------------------------------
 
 // What every tile of a band shares.
@@ -97,12 +95,15 @@ std::size_t bytesPerPixel(const Scene& scene, const RenderOptions& options) {
     return floats * sizeof(float);
 }
 
+int tileSize(const Scene& scene) { return scene.image.samples == 1 ? 64 : 32; }
+
 int bandRows(const Scene& scene, const RenderOptions& options, int cropWidth, int cropHeight) {
     if (options.bandRows > 0) return std::min(options.bandRows, cropHeight);
     // Whole tile rows up to kBandBytes: one band for ordinary frames, thin bands for posters.
+    const std::size_t tile = std::size_t(tileSize(scene));
     const std::size_t rowBytes = std::size_t(cropWidth) * bytesPerPixel(scene, options);
-    const std::size_t tileRows = std::max<std::size_t>(1, kBandBytes / (rowBytes * kTileSize));
-    return int(std::min<std::size_t>(std::size_t(cropHeight), tileRows * kTileSize));
+    const std::size_t tileRows = std::max<std::size_t>(1, kBandBytes / (rowBytes * tile));
+    return int(std::min<std::size_t>(std::size_t(cropHeight), tileRows * tile));
 }
 
 namespace {
@@ -170,21 +171,17 @@ void allocateBand(const Scene& scene, const RenderOptions& options, Framebuffer&
 // The tiles of one band over TBB's threads. One job per tile, each with its own stats slot. The
 // loop body captures nothing: all it reads comes through the jobs, written before the loop (see
 // thread_edges.h).
-void renderBandTiles(const BandWork& work, const Crop& band, std::vector<TileJob>& jobs,
+void renderBandTiles(const BandWork& work, const Crop& band, int tile, std::vector<TileJob>& jobs,
                      RenderStats& stats) {
-    const int tilesX = (band.width() + kTileSize - 1) / kTileSize;
-    const int tilesY = (band.height() + kTileSize - 1) / kTileSize;
+    const int tilesX = (band.width() + tile - 1) / tile;
+    const int tilesY = (band.height() + tile - 1) / tile;
     jobs.resize(std::size_t(tilesX) * tilesY);
     for (std::size_t t = 0; t < jobs.size(); ++t) {
-        const int tx0 = band.x0 + int(t % tilesX) * kTileSize;
-        const int ty0 = band.y0 + int(t / tilesX) * kTileSize;
-        jobs[t] = {&work,
-                   tx0,
-                   ty0,
-                   std::min(tx0 + kTileSize, band.x1),
-                   std::min(ty0 + kTileSize, band.y1),
-                   KernelStats{},
-                   0};
+        const int tx0 = band.x0 + int(t % tilesX) * tile;
+        const int ty0 = band.y0 + int(t / tilesX) * tile;
+        jobs[t] = {
+            &work,         tx0, ty0, std::min(tx0 + tile, band.x1), std::min(ty0 + tile, band.y1),
+            KernelStats{}, 0};
     }
     util::ParallelForEdges::beforeLoop();
     tbb::parallel_for(tbb::blocked_range<TileJob*>(jobs.data(), jobs.data() + jobs.size(), 1),
@@ -216,8 +213,8 @@ void renderBands(const Scene& scene, const RenderOptions& options, RenderStats& 
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     const int rowsPerBand = bandRows(scene, options, crop.width(), crop.height());
-    const int tiles = ((crop.width() + kTileSize - 1) / kTileSize) *
-                      ((crop.height() + kTileSize - 1) / kTileSize);
+    const int tile = tileSize(scene);
+    const int tiles = ((crop.width() + tile - 1) / tile) * ((crop.height() + tile - 1) / tile);
     std::atomic<int> done{0};
     std::vector<TileJob> jobs;
     Framebuffer fb;
@@ -238,7 +235,7 @@ void renderBands(const Scene& scene, const RenderOptions& options, RenderStats& 
                               band,
                               options.cancel};
         const BandWork work{&context, &fb, &options, &done, tiles};
-        renderBandTiles(work, band, jobs, stats);
+        renderBandTiles(work, band, tile, jobs, stats);
         if (options.cancel && options.cancel->load()) throw Interrupted();
         sink(fb, bandY0 - crop.y0);
     }
