@@ -368,22 +368,38 @@ HWY_NOINLINE void RunChunk(D d, const PreparedFractal<hn::TFromD<D>>& fractal, S
             if (stream.next < stream.count) Refill<C>(d, k, b, stream);
         }
     };
-    for (;;) {
-        if (paired) {
+    // Each pair's refill test comes just before its own steps, half a round after the other
+    // pair's: when a test mispredicts (once per refill), the other pair's steps, older in program
+    // order and still in flight, keep the pipes busy while the refill is fetched. With both tests
+    // at the top of the round the flush found nothing left to do.
+    if (paired) {
+        for (;;) {
             refillPairIfDue(g0, g1);
+            if (stream.next >= stream.count) break;
+            StepGroup<C>(d, k, g0);
+            StepGroup<C>(d, k, g1);
+            groupSteps += 2;
             refillPairIfDue(g2, g3);
-        } else {
+            if (stream.next >= stream.count) break;
+            StepGroup<C>(d, k, g2);
+            StepGroup<C>(d, k, g3);
+            groupSteps += 2;
+        }
+    } else {
+        for (;;) {
             refillIfDue(g0);
             refillIfDue(g1);
+            if (stream.next >= stream.count) break;
+            StepGroup<C>(d, k, g0);
+            StepGroup<C>(d, k, g1);
+            groupSteps += 2;
             refillIfDue(g2);
             refillIfDue(g3);
+            if (stream.next >= stream.count) break;
+            StepGroup<C>(d, k, g2);
+            StepGroup<C>(d, k, g3);
+            groupSteps += 2;
         }
-        if (stream.next >= stream.count) break;
-        StepGroup<C>(d, k, g0);
-        StepGroup<C>(d, k, g1);
-        StepGroup<C>(d, k, g2);
-        StepGroup<C>(d, k, g3);
-        groupSteps += 4;
     }
     // The drain: with no points left to hand out, only the groups with live lanes step. Stepping
     // all four had idle groups cost as much as busy ones, which on the renderer's small batches
