@@ -6,13 +6,17 @@
 // Points fill the bounding sphere on a regular grid, ordered in 4x2x2 bricks of neighbours as a
 // renderer's packets of rays would be. The quadratic-inside case's grid is a small ball that
 // never escapes: every lane slot is useful and refills are rare, so it times the stepping alone.
+// The quadratic-sorted cases reorder the standard points by iteration count (orderByIterations).
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 #include <oneapi/tbb/info.h>
 #include <qjulia/kernels.h>
 
+#include <algorithm>
 #include <map>
 #include <mutex>
+#include <numeric>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -93,6 +97,55 @@ struct Measured {
 };
 std::map<std::string, Measured> results;  // "julia/<formula>/<precision>/<kernel>[ (N threads)]"
 
+// A distance and an iteration count per point, and the kernel's view of them.
+template <typename T>
+struct OutputArrays {
+    std::vector<T> distance;
+    std::vector<int32_t> iterations;
+    DistanceOutputs<T> out;
+    explicit OutputArrays(std::size_t n) : distance(n), iterations(n) {
+        out.distance = distance.data();
+        out.iterations = iterations.data();
+    }
+    OutputArrays(const OutputArrays&) = delete;  // `out` points into this object's arrays
+    OutputArrays& operator=(const OutputArrays&) = delete;
+};
+
+// The standard points reordered by their iteration counts (the scalar reference's): every block
+// then holds equal counts, so every lane slot is useful and a refill follows a run of alike
+// blocks, which the branch predictor foresees. With `shufflePairs` the order of the 32-point
+// pairs of blocks is shuffled (seeded): lanes as useful, but no refill predictable. Between the
+// two lies what a mispredicted refill costs (docs/performance.md, Kernels).
+template <typename T>
+void orderByIterations(const PreparedFractal<T>& f, Points<T>& p, bool shufflePairs) {
+    const std::size_t n = p.x.size();
+    OutputArrays<T> reference(n);
+    evaluateDistance(f, p.x.data(), p.y.data(), p.z.data(), n, reference.out, Kernel::scalar());
+    const std::vector<int32_t>& iterations = reference.iterations;
+    std::vector<std::size_t> order(n);
+    std::iota(order.begin(), order.end(), std::size_t(0));
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return iterations[a] < iterations[b]; });
+    if (shufflePairs) {
+        constexpr std::size_t kPair = 32;
+        std::vector<std::size_t> pairs(n / kPair);
+        std::iota(pairs.begin(), pairs.end(), std::size_t(0));
+        std::shuffle(pairs.begin(), pairs.end(), std::mt19937(1));
+        std::vector<std::size_t> shuffled;
+        for (std::size_t pair : pairs)
+            for (std::size_t i = 0; i < kPair; ++i) shuffled.push_back(order[pair * kPair + i]);
+        for (std::size_t i = pairs.size() * kPair; i < n; ++i) shuffled.push_back(order[i]);
+        order = std::move(shuffled);
+    }
+    Points<T> sorted;
+    for (std::size_t i : order) {
+        sorted.x.push_back(p.x[i]);
+        sorted.y.push_back(p.y[i]);
+        sorted.z.push_back(p.z[i]);
+    }
+    p = std::move(sorted);
+}
+
 // ---- The benchmark ---------------------------------------------------------------------------
 
 template <typename T>
@@ -112,18 +165,16 @@ void kernelCase(benchmark::State& state, std::string formula, Kernel kernel) {
         for (int a = 0; a < 3; ++a)
             for (T& v : *axes[a]) v = (v - center[a]) * scale;
     }
+    if (formula.rfind("quadratic-sorted", 0) == 0)
+        orderByIterations(f, points, formula == "quadratic-sorted-pairs-shuffled");
     const std::size_t n = points.x.size();
-    std::vector<T> distance(n);
-    std::vector<int32_t> iterations(n);
-    DistanceOutputs<T> out;
-    out.distance = distance.data();
-    out.iterations = iterations.data();
+    OutputArrays<T> outputs(n);
 
     KernelStats stats;
     for (auto _ : state) {
-        evaluateDistance(f, points.x.data(), points.y.data(), points.z.data(), n, out, kernel,
-                         &stats);
-        benchmark::DoNotOptimize(distance.data());
+        evaluateDistance(f, points.x.data(), points.y.data(), points.z.data(), n, outputs.out,
+                         kernel, &stats);
+        benchmark::DoNotOptimize(outputs.distance.data());
     }
     // A rate over real time, summed over threads: each thread runs the whole point set.
     state.counters["iters/s"] =
@@ -141,16 +192,12 @@ void smallCallsCase(benchmark::State& state, Kernel kernel) {
     const PreparedFractal<float> f = prepareFractal(formulaParams<float>("quadratic"));
     const Points<float> points = brickOrderedPoints(f, 32);
     const std::size_t n = points.x.size() / batch * batch;
-    std::vector<float> distance(batch);
-    std::vector<int32_t> iterations(batch);
-    DistanceOutputs<float> out;
-    out.distance = distance.data();
-    out.iterations = iterations.data();
+    OutputArrays<float> outputs(batch);
     std::size_t start = 0;
     for (auto _ : state) {
         evaluateDistance(f, points.x.data() + start, points.y.data() + start,
-                         points.z.data() + start, batch, out, kernel);
-        benchmark::DoNotOptimize(distance.data());
+                         points.z.data() + start, batch, outputs.out, kernel);
+        benchmark::DoNotOptimize(outputs.distance.data());
         start = start + 2 * batch > n ? 0 : start + batch;
     }
     state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(batch));
@@ -188,6 +235,14 @@ void setGridSize(int n) {
 void registerKernelBenchmarks() {
     registerPrecision<float>("f32");
     registerPrecision<double>("f64");
+    for (const char* order : {"quadratic-sorted", "quadratic-sorted-pairs-shuffled"}) {
+        const std::string name = fmt::format("julia/{}/f32/auto", order);
+        benchmark::RegisterBenchmark(name.c_str(), kernelCase<float>, std::string(order),
+                                     Kernel::automatic())
+            ->UseRealTime()
+            ->Unit(benchmark::kMillisecond)
+            ->Threads(1);
+    }
     benchmark::RegisterBenchmark("calls/quadratic/f32/auto", smallCallsCase, Kernel::automatic())
         ->Arg(1)
         ->Arg(13)
