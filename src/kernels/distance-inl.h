@@ -371,7 +371,8 @@ HWY_NOINLINE void RunChunk(D d, const PreparedFractal<hn::TFromD<D>>& fractal, S
     // Each pair's refill test comes just before its own steps, half a round after the other
     // pair's: when a test mispredicts (once per refill), the other pair's steps, older in program
     // order and still in flight, keep the pipes busy while the refill is fetched. With both tests
-    // at the top of the round the flush found nothing left to do.
+    // at the top of the round the flush found nothing left to do. Two loops, the choice between
+    // paired and single refills made once: one loop choosing at each half round lost the gain.
     if (paired) {
         for (;;) {
             refillPairIfDue(g0, g1);

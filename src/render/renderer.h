@@ -76,9 +76,9 @@ struct RenderStats {
 std::size_t bytesPerPixel(const Scene& scene, const RenderOptions& options);
 // The side of the image's tiles, in pixels. A tile's rays are marched as one wavefront, and at one
 // sample a pixel its pixels are the wavefront: 64x64 tiles give the marcher's rounds fewer, fuller
-// kernel calls than 32x32 (the 1080p default scene 2-3% faster, 640x360 7%; 96 and 128 were no
-// better). With several samples a pass already gathers a pixel's samples into the wavefront,
-// and there 64x64 tiles lost to the imbalance of a small frame's last tiles.
+// kernel calls than 32x32 (96 and 128 were no better; docs/performance.md has the figures). With
+// several samples a pass already gathers a pixel's samples into the wavefront, and there 64x64
+// tiles lost to the imbalance of a small frame's last tiles.
 int tileSize(const Scene& scene);
 // The rows of each band renderBands renders for a crop of this size.
 int bandRows(const Scene& scene, const RenderOptions& options, int cropWidth, int cropHeight);
