@@ -6,7 +6,8 @@
 // Points fill the bounding sphere on a regular grid, ordered in 4x2x2 bricks of neighbours as a
 // renderer's packets of rays would be. The quadratic-inside case's grid is a small ball that
 // never escapes: every lane slot is useful and refills are rare, so it times the stepping alone.
-// The quadratic-sorted cases reorder the standard points by iteration count (orderByIterations).
+// The quadratic-sorted and quadratic-pairs cases reorder the standard points
+// (reorderStandardPoints).
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 #include <oneapi/tbb/info.h>
@@ -88,6 +89,8 @@ const char* kFormulas[] = {"quadratic",      "quadratic-classic", "quadratic-qua
                            "quadratic-deep", "quadratic-inside",  "cubic",
                            "power2.5",       "mandelbrot"};
 constexpr double kInsideRadius = 0.1;
+const char* const kOrders[] = {"quadratic-sorted", "quadratic-sorted-pairs-shuffled",
+                               "quadratic-pairs-sorted", "quadratic-pairs-shuffled"};
 
 // ---- Results shared with the summary ---------------------------------------------------------
 
@@ -111,39 +114,52 @@ struct OutputArrays {
     OutputArrays& operator=(const OutputArrays&) = delete;
 };
 
-// The standard points reordered by their iteration counts (the scalar reference's): every block
-// then holds equal counts, so every lane slot is useful and a refill follows a run of alike
-// blocks, which the branch predictor foresees. With `shufflePairs` the order of the 32-point
-// pairs of blocks is shuffled (seeded): lanes as useful, but no refill predictable. Between the
-// two lies what a mispredicted refill costs (docs/performance.md, Kernels).
+// The standard points in other orders, which split the standard case's time between its idle
+// lanes and its mispredicted refills (docs/performance.md, Kernels). Counts are the scalar
+// reference's; a pair is the 32 points two lane groups are refilled with together.
+//   quadratic-sorted                 points by iteration count: every block's counts equal, so
+//                                    every lane slot is useful, and a refill follows a run of
+//                                    alike blocks, which the branch predictor foresees
+//   quadratic-sorted-pairs-shuffled  the pairs of that order shuffled (seeded): lanes as
+//                                    useful, no refill foreseeable
+//   quadratic-pairs-sorted           the standard order's pairs by their longest count: the
+//                                    standard case's blocks and idle lanes, refills foreseeable
+//   quadratic-pairs-shuffled         the standard order's pairs shuffled: no refill foreseeable
 template <typename T>
-void orderByIterations(const PreparedFractal<T>& f, Points<T>& p, bool shufflePairs) {
+void reorderStandardPoints(const PreparedFractal<T>& f, Points<T>& p, const std::string& order) {
     const std::size_t n = p.x.size();
     OutputArrays<T> reference(n);
     evaluateDistance(f, p.x.data(), p.y.data(), p.z.data(), n, reference.out, Kernel::scalar());
     const std::vector<int32_t>& iterations = reference.iterations;
-    std::vector<std::size_t> order(n);
-    std::iota(order.begin(), order.end(), std::size_t(0));
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return iterations[a] < iterations[b]; });
-    if (shufflePairs) {
-        constexpr std::size_t kPair = 32;
-        std::vector<std::size_t> pairs(n / kPair);
-        std::iota(pairs.begin(), pairs.end(), std::size_t(0));
+    std::vector<std::size_t> byPoint(n);
+    std::iota(byPoint.begin(), byPoint.end(), std::size_t(0));
+    if (order.rfind("quadratic-sorted", 0) == 0)
+        std::stable_sort(byPoint.begin(), byPoint.end(), [&](std::size_t a, std::size_t b) {
+            return iterations[a] < iterations[b];
+        });
+    constexpr std::size_t kPair = 32;
+    std::vector<std::size_t> pairs(n / kPair);
+    std::iota(pairs.begin(), pairs.end(), std::size_t(0));
+    if (order == "quadratic-sorted-pairs-shuffled" || order == "quadratic-pairs-shuffled") {
         std::shuffle(pairs.begin(), pairs.end(), std::mt19937(1));
-        std::vector<std::size_t> shuffled;
-        for (std::size_t pair : pairs)
-            for (std::size_t i = 0; i < kPair; ++i) shuffled.push_back(order[pair * kPair + i]);
-        for (std::size_t i = pairs.size() * kPair; i < n; ++i) shuffled.push_back(order[i]);
-        order = std::move(shuffled);
+    } else if (order == "quadratic-pairs-sorted") {
+        std::vector<int32_t> longest(pairs.size());
+        for (std::size_t pair = 0; pair < pairs.size(); ++pair)
+            for (std::size_t i = 0; i < kPair; ++i)
+                longest[pair] = std::max(longest[pair], iterations[byPoint[pair * kPair + i]]);
+        std::stable_sort(pairs.begin(), pairs.end(),
+                         [&](std::size_t a, std::size_t b) { return longest[a] < longest[b]; });
     }
-    Points<T> sorted;
-    for (std::size_t i : order) {
-        sorted.x.push_back(p.x[i]);
-        sorted.y.push_back(p.y[i]);
-        sorted.z.push_back(p.z[i]);
-    }
-    p = std::move(sorted);
+    Points<T> reordered;
+    auto take = [&](std::size_t i) {
+        reordered.x.push_back(p.x[i]);
+        reordered.y.push_back(p.y[i]);
+        reordered.z.push_back(p.z[i]);
+    };
+    for (std::size_t pair : pairs)
+        for (std::size_t i = 0; i < kPair; ++i) take(byPoint[pair * kPair + i]);
+    for (std::size_t i = pairs.size() * kPair; i < n; ++i) take(byPoint[i]);
+    p = std::move(reordered);
 }
 
 // ---- The benchmark ---------------------------------------------------------------------------
@@ -165,8 +181,8 @@ void kernelCase(benchmark::State& state, std::string formula, Kernel kernel) {
         for (int a = 0; a < 3; ++a)
             for (T& v : *axes[a]) v = (v - center[a]) * scale;
     }
-    if (formula.rfind("quadratic-sorted", 0) == 0)
-        orderByIterations(f, points, formula == "quadratic-sorted-pairs-shuffled");
+    if (std::find(std::begin(kOrders), std::end(kOrders), formula) != std::end(kOrders))
+        reorderStandardPoints(f, points, formula);
     const std::size_t n = points.x.size();
     OutputArrays<T> outputs(n);
 
@@ -235,7 +251,7 @@ void setGridSize(int n) {
 void registerKernelBenchmarks() {
     registerPrecision<float>("f32");
     registerPrecision<double>("f64");
-    for (const char* order : {"quadratic-sorted", "quadratic-sorted-pairs-shuffled"}) {
+    for (const char* order : kOrders) {
         const std::string name = fmt::format("julia/{}/f32/auto", order);
         benchmark::RegisterBenchmark(name.c_str(), kernelCase<float>, std::string(order),
                                      Kernel::automatic())
