@@ -372,7 +372,9 @@ HWY_NOINLINE void RunChunk(D d, const PreparedFractal<hn::TFromD<D>>& fractal, S
     // pair's: when a test mispredicts (once per refill), the other pair's steps, older in program
     // order and still in flight, keep the pipes busy while the refill is fetched. With both tests
     // at the top of the round the flush found nothing left to do. Two loops, the choice between
-    // paired and single refills made once: one loop choosing at each half round lost the gain.
+    // paired and single refills made once: one loop choosing at each half round lost the gain,
+    // and one loop body shared as a generic lambda took the groups' state out of registers (twice
+    // as slow), so the two are written out.
     if (paired) {
         for (;;) {
             refillPairIfDue(g0, g1);
