@@ -374,6 +374,47 @@ TYPED_TEST(KernelAgreement, OrbitsWithoutKAreTheFourComponentStepBitForBit) {
     }
 }
 
+// Where Julia's c has no j and k parts the kernels update z's j and k as products, not as
+// multiply-adds of 0 (lane_group-inl.h, Config::kPlanarC), on the pure slice (four components)
+// and on the classic one (three). A c whose j and k are -0 takes the general step, and both
+// give the same results bit for bit, traps included.
+TYPED_TEST(KernelAgreement, PlanarJuliaConstantIsTheGeneralStepBitForBit) {
+    using T = TypeParam;
+    for (const bool classic : {false, true}) {
+        for (const int iterations : {12, 40}) {  // 40: past the deferred factor four's rescales
+            FractalParams<T> planar;
+            planar.maxIterations = iterations;
+            if (classic) planar.slice = Slice<T>::classic();
+            ASSERT_EQ(planar.c[2], T(0));
+            ASSERT_EQ(planar.c[3], T(0));
+            FractalParams<T> general = planar;
+            general.c.y = general.c.z = -T(0);
+            const PreparedFractal<T> a = prepareFractal(planar);
+            const PreparedFractal<T> b = prepareFractal(general);
+            ASSERT_TRUE(std::signbit(b.params.c[2]) && std::signbit(b.params.c[3]));
+            const auto points = gridInBounds(a, 26);  // past one chunk of floats
+            std::size_t escaped = 0, inside = 0;
+            for (Kernel kernel : availableSimdKernels()) {
+                SCOPED_TRACE(kernelName(kernel) + (classic ? " classic" : " pure") + " slice at " +
+                             std::to_string(iterations) + " iterations");
+                const Results<T> one = evaluateAll(a, points, kernel);
+                const Results<T> other = evaluateAll(b, points, kernel);
+                for (std::size_t i = 0; i < points.size(); ++i) {
+                    ASSERT_EQ(one.iterations[i], other.iterations[i]) << "point " << i;
+                    ASSERT_EQ(one.distance[i], other.distance[i]) << "point " << i;
+                    ASSERT_EQ(one.smooth[i], other.smooth[i]) << "point " << i;
+                    ASSERT_EQ(one.trapNorm[i], other.trapNorm[i]) << "point " << i;
+                    for (int t = 0; t < 4; ++t)
+                        ASSERT_EQ(one.trapPlane[t][i], other.trapPlane[t][i]) << "point " << i;
+                    (one.iterations[i] > iterations ? inside : escaped) += 1;
+                }
+            }
+            EXPECT_GT(escaped, 0u);  // both kinds of orbit are compared
+            EXPECT_GT(inside, 0u);
+        }
+    }
+}
+
 TEST(KernelSelection, NamesParseAndRoundTrip) {
     Kernel k;
     ASSERT_TRUE(parseKernel("scalar", k));

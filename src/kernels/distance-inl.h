@@ -34,10 +34,12 @@
 
 #include <qjulia/kernels.h>
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "hwy/contrib/math/math-inl.h"
 #include "hwy/highway.h"
@@ -276,6 +278,7 @@ HWY_INLINE void Refill(D d, const Constants<D>& k, LaneGroup<D>& g, Stream<D>& s
     g.first = stream.next;
     stream.next += count;
     g.live = hn::FirstN(d, count);        // lanes past the stream's end are empty
+    g.r2 = k.infinity;                    // and stay so (Test)
     Test<C>(g, ThresholdAfter(d, k, 0));  // z_0, which may already lie outside the bailout
 }
 
@@ -542,6 +545,14 @@ bool OrbitsAvoidK(const PreparedFractal<T>& f) {
            s.basis[1][3] == T(0) && s.basis[2][3] == T(0);
 }
 
+// Whether Julia's c lies in the w, i plane (Config::kPlanarC): its j and k parts are +0. A -0
+// takes the general step, which gives the same results (the tests compare the two so).
+template <class T>
+bool PlanarJuliaConstant(const PreparedFractal<T>& f) {
+    const T cj = f.params.c[2], ck = f.params.c[3];
+    return cj == T(0) && ck == T(0) && !std::signbit(cj) && !std::signbit(ck);
+}
+
 // Picks the compile-time configuration that matches the parameters.
 template <class D, bool kMandelbrot>
 HWY_INLINE void RunFormula(D d, const PreparedFractal<hn::TFromD<D>>& fractal,
@@ -554,9 +565,19 @@ HWY_INLINE void RunFormula(D d, const PreparedFractal<hn::TFromD<D>>& fractal,
                        out.trapMinPlane[2] || out.trapMinPlane[3];
     const int power = p.power == 2 ? 2 : (p.power == 3 ? 3 : 0);
     auto go = [&](auto config) { Run<decltype(config)>(d, fractal, x, y, z, count, out, stats); };
-    if (power == 2 && !quaternion && OrbitsAvoidK<kMandelbrot>(fractal)) {
-        if (traps) return go(Config<kMandelbrot, 2, false, true, true>{});
-        return go(Config<kMandelbrot, 2, false, false, true>{});
+    if (power == 2 && !quaternion) {
+        auto pick = [&](auto noK, auto planarC) {
+            constexpr bool kNoK = decltype(noK)::value, kPlanarC = decltype(planarC)::value;
+            if (traps) return go(Config<kMandelbrot, 2, false, true, kNoK, kPlanarC>{});
+            return go(Config<kMandelbrot, 2, false, false, kNoK, kPlanarC>{});
+        };
+        using Yes = std::true_type;
+        using No = std::false_type;
+        const bool noK = OrbitsAvoidK<kMandelbrot>(fractal);
+        if constexpr (!kMandelbrot) {
+            if (PlanarJuliaConstant(fractal)) return noK ? pick(Yes{}, Yes{}) : pick(No{}, Yes{});
+        }
+        return noK ? pick(Yes{}, No{}) : pick(No{}, No{});
     }
 #define QJULIA_POWER_CASE(P)                                            \
     if (power == P) {                                                   \

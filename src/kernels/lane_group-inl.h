@@ -35,8 +35,9 @@ constexpr bool kDeferredFourTarget = HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY
 
 // kPower: 2 or 3 for the exact products, 0 for the general polar form.
 // kNoK: z^2 + c with a scalar z' whose orbits all have a k component of 0 (OrbitsAvoidK).
+// kPlanarC: a Julia z^2 + c with a scalar z' whose c lies in the w, i plane (PlanarJuliaConstant).
 template <bool kMandelbrot_, int kPower_, bool kQuaternionDerivative_, bool kTraps_,
-          bool kNoK_ = false>
+          bool kNoK_ = false, bool kPlanarC_ = false>
 struct Config {
     // A scalar |z'| (one vector) stays frozen in finished lanes, so it is its own record: a blend
     // per step either way, but one live vector fewer per group, and four groups' state is more
@@ -73,6 +74,16 @@ struct Config {
     static constexpr bool kNoK = kNoK_;
     static_assert(!kNoK || (kPower_ == 2 && !kQuaternionDerivative_));
     static constexpr int kComponents = kNoK ? 3 : 4;
+    // Where Julia's c has no j and k parts (c = a + b i, the classic choice, the standard case's
+    // and the default scene's), z's j and k update as 2 w z_j and 2 w z_k: products, not
+    // multiply-adds of c_j = c_k = 0. The same instructions, but the two broadcasts of c_j and
+    // c_k no longer take a register each; four groups' state is more than AVX-512's 32
+    // registers, and GCC spilled two |z'|^2 fewer for them (docs/performance.md). The results
+    // are bit for bit the multiply-adds': 2 w z_j + 0 rounds as 2 w z_j does, and differs only
+    // where the product is -0, whose sign no output reads (z_j enters only squared, or as |z_j|
+    // in the traps).
+    static constexpr bool kPlanarC = kPlanarC_;
+    static_assert(!kPlanarC || (!kMandelbrot_ && kPower_ == 2 && !kQuaternionDerivative_));
     static constexpr bool kMandelbrot = kMandelbrot_;
     static constexpr int kPower = kPower_;
     static constexpr bool kQuaternionDerivative = kQuaternionDerivative_;
@@ -290,7 +301,14 @@ HWY_INLINE void Test(LaneGroup<D>& g, hn::Vec<D> threshold) {
         g.trap[0] = hn::Min(g.trap[0], g.r2);
         for (int i = 0; i < 4; ++i) g.trap[i + 1] = hn::Min(g.trap[i + 1], hn::Abs(g.z[i]));
     }
-    g.live = LessEqualWhere(live, g.r2, threshold);
+    // Unmasked: a finished lane cannot pass again. One that escaped keeps its |z|^2, above the
+    // bailout's square; an empty one was filled with infinity (Refill); and the lanes that the
+    // last step retires within the bailout are stepped no more, since a group that has taken
+    // its last step is all done and is refilled before it steps again (a pair's two groups are
+    // filled together and take their last steps together). The live lanes' old mask is then dead
+    // here, so its register is free for the new one: the masked compare had GCC keep both and
+    // copy masks through general registers on every step.
+    g.live = hn::Le(g.r2, threshold);
     if constexpr (!C::kFrozenDerivative || C::kTraps) {
         const auto newlyDone = hn::AndNot(g.live, live);
         if constexpr (!C::kFrozenDerivative)
@@ -351,7 +369,9 @@ HWY_INLINE void Step(D d, const Constants<D>& k, LaneGroup<D>& g) {
             }
         }
         zp[0] = hn::MulAdd(twoW, g.z[0], hn::Sub(c[0], r2));
-        for (int i = 1; i < C::kComponents; ++i) zp[i] = hn::MulAdd(twoW, g.z[i], c[i]);
+        zp[1] = hn::MulAdd(twoW, g.z[1], c[1]);
+        for (int i = 2; i < C::kComponents; ++i)
+            zp[i] = C::kPlanarC ? hn::Mul(twoW, g.z[i]) : hn::MulAdd(twoW, g.z[i], c[i]);
         for (int i = 0; i < C::kComponents; ++i) g.z[i] = zp[i];  // kNoK: z[3] stays 0
     } else {
         if constexpr (C::kPower == 3) {

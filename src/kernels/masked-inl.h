@@ -3,7 +3,6 @@
 //   MulWhere(live, a, b, other) = live ? a * b     : other
 //   AddWhere(live, a, b, other) = live ? a + b     : other
 //   MulAddWhere(live, a, b, c)  = live ? a * b + c : c
-//   LessEqualWhere(live, a, b)  = live && a <= b
 //
 // The kernels' lanes finish at different steps and keep their records in place, so most of a
 // step's results are merged into the live lanes only. AVX-512 merges in the operation itself,
@@ -72,19 +71,6 @@ HWY_INLINE V MulAddWhere(M live, V a, V b, V c) {
     }
 #endif
     if constexpr (!kMaskedNative<V>) return hn::IfThenElse(live, hn::MulAdd(a, b, c), c);
-}
-
-// The lanes of `live` whose a <= b (ordered: false for NaN), as AVX-512 masks its compares.
-template <class V, class M>
-HWY_INLINE M LessEqualWhere(M live, V a, V b) {
-#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
-    if constexpr (std::is_same_v<V, hn::Vec512<float>>) {
-        return M{_mm512_mask_cmp_ps_mask(live.raw, a.raw, b.raw, _CMP_LE_OQ)};
-    } else if constexpr (std::is_same_v<V, hn::Vec512<double>>) {
-        return M{_mm512_mask_cmp_pd_mask(live.raw, a.raw, b.raw, _CMP_LE_OQ)};
-    }
-#endif
-    if constexpr (!kMaskedNative<V>) return hn::And(live, hn::Le(a, b));
 }
 
 }  // namespace qjulia::kernels::HWY_NAMESPACE
