@@ -326,6 +326,22 @@ TYPED_TEST(KernelAgreement, OutputsWithoutTrapsAreTheSameBitForBit) {
     }
 }
 
+// Every output of two evaluations of the same points is the same, bit for bit; counts the
+// escaping and the inside orbits compared, which the callers require both of.
+template <class T>
+void expectSameBits(const Results<T>& a, const Results<T>& b, int maxIterations,
+                    std::size_t& escaped, std::size_t& inside) {
+    for (std::size_t i = 0; i < a.distance.size(); ++i) {
+        ASSERT_EQ(a.iterations[i], b.iterations[i]) << "point " << i;
+        ASSERT_EQ(a.distance[i], b.distance[i]) << "point " << i;
+        ASSERT_EQ(a.smooth[i], b.smooth[i]) << "point " << i;
+        ASSERT_EQ(a.trapNorm[i], b.trapNorm[i]) << "point " << i;
+        for (int t = 0; t < 4; ++t)
+            ASSERT_EQ(a.trapPlane[t][i], b.trapPlane[t][i]) << "point " << i;
+        (a.iterations[i] > maxIterations ? inside : escaped) += 1;
+    }
+}
+
 // Where no point of the slice and neither Julia's c nor Mandelbrot's z_0 has a k part, z's k
 // stays 0 through z^2 + c and the kernels step three components instead of four
 // (lane_group-inl.h, Config::kNoK; the Mandelbrot cases of formulaCases take that path too). The
@@ -359,15 +375,7 @@ TYPED_TEST(KernelAgreement, OrbitsWithoutKAreTheFourComponentStepBitForBit) {
                          std::to_string(iterations) + " iterations");
             const Results<T> three = evaluateAll(a, plane, kernel);
             const Results<T> four = evaluateAll(b, plane, kernel);
-            for (std::size_t i = 0; i < plane.size(); ++i) {
-                ASSERT_EQ(three.iterations[i], four.iterations[i]) << "point " << i;
-                ASSERT_EQ(three.distance[i], four.distance[i]) << "point " << i;
-                ASSERT_EQ(three.smooth[i], four.smooth[i]) << "point " << i;
-                ASSERT_EQ(three.trapNorm[i], four.trapNorm[i]) << "point " << i;
-                for (int t = 0; t < 4; ++t)
-                    ASSERT_EQ(three.trapPlane[t][i], four.trapPlane[t][i]) << "point " << i;
-                (three.iterations[i] > iterations ? inside : escaped) += 1;
-            }
+            ASSERT_NO_FATAL_FAILURE(expectSameBits(three, four, iterations, escaped, inside));
         }
         EXPECT_GT(escaped, 0u);  // both kinds of orbit are compared
         EXPECT_GT(inside, 0u);
@@ -397,17 +405,10 @@ TYPED_TEST(KernelAgreement, PlanarJuliaConstantIsTheGeneralStepBitForBit) {
             for (Kernel kernel : availableSimdKernels()) {
                 SCOPED_TRACE(kernelName(kernel) + (classic ? " classic" : " pure") + " slice at " +
                              std::to_string(iterations) + " iterations");
-                const Results<T> one = evaluateAll(a, points, kernel);
-                const Results<T> other = evaluateAll(b, points, kernel);
-                for (std::size_t i = 0; i < points.size(); ++i) {
-                    ASSERT_EQ(one.iterations[i], other.iterations[i]) << "point " << i;
-                    ASSERT_EQ(one.distance[i], other.distance[i]) << "point " << i;
-                    ASSERT_EQ(one.smooth[i], other.smooth[i]) << "point " << i;
-                    ASSERT_EQ(one.trapNorm[i], other.trapNorm[i]) << "point " << i;
-                    for (int t = 0; t < 4; ++t)
-                        ASSERT_EQ(one.trapPlane[t][i], other.trapPlane[t][i]) << "point " << i;
-                    (one.iterations[i] > iterations ? inside : escaped) += 1;
-                }
+                const Results<T> planarStep = evaluateAll(a, points, kernel);
+                const Results<T> generalStep = evaluateAll(b, points, kernel);
+                ASSERT_NO_FATAL_FAILURE(
+                    expectSameBits(planarStep, generalStep, iterations, escaped, inside));
             }
             EXPECT_GT(escaped, 0u);  // both kinds of orbit are compared
             EXPECT_GT(inside, 0u);
